@@ -1,0 +1,97 @@
+//! The de Havilland DHC-2 Beaver, exactly as FDC 1.3 defines it (Rauw; aerodynamic data from
+//! Tjee & Mulder, Delft report LR-556). Data: `reference/beaver/README.md`.
+//!
+//! - State: the 12 rigid-body states, no engine states.
+//! - Inputs `u` = [δe, δa, δr, δf (rad), n (RPM), pz (inches Hg)]; see [`inputs`].
+//! - Atmosphere: [`FdcAtmosphere`] (altitude-dependent g).
+//! - Aerodynamics: polynomial, body axes, about the c.g. ([`aero`]).
+//! - Propulsion: the engine power and propeller slipstream model ([`BeaverPowerplant`]).
+//! - α̇/β̇ terms: [`RateTermCoupling::FdcVdot`], as FDC computes them.
+//! - Valid envelope: 35–55 m/s true airspeed.
+
+pub mod aero;
+mod powerplant;
+
+pub use powerplant::BeaverPowerplant;
+
+use crate::aero::PolynomialAero;
+use crate::atmosphere::FdcAtmosphere;
+use crate::mass::{ConstantMass, MassProperties};
+use crate::math::Vec3;
+use crate::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations};
+use crate::Scalar;
+
+/// Indices of the Beaver's control inputs.
+pub mod inputs {
+    /// Elevator deflection δe (rad), positive trailing edge down.
+    pub const DELTA_E: usize = 0;
+    /// Aileron deflection δa (rad), positive rolls left.
+    pub const DELTA_A: usize = 1;
+    /// Rudder deflection δr (rad), positive yaws left.
+    pub const DELTA_R: usize = 2;
+    /// Flap deflection δf (rad).
+    pub const DELTA_F: usize = 3;
+    /// Engine speed n (RPM).
+    pub const N: usize = 4;
+    /// Manifold pressure pz (inches Hg).
+    pub const PZ: usize = 5;
+}
+
+/// Number of Beaver states.
+pub const NX: usize = 12;
+/// Number of Beaver control inputs.
+pub const NU: usize = 6;
+
+/// The Beaver as a generic aircraft.
+pub type Beaver<S> = Aircraft<S, FdcAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverPowerplant, ConstantMass<S>, NX, NU>;
+
+/// Mean aerodynamic chord c̄ (m).
+pub const CHORD: f64 = 1.5875;
+/// Wing span b (m).
+pub const SPAN: f64 = 14.63;
+/// Wing area S (m²).
+pub const AREA: f64 = 23.23;
+/// Mass m (kg).
+pub const MASS: f64 = 2288.231;
+/// Moments and product of inertia Ix, Iy, Iz, Jxz (kg m²); Jxy = Jyz = 0.
+pub const INERTIA: [f64; 4] = [5368.39, 6928.93, 11158.75, 117.64];
+
+/// The FDC Beaver in scalar type `S`.
+///
+/// Control limits are this project's nominal values (FDC imposes none in the model):
+/// δe −30°…+20°, δa and δr ±20°, δf 0…40°, n 1600…2300 RPM, pz 10…30 "Hg.
+pub fn beaver<S: Scalar>() -> Beaver<S> {
+    let [ix, iy, iz, jxz] = INERTIA;
+    let mass = MassProperties::new(S::c(MASS), Vec3::ZERO, S::c(ix), S::c(iy), S::c(iz), S::ZERO, S::c(jxz), S::ZERO)
+        // The constants are a valid rigid body; this branch is never taken.
+        .unwrap_or_default();
+    let deg = |d: f64| S::c(d.to_radians());
+    let spec = |name, unit, description, min, max| ControlSpec { name, unit, description, min, max };
+    Aircraft {
+        name: "beaver",
+        geometry: Geometry { chord: S::c(CHORD), span: S::c(SPAN), area: S::c(AREA) },
+        atmosphere: FdcAtmosphere,
+        aerodynamics: aero::model(),
+        propulsion: BeaverPowerplant,
+        mass: ConstantMass(mass),
+        controls: [
+            spec("deltae", "rad", "elevator deflection, positive trailing edge down", deg(-30.0), deg(20.0)),
+            spec("deltaa", "rad", "aileron deflection, positive rolls left", deg(-20.0), deg(20.0)),
+            spec("deltar", "rad", "rudder deflection, positive yaws left", deg(-20.0), deg(20.0)),
+            spec("deltaf", "rad", "flap deflection", S::ZERO, deg(40.0)),
+            spec("n", "RPM", "engine speed", S::c(1600.0), S::c(2300.0)),
+            spec("pz", "inHg", "manifold pressure", S::c(10.0), S::c(30.0)),
+        ],
+        engine_states: &[],
+        envelope: Envelope {
+            airspeed: (S::c(35.0), S::c(55.0)),
+            alpha: (deg(-5.0), deg(15.0)),
+            beta_max: deg(15.0),
+            altitude: (S::ZERO, S::c(6000.0)),
+        },
+        rate_term_coupling: RateTermCoupling::FdcVdot,
+        min_airspeed: S::c(1.0),
+        sensors: SensorLocations::default(),
+        nav: NavigationAids::default(),
+    }
+}

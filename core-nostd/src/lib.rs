@@ -1,0 +1,40 @@
+//! # dasmat-core
+//!
+//! The flight-dynamics models of dasmat-rs, for the host and for a flight computer alike:
+//! `#![no_std]`, no allocator, fixed sizes, no panics on any input, generic over the scalar
+//! ([`Scalar`]: `f64` on the host, `f32` on board).
+//!
+//! | module | contents |
+//! |---|---|
+//! | [`atmosphere`] | ISA 1976 and the FDC atmosphere |
+//! | [`airdata`] | Mach, dynamic/impact pressure, EAS, CAS, Reynolds number |
+//! | [`frames`] | earth, body, stability, air-path and datum frames; rotations |
+//! | [`model`] | the generic 6-DOF aircraft model and its equations of motion |
+//! | [`aero`], [`propulsion`], [`mass`], [`wind`], [`turbulence`] | sub-model interfaces and library |
+//! | [`aircraft`] | aircraft definitions: the DHC-2 Beaver |
+//! | [`outputs`] | observation outputs and their static signal catalogue |
+//! | [`integrators`] | Euler, RK4, Dormand–Prince 5(4) |
+//! | [`signals`] | input-signal generators |
+//!
+//! Units are SI with angles in radians throughout, except where an aircraft's own inputs say
+//! otherwise (the Beaver's engine speed in RPM and manifold pressure in inches of mercury).
+#![no_std]
+#![deny(missing_docs)]
+
+pub mod aero;
+pub mod airdata;
+pub mod aircraft;
+pub mod atmosphere;
+pub mod frames;
+pub mod integrators;
+pub mod mass;
+pub mod math;
+pub mod model;
+pub mod outputs;
+pub mod propulsion;
+mod scalar;
+pub mod signals;
+pub mod turbulence;
+pub mod wind;
+
+pub use scalar::{all_finite, Scalar};

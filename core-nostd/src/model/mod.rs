@@ -1,0 +1,206 @@
+//! The generic 6-DOF aircraft model (DASMAT's architecture).
+//!
+//! An [`Aircraft`] is configured by substituting sub-models through standard interfaces:
+//! atmosphere ([`Atmosphere`]), aerodynamics ([`Aerodynamics`]), propulsion ([`Propulsion`]) and
+//! mass ([`MassModel`]). Its state is `[S; N]`: the 12 rigid-body states of [`state`] followed by
+//! `N − 12` engine states; its control inputs are `[S; M]`, with meaning and limits given by the
+//! aircraft definition ([`ControlSpec`]). Wind enters as [`WindInput`].
+//!
+//! Equations (rigid body, constant mass per step, flat non-rotating earth): see
+//! [`Aircraft::evaluate`].
+
+mod equations;
+mod error;
+pub mod state;
+
+pub use equations::Evaluation;
+pub use error::ModelError;
+
+use crate::aero::Aerodynamics;
+use crate::atmosphere::Atmosphere;
+use crate::mass::MassModel;
+use crate::math::Vec3;
+use crate::propulsion::Propulsion;
+use crate::Scalar;
+
+/// Reference geometry for the aerodynamic coefficients.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Geometry<S> {
+    /// Mean aerodynamic chord c̄ (m).
+    pub chord: S,
+    /// Wing span b (m).
+    pub span: S,
+    /// Wing area S (m²).
+    pub area: S,
+}
+
+/// One control input of an aircraft: its name, unit and limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlSpec<S> {
+    /// Short name used in scripts and files (e.g. `deltae`).
+    pub name: &'static str,
+    /// Unit (`rad`, `RPM`, `inHg`, …).
+    pub unit: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// Lower limit.
+    pub min: S,
+    /// Upper limit.
+    pub max: S,
+}
+
+/// The flight envelope in which the model's data are valid. Leaving it is flagged in
+/// [`Evaluation::envelope`], not an error: the physics still compute.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Envelope<S> {
+    /// True airspeed range (m/s).
+    pub airspeed: (S, S),
+    /// Angle-of-attack range (rad).
+    pub alpha: (S, S),
+    /// Largest |β| (rad).
+    pub beta_max: S,
+    /// Altitude range (m).
+    pub altitude: (S, S),
+}
+
+/// Bits of [`Evaluation::envelope`].
+pub mod envelope_flags {
+    /// Airspeed below the envelope.
+    pub const AIRSPEED_LOW: u8 = 1;
+    /// Airspeed above the envelope.
+    pub const AIRSPEED_HIGH: u8 = 2;
+    /// α outside the envelope.
+    pub const ALPHA: u8 = 4;
+    /// |β| outside the envelope.
+    pub const BETA: u8 = 8;
+    /// Altitude outside the envelope.
+    pub const ALTITUDE: u8 = 16;
+    /// A control input outside its limits.
+    pub const CONTROL: u8 = 32;
+}
+
+impl<S: Scalar> Envelope<S> {
+    /// An envelope that flags nothing but non-positive airspeed.
+    pub fn unlimited() -> Self {
+        let big = S::c(1e30);
+        Self { airspeed: (S::ZERO, big), alpha: (-big, big), beta_max: big, altitude: (-big, big) }
+    }
+}
+
+/// Positions of the sensors the observation outputs model, in the datum frame (m).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SensorLocations<S> {
+    /// Accelerometer (IMU) location.
+    pub accelerometer: Vec3<S>,
+    /// Angle-of-attack vane location.
+    pub alpha_vane: Vec3<S>,
+    /// Sideslip vane location.
+    pub beta_vane: Vec3<S>,
+    /// Static port / altimeter location (for the altitude at the sensor).
+    pub static_port: Vec3<S>,
+}
+
+/// Radio navigation aids for the navigation outputs (positions in the earth frame: north, east,
+/// altitude, m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NavigationAids<S> {
+    /// DME station position (xe, ye, H).
+    pub dme: Vec3<S>,
+    /// ILS localizer antenna (xe, ye, H), at the far end of the runway.
+    pub localizer: Vec3<S>,
+    /// ILS glideslope antenna (xe, ye, H), beside the touchdown zone.
+    pub glideslope: Vec3<S>,
+    /// Runway heading (rad, true): the direction of the approach, toward the localizer.
+    pub runway_heading: S,
+    /// Nominal glide-path angle (rad, positive; typically 3°).
+    pub glidepath: S,
+}
+
+impl<S: Scalar> Default for NavigationAids<S> {
+    /// A runway at the origin heading north, localizer 2 km ahead, glideslope antenna 300 m past
+    /// the threshold, 3° glide path, DME at the glideslope antenna.
+    fn default() -> Self {
+        let gs = Vec3::c(300.0, 0.0, 0.0);
+        Self {
+            dme: gs,
+            localizer: Vec3::c(2000.0, 0.0, 0.0),
+            glideslope: gs,
+            runway_heading: S::ZERO,
+            glidepath: S::c(3.0_f64.to_radians()),
+        }
+    }
+}
+
+/// How the α̇- and β̇-dependent aerodynamic forces enter the force equations.
+///
+/// Both variants solve the α̇ and β̇ equations exactly (a 2×2 linear system, no algebraic
+/// loop) and use the solved α̇, β̇ in the moment equations.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RateTermCoupling {
+    /// The α̇ and β̇ force terms enter every force equation, V̇ included (physically exact).
+    #[default]
+    Exact,
+    /// As FDC 1.3 computes the Beaver (its block XDOTCORR corrects β̇ only): V̇ is computed from
+    /// the forces *without* the α̇ and β̇ terms. For the Beaver this changes V̇ by
+    /// (q̄ S b/(2V)) CY_β̇ β̇ sin β / m, up to about 1e-4 m/s² in FDC's trim files, whose stored
+    /// derivatives can only be reproduced this way.
+    FdcVdot,
+}
+
+/// A generic aircraft: `N` states (12 rigid-body + engine states), `M` control inputs.
+#[derive(Clone, Copy, Debug)]
+pub struct Aircraft<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> {
+    /// Name of the aircraft definition.
+    pub name: &'static str,
+    /// Reference geometry.
+    pub geometry: Geometry<S>,
+    /// Atmosphere model.
+    pub atmosphere: Atm,
+    /// Aerodynamic model.
+    pub aerodynamics: Aero,
+    /// Propulsion system.
+    pub propulsion: Prop,
+    /// Mass model.
+    pub mass: Mass,
+    /// Control inputs: names, units, limits.
+    pub controls: [ControlSpec<S>; M],
+    /// Names of the engine states (index 12 on), with units.
+    pub engine_states: &'static [(&'static str, &'static str)],
+    /// Valid envelope (flagged when left).
+    pub envelope: Envelope<S>,
+    /// How the α̇ and β̇ aerodynamic terms enter the force equations.
+    pub rate_term_coupling: RateTermCoupling,
+    /// Smallest true airspeed at which the equations are evaluated at all (m/s); below it the
+    /// evaluation is an error.
+    pub min_airspeed: S,
+    /// Sensor locations.
+    pub sensors: SensorLocations<S>,
+    /// Navigation aids.
+    pub nav: NavigationAids<S>,
+}
+
+impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
+where
+    S: Scalar,
+    Atm: Atmosphere<S>,
+    Aero: Aerodynamics<S, M>,
+    Prop: Propulsion<S, M>,
+    Mass: MassModel<S>,
+{
+    /// Compile-time check that the state size is 12 plus the propulsion system's states.
+    pub const STATE_SIZE_OK: () = assert!(N == state::RIGID_BODY_STATES + Prop::STATES, "N must be 12 + engine states");
+    /// Number of states.
+    pub const NX: usize = N;
+    /// Number of control inputs.
+    pub const NU: usize = M;
+
+    /// The name of state `i` (rigid-body names, then the engine states'), or `"?"`.
+    pub fn state_name(&self, i: usize) -> &'static str {
+        state::STATE_NAMES.get(i).copied().or_else(|| i.checked_sub(12).and_then(|k| self.engine_states.get(k)).map(|s| s.0)).unwrap_or("?")
+    }
+
+    /// Control inputs limited to their ranges.
+    pub fn clamp_controls(&self, u: &[S; M]) -> [S; M] {
+        core::array::from_fn(|i| u[i].clamp_to(self.controls[i].min, self.controls[i].max))
+    }
+}
