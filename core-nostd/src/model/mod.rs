@@ -187,6 +187,38 @@ where
     Prop: Propulsion<S, M>,
     Mass: MassModel<S>,
 {
+    /// An aircraft from its sub-models, with no envelope limits, sensors at the datum origin,
+    /// default navigation aids, exact α̇/β̇ coupling, a 1 m/s minimum airspeed and no engine-state
+    /// names. Set the public fields to change any of these.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        name: &'static str,
+        geometry: Geometry<S>,
+        atmosphere: Atm,
+        aerodynamics: Aero,
+        propulsion: Prop,
+        mass: Mass,
+        controls: [ControlSpec<S>; M],
+    ) -> Self {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::STATE_SIZE_OK;
+        Self {
+            name,
+            geometry,
+            atmosphere,
+            aerodynamics,
+            propulsion,
+            mass,
+            controls,
+            engine_states: &[],
+            envelope: Envelope::unlimited(),
+            rate_term_coupling: RateTermCoupling::Exact,
+            min_airspeed: S::ONE,
+            sensors: SensorLocations::default(),
+            nav: NavigationAids::default(),
+        }
+    }
+
     /// Compile-time check that the state size is 12 plus the propulsion system's states.
     pub const STATE_SIZE_OK: () = assert!(N == state::RIGID_BODY_STATES + Prop::STATES, "N must be 12 + engine states");
     /// Number of states.

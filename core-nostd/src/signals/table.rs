@@ -1,0 +1,84 @@
+use super::{InputSignal, SignalError};
+use crate::Scalar;
+
+/// A piecewise-linear signal through up to `CAP` points (tᵢ, uᵢ), tᵢ strictly increasing.
+/// Before the first point it holds u₀, after the last it holds the last value; an empty table
+/// gives 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PiecewiseLinear<S, const CAP: usize> {
+    t: [S; CAP],
+    u: [S; CAP],
+    len: usize,
+}
+
+impl<S: Scalar, const CAP: usize> Default for PiecewiseLinear<S, CAP> {
+    fn default() -> Self {
+        Self { t: [S::ZERO; CAP], u: [S::ZERO; CAP], len: 0 }
+    }
+}
+
+impl<S: Scalar, const CAP: usize> PiecewiseLinear<S, CAP> {
+    /// An empty table.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// A table from points; fails if they do not fit, are not finite or not increasing in t.
+    pub fn from_points(points: &[(S, S)]) -> Result<Self, SignalError> {
+        let mut tab = Self::new();
+        for &(t, u) in points {
+            tab.push(t, u)?;
+        }
+        Ok(tab)
+    }
+    /// Appends a point (t, u).
+    pub fn push(&mut self, t: S, u: S) -> Result<(), SignalError> {
+        if !(t.is_finite() && u.is_finite()) {
+            return Err(SignalError::NotFinite);
+        }
+        if self.len > 0 && !(t > self.t[self.len - 1]) {
+            return Err(SignalError::NotIncreasing(self.len));
+        }
+        if self.len >= CAP {
+            return Err(SignalError::Full);
+        }
+        self.t[self.len] = t;
+        self.u[self.len] = u;
+        self.len += 1;
+        Ok(())
+    }
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    /// True when there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// The capacity.
+    pub const fn capacity(&self) -> usize {
+        CAP
+    }
+}
+
+impl<S: Scalar, const CAP: usize> InputSignal<S> for PiecewiseLinear<S, CAP> {
+    fn value(&self, tq: S) -> S {
+        let n = self.len.min(CAP);
+        let (t, u) = (&self.t[..n], &self.u[..n]);
+        match n {
+            0 => return S::ZERO,
+            _ if !(tq > t[0]) => return u[0],
+            _ if tq >= t[n - 1] => return u[n - 1],
+            _ => {}
+        }
+        let (mut lo, mut hi) = (0, n - 1);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if tq >= t[mid] {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        u[lo] + (u[hi] - u[lo]) * (tq - t[lo]) / (t[hi] - t[lo])
+    }
+}
