@@ -168,6 +168,8 @@ catalogue! {
         Vias: "Vi", "m/s", "indicated airspeed (calibrated airspeed; no position error modelled)";
         ReynoldsPerM: "Re", "1/m", "Reynolds number per metre";
         ReynoldsChord: "Rc", "-", "Reynolds number based on the mean aerodynamic chord";
+        PressureAltitude: "Hp", "m", "pressure altitude (ISA troposphere inversion of ps)";
+        DensityAltitude: "Hrho", "m", "density altitude (ISA troposphere inversion of rho)";
     }
     BodyVelocities {
         U: "u", "m/s", "air velocity along body x";
@@ -186,6 +188,8 @@ catalogue! {
         PHat: "pb2V", "-", "dimensionless roll rate p b/(2V)";
         QHat: "qc_V", "-", "dimensionless pitch rate q cbar/V";
         RHat: "rb2V", "-", "dimensionless yaw rate r b/(2V)";
+        PStab: "p_s", "rad/s", "roll rate about the stability x axis";
+        RStab: "r_s", "rad/s", "yaw rate about the stability z axis";
         AlphaDotHat: "alphadot_c_V", "-", "dimensionless alphadot cbar/V";
         BetaDotHat: "betadot_b2V", "-", "dimensionless betadot b/(2V)";
     }
@@ -199,6 +203,8 @@ catalogue! {
         Vhor: "Vhor", "m/s", "horizontal ground speed";
         FpaAccel: "fpa_accel", "-", "flight-path acceleration Vdot/g";
         Drift: "drift", "rad", "drift angle chi - psi";
+        ChiDot: "chidot", "rad/s", "rate of change of the track angle";
+        AlphaTotal: "alpha_total", "rad", "total angle of attack acos(u/V)";
         TurnRadius: "turn_radius", "m", "radius of the ground track (Vhor/|chidot|; 0 when straight)";
     }
     AccelerationsCg {
@@ -266,7 +272,7 @@ catalogue! {
         Mp: "Mp", "N m", "propulsion pitching moment about the c.g.";
         Np: "Np", "N m", "propulsion yawing moment about the c.g.";
         Power: "P", "W", "engine shaft power";
-        Thrust: "T", "N", "thrust along the engine axes (where modelled as a force)";
+        Thrust: "thrust", "N", "thrust along the engine axes (where modelled as a force)";
         ThrustCoef: "dpt", "-", "thrust coefficient (Beaver: propeller pressure jump)";
     }
     Gravity {

@@ -1,7 +1,7 @@
 use super::{Outputs, SignalId as Id, COUNT};
 use crate::aero::Aerodynamics;
 use crate::airdata::AirData;
-use crate::atmosphere::{Atmosphere, G0, P0, RHO0, T0};
+use crate::atmosphere::{Atmosphere, G0, ISA_R, P0, RHO0, T0};
 use crate::frames::{dcm_body_to_airpath, dcm_body_to_stability, datum_to_body_offset, EulerAngles, Quaternion};
 use crate::mass::MassModel;
 use crate::math::Vec3;
@@ -71,6 +71,12 @@ where
         o.set(Id::Vias, ad.v_cas);
         o.set(Id::ReynoldsPerM, ad.reynolds_per_m);
         o.set(Id::ReynoldsChord, ad.reynolds_per_m * geo.chord);
+        // ISA troposphere: p/p0 = (1 − λH/T0)^(g0/(Rλ)), ρ/ρ0 = (1 − λH/T0)^(g0/(Rλ) − 1).
+        let lapse = S::c(0.0065);
+        let n = S::c(G0 / (ISA_R * 0.0065));
+        let t0 = S::c(T0);
+        o.set(Id::PressureAltitude, t0 / lapse * (S::ONE - (atm.pressure / S::c(P0)).powf(S::ONE / n)));
+        o.set(Id::DensityAltitude, t0 / lapse * (S::ONE - (atm.density / S::c(RHO0)).powf(S::ONE / (n - S::ONE))));
 
         // Body velocities and their rates.
         let va = e.v_air;
@@ -99,6 +105,8 @@ where
         o.set(Id::PHat, x[P] * hb);
         o.set(Id::QHat, x[Q] * cv);
         o.set(Id::RHat, x[R] * hb);
+        o.set(Id::PStab, x[P] * ca + x[R] * sa);
+        o.set(Id::RStab, -x[P] * sa + x[R] * ca);
         o.set(Id::AlphaDotHat, d[ALPHA] * cv);
         o.set(Id::BetaDotHat, d[BETA] * hb);
 
@@ -128,6 +136,8 @@ where
         let acc_b = spec + e.gravity_force.scale(S::ONE / m);
         let acc_e = c_be.tmul_vec(acc_b);
         let chi_dot = if vhor > S::ZERO { (vge.x * acc_e.y - vge.y * acc_e.x) / vhor.sq() } else { S::ZERO };
+        o.set(Id::ChiDot, chi_dot);
+        o.set(Id::AlphaTotal, (va.x / v).clamp_to(-S::ONE, S::ONE).acos());
         o.set(Id::TurnRadius, if chi_dot.abs() > S::c(1e-9) { vhor / chi_dot.abs() } else { S::ZERO });
 
         // Accelerations at the c.g. and at the accelerometer.
