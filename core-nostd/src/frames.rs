@@ -57,7 +57,14 @@ impl<S: Scalar> EulerAngles<S> {
         let (spsi, cpsi) = self.psi.sin_cos();
         let (sth, cth) = self.theta.sin_cos();
         let (sphi, cphi) = self.phi.sin_cos();
-        EulerTrig { spsi, cpsi, sth, cth, sphi, cphi }
+        EulerTrig {
+            spsi,
+            cpsi,
+            sth,
+            cth,
+            sphi,
+            cphi,
+        }
     }
     /// The direction-cosine matrix earth → body, C_be = R_x(φ) R_y(θ) R_z(ψ):
     ///
@@ -74,7 +81,11 @@ impl<S: Scalar> EulerAngles<S> {
     /// θ = −asin c13, ψ = atan2(c12, c11), φ = atan2(c23, c33). Singular at θ = ±90°.
     pub fn from_dcm(c: &Mat3<S>) -> Self {
         let s = (-c.m[0][2]).clamp_to(-S::ONE, S::ONE);
-        Self { psi: c.m[0][1].atan2(c.m[0][0]), theta: s.asin(), phi: c.m[1][2].atan2(c.m[2][2]) }
+        Self {
+            psi: c.m[0][1].atan2(c.m[0][0]),
+            theta: s.asin(),
+            phi: c.m[1][2].atan2(c.m[2][2]),
+        }
     }
 }
 
@@ -82,11 +93,26 @@ impl<S: Scalar> EulerTrig<S> {
     /// C_be from precomputed sines and cosines (see [`EulerAngles::dcm_earth_to_body`]).
     #[inline]
     pub fn dcm_earth_to_body(&self) -> Mat3<S> {
-        let EulerTrig { spsi, cpsi, sth, cth, sphi, cphi } = *self;
+        let EulerTrig {
+            spsi,
+            cpsi,
+            sth,
+            cth,
+            sphi,
+            cphi,
+        } = *self;
         Mat3::from_rows([
             [cth * cpsi, cth * spsi, -sth],
-            [sphi * sth * cpsi - cphi * spsi, sphi * sth * spsi + cphi * cpsi, sphi * cth],
-            [cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth],
+            [
+                sphi * sth * cpsi - cphi * spsi,
+                sphi * sth * spsi + cphi * cpsi,
+                sphi * cth,
+            ],
+            [
+                cphi * sth * cpsi + sphi * spsi,
+                cphi * sth * spsi - sphi * cpsi,
+                cphi * cth,
+            ],
         ])
     }
 }
@@ -111,7 +137,11 @@ pub fn dcm_body_to_stability<S: Scalar>(alpha: S) -> Mat3<S> {
 pub fn dcm_body_to_airpath<S: Scalar>(alpha: S, beta: S) -> Mat3<S> {
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();
-    Mat3::from_rows([[ca * cb, sb, sa * cb], [-ca * sb, cb, -sa * sb], [-sa, S::ZERO, ca]])
+    Mat3::from_rows([
+        [ca * cb, sb, sa * cb],
+        [-ca * sb, cb, -sa * sb],
+        [-sa, S::ZERO, ca],
+    ])
 }
 
 /// Body-axis air velocity (u, v, w) (m/s) from V (m/s), α, β (rad):
@@ -129,7 +159,11 @@ pub fn body_velocity<S: Scalar>(v: S, alpha: S, beta: S) -> Vec3<S> {
 pub fn airspeed_angles<S: Scalar>(vb: Vec3<S>) -> (S, S, S) {
     let v = vb.norm();
     if v > S::ZERO {
-        (v, vb.z.atan2(vb.x), (vb.y / v).clamp_to(-S::ONE, S::ONE).asin())
+        (
+            v,
+            vb.z.atan2(vb.x),
+            (vb.y / v).clamp_to(-S::ONE, S::ONE).asin(),
+        )
     } else {
         (S::ZERO, S::ZERO, S::ZERO)
     }
@@ -184,9 +218,21 @@ impl<S: Scalar> Quaternion<S> {
         let Self { w, x, y, z } = *self;
         let two = S::c(2.0);
         Mat3::from_rows([
-            [w * w + x * x - y * y - z * z, two * (x * y + w * z), two * (x * z - w * y)],
-            [two * (x * y - w * z), w * w - x * x + y * y - z * z, two * (y * z + w * x)],
-            [two * (x * z + w * y), two * (y * z - w * x), w * w - x * x - y * y + z * z],
+            [
+                w * w + x * x - y * y - z * z,
+                two * (x * y + w * z),
+                two * (x * z - w * y),
+            ],
+            [
+                two * (x * y - w * z),
+                w * w - x * x + y * y - z * z,
+                two * (y * z + w * x),
+            ],
+            [
+                two * (x * z + w * y),
+                two * (y * z - w * x),
+                w * w - x * x - y * y + z * z,
+            ],
         ])
     }
 }

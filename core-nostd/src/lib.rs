@@ -20,10 +20,13 @@
 //! otherwise (the Beaver's engine speed in RPM and manifold pressure in inches of mercury).
 #![no_std]
 #![deny(missing_docs)]
+// `!(x > y)` is the deliberate NaN-catching form of every range check here: it is true for NaN,
+// where `x <= y` would be false and let NaN through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod aero;
-pub mod airdata;
 pub mod aircraft;
+pub mod airdata;
 pub mod atmosphere;
 pub mod frames;
 pub mod integrators;

@@ -6,7 +6,9 @@ use dasmat_core::wind::WindInput;
 use dasmat_core::Scalar;
 use dasmat_tests::{reference_dir, Csv};
 
-const STATES: [&str; 12] = ["V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H"];
+const STATES: [&str; 12] = [
+    "V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H",
+];
 const INPUTS: [&str; 6] = ["deltae", "deltaa", "deltar", "deltaf", "n", "pz"];
 
 /// State and inputs of one golden row (absent columns — p, q, r, ψ, φ, xe, ye — are zero).
@@ -33,15 +35,25 @@ fn beaver_derivatives_match_fdc_to_1e_12() {
     let mut worst = 0.0f64;
     for row in 0..csv.rows.len() {
         let (x, u) = point(&csv, row);
-        let xdot = ac.derivatives(&x, &u, &WindInput::CALM).expect("golden point evaluates");
+        let xdot = ac
+            .derivatives(&x, &u, &WindInput::CALM)
+            .expect("golden point evaluates");
         for (i, s) in STATES.iter().enumerate() {
             let want = csv.num(row, &format!("{s}dot"));
             let err = (xdot[i] - want).abs();
             worst = worst.max(err);
-            assert!(err <= 1e-12, "{}: {s}dot = {:.17e}, FDC {want:.17e}, error {err:.3e}", csv.rows[row][0], xdot[i]);
+            assert!(
+                err <= 1e-12,
+                "{}: {s}dot = {:.17e}, FDC {want:.17e}, error {err:.3e}",
+                csv.rows[row][0],
+                xdot[i]
+            );
         }
     }
-    println!("worst absolute error over {} rows: {worst:.3e}", csv.rows.len());
+    println!(
+        "worst absolute error over {} rows: {worst:.3e}",
+        csv.rows.len()
+    );
 }
 
 /// Scale of each derivative used for the f32 comparison: g for V̇, g/V for α̇ and β̇, the
@@ -75,7 +87,13 @@ fn f32_model_agrees_with_f64_model() {
         for i in 0..NX {
             let rel = (d32[i].to_f64() - d64[i]).abs() / scale(i, &x);
             worst = worst.max(rel);
-            assert!(rel <= REL, "row {row} {}dot: f32 {} vs f64 {}, {rel:.2e} of scale", STATES[i], d32[i], d64[i]);
+            assert!(
+                rel <= REL,
+                "row {row} {}dot: f32 {} vs f64 {}, {rel:.2e} of scale",
+                STATES[i],
+                d32[i],
+                d64[i]
+            );
         }
     }
     println!("worst f32 deviation: {worst:.2e} of the derivative's scale");

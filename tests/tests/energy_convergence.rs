@@ -3,7 +3,7 @@
 //! error. RK4's error falls 16-fold when the step is halved (order 4), Euler's 2-fold.
 
 use dasmat_core::aero::NoAerodynamics;
-use dasmat_core::atmosphere::{ISA_EARTH_RADIUS, Isa1976, G0};
+use dasmat_core::atmosphere::{Isa1976, G0, ISA_EARTH_RADIUS};
 use dasmat_core::integrators::{DormandPrince54, FixedStep};
 use dasmat_core::mass::{ConstantMass, MassProperties};
 use dasmat_core::math::Vec3;
@@ -14,15 +14,41 @@ use dasmat_core::wind::WindInput;
 type Ballistic = Aircraft<f64, Isa1976, NoAerodynamics, NoPropulsion, ConstantMass<f64>, 12, 0>;
 
 fn body() -> Ballistic {
-    let mass = MassProperties::new(1000.0, Vec3::ZERO, 1000.0, 2000.0, 2500.0, 0.0, 100.0, 0.0).unwrap();
-    let geo = Geometry { chord: 1.5, span: 10.0, area: 15.0 };
-    Aircraft::new("ballistic", geo, Isa1976::new(), NoAerodynamics, NoPropulsion, ConstantMass(mass), [])
+    let mass =
+        MassProperties::new(1000.0, Vec3::ZERO, 1000.0, 2000.0, 2500.0, 0.0, 100.0, 0.0).unwrap();
+    let geo = Geometry {
+        chord: 1.5,
+        span: 10.0,
+        area: 15.0,
+    };
+    Aircraft::new(
+        "ballistic",
+        geo,
+        Isa1976::new(),
+        NoAerodynamics,
+        NoPropulsion,
+        ConstantMass(mass),
+        [],
+    )
 }
 
 fn x0() -> [f64; 12] {
     // 60 m/s, climbing 30°, banked 20°, slowly rolling, at 1000 m.
     let th = 30f64.to_radians();
-    [60.0, 0.0, 0.0, 0.02, 0.0, 0.0, 0.3, th, 20f64.to_radians(), 0.0, 0.0, 1000.0]
+    [
+        60.0,
+        0.0,
+        0.0,
+        0.02,
+        0.0,
+        0.0,
+        0.3,
+        th,
+        20f64.to_radians(),
+        0.0,
+        0.0,
+        1000.0,
+    ]
 }
 
 /// Mechanical energy per unit mass relative to the start's potential:
@@ -34,7 +60,9 @@ fn energy(x: &[f64; 12]) -> f64 {
 
 fn run(method: FixedStep, h: f64, t_end: f64) -> [f64; 12] {
     let ac = body();
-    let mut f = |_t: f64, x: &[f64; 12]| -> Result<[f64; 12], ModelError> { ac.derivatives(x, &[], &WindInput::CALM) };
+    let mut f = |_t: f64, x: &[f64; 12]| -> Result<[f64; 12], ModelError> {
+        ac.derivatives(x, &[], &WindInput::CALM)
+    };
     let n = (t_end / h).round() as usize;
     let mut x = x0();
     for k in 0..n {
@@ -62,7 +90,12 @@ fn ballistic_arc_conserves_energy_and_horizontal_velocity() {
     // Horizontal ground velocity is conserved: no horizontal force.
     let xd0 = body().derivatives(&x0(), &[], &WindInput::CALM).unwrap();
     let vh = |d: &[f64; 12]| (d[9] * d[9] + d[10] * d[10]).sqrt();
-    assert!((vh(&xd) - vh(&xd0)).abs() < 1e-9, "horizontal speed {} vs {}", vh(&xd), vh(&xd0));
+    assert!(
+        (vh(&xd) - vh(&xd0)).abs() < 1e-9,
+        "horizontal speed {} vs {}",
+        vh(&xd),
+        vh(&xd0)
+    );
     // Angular momentum: no moments, so |I ω| is constant (body rates rotate between axes).
     let m = body().mass.0.inertia;
     let hmag = |x: &[f64; 12]| m.mul_vec(Vec3::new(x[3], x[4], x[5])).norm();
@@ -73,13 +106,19 @@ fn ballistic_arc_conserves_energy_and_horizontal_velocity() {
 fn rk4_converges_with_fourth_order_and_euler_with_first() {
     let t_end = 12.0;
     let reference = run(FixedStep::Rk4, 0.0025, t_end);
-    let e: Vec<f64> = [0.2, 0.1, 0.05].iter().map(|&h| position_error(&run(FixedStep::Rk4, h, t_end), &reference)).collect();
+    let e: Vec<f64> = [0.2, 0.1, 0.05]
+        .iter()
+        .map(|&h| position_error(&run(FixedStep::Rk4, h, t_end), &reference))
+        .collect();
     let (r1, r2) = (e[0] / e[1], e[1] / e[2]);
     println!("RK4 position errors {e:?}, ratios {r1:.2} {r2:.2} (16 for order 4)");
     for r in [r1, r2] {
         assert!((14.0..18.5).contains(&r), "RK4 error ratio {r} is not 2^4");
     }
-    let eu: Vec<f64> = [0.02, 0.01].iter().map(|&h| position_error(&run(FixedStep::Euler, h, t_end), &reference)).collect();
+    let eu: Vec<f64> = [0.02, 0.01]
+        .iter()
+        .map(|&h| position_error(&run(FixedStep::Euler, h, t_end), &reference))
+        .collect();
     let r = eu[0] / eu[1];
     println!("Euler position errors {eu:?}, ratio {r:.2} (2 for order 1)");
     assert!((1.8..2.2).contains(&r), "Euler error ratio {r}");
@@ -91,9 +130,15 @@ fn dormand_prince_meets_its_tolerance_on_the_arc() {
     let mut f = |_t: f64, x: &[f64; 12]| ac.derivatives(x, &[], &WindInput::CALM);
     let reference = run(FixedStep::Rk4, 0.0025, 12.0);
     for rtol in [1e-6, 1e-9] {
-        let dp = DormandPrince54 { rtol, atol: rtol * 1e-2, ..Default::default() };
+        let dp = DormandPrince54 {
+            rtol,
+            atol: rtol * 1e-2,
+            ..Default::default()
+        };
         let mut n_obs = 0;
-        let (x, stats) = dp.integrate(&mut f, 0.0, &x0(), 12.0, 0.1, &mut |_, _| n_obs += 1).unwrap();
+        let (x, stats) = dp
+            .integrate(&mut f, 0.0, &x0(), 12.0, 0.1, &mut |_, _| n_obs += 1)
+            .unwrap();
         let err = position_error(&x, &reference);
         println!("DP54 rtol {rtol:e}: {} accepted, {} rejected, {} evaluations, position error {err:.2e} m", stats.accepted, stats.rejected, stats.evaluations);
         assert_eq!(n_obs, stats.accepted + 1);

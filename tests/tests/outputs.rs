@@ -10,19 +10,29 @@ use std::collections::HashSet;
 /// FDC's 45 m/s, 6000 ft trim (reference README).
 fn trim() -> ([f64; 12], [f64; 6]) {
     let (a, b) = (0.14438876, -0.01471330);
-    ([45.0, a, b, 0.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 1828.8], [-0.04252208, 0.00914145, -0.04597138, 0.0, 1800.0, 21.071626])
+    (
+        [45.0, a, b, 0.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 1828.8],
+        [-0.04252208, 0.00914145, -0.04597138, 0.0, 1800.0, 21.071626],
+    )
 }
 
 #[test]
 fn catalogue_is_consistent() {
-    assert!(COUNT >= 170, "catalogue has {COUNT} signals");
+    let count = SIGNALS.len();
+    assert!(count == COUNT && count >= 170, "catalogue has {count} signals");
     let mut names = HashSet::new();
     let mut groups = HashSet::new();
     for (i, s) in SIGNALS.iter().enumerate() {
         assert_eq!(s.id as usize, i, "{} out of order", s.name);
         assert!(names.insert(s.name), "duplicate name {}", s.name);
         assert!(!s.unit.is_empty() && !s.description.is_empty());
-        assert!(s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'), "{} is not a plain identifier", s.name);
+        assert!(
+            s.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_'),
+            "{} is not a plain identifier",
+            s.name
+        );
         groups.insert(s.group);
         assert_eq!(find(s.name).map(|f| f.id), Some(s.id));
     }
@@ -40,7 +50,11 @@ fn every_signal_is_computed_at_a_flight_condition() {
     x[4] = -0.02;
     x[5] = 0.03;
     x[8] = 0.3;
-    let wind = WindInput { velocity: Vec3::new(2.0, -1.0, 0.5), rate: Vec3::new(0.01, -0.02, 0.005), rotary: Vec3::ZERO };
+    let wind = WindInput {
+        velocity: Vec3::new(2.0, -1.0, 0.5),
+        rate: Vec3::new(0.01, -0.02, 0.005),
+        rotary: Vec3::ZERO,
+    };
     let e = ac.evaluate(&x, &u, &wind).unwrap();
     let o = ac.observe(&x, &e);
     for s in SIGNALS {
@@ -48,8 +62,25 @@ fn every_signal_is_computed_at_a_flight_condition() {
     }
     // Signals that are zero here only by accident of the condition would hide a forgotten
     // assignment; most must be non-zero at this asymmetric, windy condition.
-    let zeros: Vec<_> = SIGNALS.iter().filter(|s| o.get(s.id) == 0.0).map(|s| s.name).collect();
-    let allowed = ["xe", "ye", "CYp", "Yp", "pg", "qg", "rg", "envelope", "psi", "loc_offset", "loc_dev", "thrust"];
+    let zeros: Vec<_> = SIGNALS
+        .iter()
+        .filter(|s| o.get(s.id) == 0.0)
+        .map(|s| s.name)
+        .collect();
+    let allowed = [
+        "xe",
+        "ye",
+        "CYp",
+        "Yp",
+        "pg",
+        "qg",
+        "rg",
+        "envelope",
+        "psi",
+        "loc_offset",
+        "loc_dev",
+        "thrust",
+    ];
     println!("zero here: {zeros:?}");
     for z in &zeros {
         assert!(allowed.contains(z), "{z} is exactly zero; is it computed?");
@@ -65,38 +96,77 @@ fn outputs_agree_with_the_state_and_each_other() {
     // Near-trim level flight: the body-z load factor is cos θ · g/g0 (the specific force
     // balances gravity), the flight-path angle ≈ 0.
     let nz = x[7].cos() * o.get(Id::Gravity) / 9.80665;
-    assert!((o.get(Id::Nz) - nz).abs() < 1e-4, "nz {} vs {nz}", o.get(Id::Nz));
+    assert!(
+        (o.get(Id::Nz) - nz).abs() < 1e-4,
+        "nz {} vs {nz}",
+        o.get(Id::Nz)
+    );
     assert!((o.get(Id::Nx) - x[7].sin() * o.get(Id::Gravity) / 9.80665).abs() < 1e-4);
     assert!(o.get(Id::GammaA).abs() < 1e-4);
-    assert!((o.get(Id::GammaA) - o.get(Id::GammaG)).abs() < 1e-12, "no wind: air and ground paths agree");
+    assert!(
+        (o.get(Id::GammaA) - o.get(Id::GammaG)).abs() < 1e-12,
+        "no wind: air and ground paths agree"
+    );
     // Lift (aerodynamic plus the slipstream's) balances weight; the aerodynamic part alone is
     // CL q̄ S.
-    let f = Vec3::new(o.get(Id::Xa) + o.get(Id::Xp), o.get(Id::Ya) + o.get(Id::Yp), o.get(Id::Za) + o.get(Id::Zp));
-    let lift = -dasmat_core::frames::dcm_body_to_airpath(x[1], x[2]).mul_vec(f).z;
-    assert!((lift / o.get(Id::Weight) - 1.0).abs() < 1e-3, "L/W {}", lift / o.get(Id::Weight));
-    let lift_aero = -dasmat_core::frames::dcm_body_to_airpath(x[1], x[2]).mul_vec(Vec3::new(o.get(Id::Xa), o.get(Id::Ya), o.get(Id::Za))).z;
+    let f = Vec3::new(
+        o.get(Id::Xa) + o.get(Id::Xp),
+        o.get(Id::Ya) + o.get(Id::Yp),
+        o.get(Id::Za) + o.get(Id::Zp),
+    );
+    let lift = -dasmat_core::frames::dcm_body_to_airpath(x[1], x[2])
+        .mul_vec(f)
+        .z;
+    assert!(
+        (lift / o.get(Id::Weight) - 1.0).abs() < 1e-3,
+        "L/W {}",
+        lift / o.get(Id::Weight)
+    );
+    let lift_aero = -dasmat_core::frames::dcm_body_to_airpath(x[1], x[2])
+        .mul_vec(Vec3::new(o.get(Id::Xa), o.get(Id::Ya), o.get(Id::Za)))
+        .z;
     assert!((o.get(Id::CL) * o.get(Id::Qdyn) * 23.23 - lift_aero).abs() < 1e-9);
     // Sensors at the c.g. see the c.g. values.
     assert_eq!(o.get(Id::FzS), o.get(Id::Fz));
-    assert!((o.get(Id::AlphaVane) - x[1]).abs() < 1e-15 && (o.get(Id::BetaVane) - x[2]).abs() < 1e-15);
+    assert!(
+        (o.get(Id::AlphaVane) - x[1]).abs() < 1e-15 && (o.get(Id::BetaVane) - x[2]).abs() < 1e-15
+    );
     // Air data at 6000 ft FDC: T = 288.15 − 0.0065·1828.8.
     assert!((o.get(Id::Temperature) - (288.15 - 0.0065 * 1828.8)).abs() < 1e-12);
-    assert!(o.get(Id::Vcas) < 45.0 && o.get(Id::Veas) < 45.0 && (o.get(Id::Vcas) - o.get(Id::Veas)).abs() < 0.1);
+    assert!(
+        o.get(Id::Vcas) < 45.0
+            && o.get(Id::Veas) < 45.0
+            && (o.get(Id::Vcas) - o.get(Id::Veas)).abs() < 0.1
+    );
     // u, v, w recompose V.
     let v = (o.get(Id::U).powi(2) + o.get(Id::Vb).powi(2) + o.get(Id::W).powi(2)).sqrt();
     assert!((v - 45.0).abs() < 1e-12);
     // Energy height and the quaternion.
-    assert!((o.get(Id::EnergyHeight) - (1828.8 + 45.0f64.powi(2) / (2.0 * o.get(Id::Gravity)))).abs() < 1e-9);
-    let qn: f64 = [Id::Q0, Id::Q1, Id::Q2, Id::Q3].iter().map(|&i| o.get(i).powi(2)).sum();
+    assert!(
+        (o.get(Id::EnergyHeight) - (1828.8 + 45.0f64.powi(2) / (2.0 * o.get(Id::Gravity)))).abs()
+            < 1e-9
+    );
+    let qn: f64 = [Id::Q0, Id::Q1, Id::Q2, Id::Q3]
+        .iter()
+        .map(|&i| o.get(i).powi(2))
+        .sum();
     assert!((qn - 1.0).abs() < 1e-15);
     // The body-velocity rates are the derivative of (u, v, w): check by finite differences.
     let h = 1e-6;
     let xp: [f64; 12] = core::array::from_fn(|i| x[i] + h * e.xdot[i]);
     let xm: [f64; 12] = core::array::from_fn(|i| x[i] - h * e.xdot[i]);
-    let (op, om) = (ac.observe(&xp, &ac.evaluate(&xp, &u, &WindInput::CALM).unwrap()), ac.observe(&xm, &ac.evaluate(&xm, &u, &WindInput::CALM).unwrap()));
+    let (op, om) = (
+        ac.observe(&xp, &ac.evaluate(&xp, &u, &WindInput::CALM).unwrap()),
+        ac.observe(&xm, &ac.evaluate(&xm, &u, &WindInput::CALM).unwrap()),
+    );
     for (rate, val) in [(Id::UDot, Id::U), (Id::VDotB, Id::Vb), (Id::WDot, Id::W)] {
         let fd = (op.get(val) - om.get(val)) / (2.0 * h);
-        assert!((fd - o.get(rate)).abs() < 1e-7, "{:?}: {fd} vs {}", rate, o.get(rate));
+        assert!(
+            (fd - o.get(rate)).abs() < 1e-7,
+            "{:?}: {fd} vs {}",
+            rate,
+            o.get(rate)
+        );
     }
 }
 

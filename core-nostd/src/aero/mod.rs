@@ -54,11 +54,25 @@ pub struct Coeffs6<S> {
 
 impl<S: Scalar> Coeffs6<S> {
     /// All zero.
-    pub const ZERO: Self = Self { cx: S::ZERO, cy: S::ZERO, cz: S::ZERO, cl: S::ZERO, cm: S::ZERO, cn: S::ZERO };
+    pub const ZERO: Self = Self {
+        cx: S::ZERO,
+        cy: S::ZERO,
+        cz: S::ZERO,
+        cl: S::ZERO,
+        cm: S::ZERO,
+        cn: S::ZERO,
+    };
 
     /// From `f64` constants, in the order CX, CY, CZ, Cl, Cm, Cn.
     pub fn c(v: [f64; 6]) -> Self {
-        Self { cx: S::c(v[0]), cy: S::c(v[1]), cz: S::c(v[2]), cl: S::c(v[3]), cm: S::c(v[4]), cn: S::c(v[5]) }
+        Self {
+            cx: S::c(v[0]),
+            cy: S::c(v[1]),
+            cz: S::c(v[2]),
+            cl: S::c(v[3]),
+            cm: S::c(v[4]),
+            cn: S::c(v[5]),
+        }
     }
     /// The coefficients as an array CX, CY, CZ, Cl, Cm, Cn.
     pub fn to_array(self) -> [S; 6] {
@@ -181,11 +195,14 @@ impl<A, B> SumAero<A, B> {
         A: Aerodynamics<S, M>,
         B: Aerodynamics<S, M>,
     {
-        (a.axes() == b.axes() && a.reference_point() == b.reference_point()).then_some(Self { a, b })
+        (a.axes() == b.axes() && a.reference_point() == b.reference_point())
+            .then_some(Self { a, b })
     }
 }
 
-impl<S: Scalar, const M: usize, A: Aerodynamics<S, M>, B: Aerodynamics<S, M>> Aerodynamics<S, M> for SumAero<A, B> {
+impl<S: Scalar, const M: usize, A: Aerodynamics<S, M>, B: Aerodynamics<S, M>> Aerodynamics<S, M>
+    for SumAero<A, B>
+{
     fn axes(&self) -> CoefficientAxes {
         self.a.axes()
     }

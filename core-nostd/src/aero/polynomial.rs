@@ -51,11 +51,15 @@ pub struct Monomial {
 
 impl Monomial {
     /// The constant term 1.
-    pub const ONE: Self = Self { factors: [(AeroVar::Alpha, 0); 3] };
+    pub const ONE: Self = Self {
+        factors: [(AeroVar::Alpha, 0); 3],
+    };
 
     /// A single variable to the power `e`.
     pub const fn pow(v: AeroVar, e: u8) -> Self {
-        Self { factors: [(v, e), (AeroVar::Alpha, 0), (AeroVar::Alpha, 0)] }
+        Self {
+            factors: [(v, e), (AeroVar::Alpha, 0), (AeroVar::Alpha, 0)],
+        }
     }
     /// A single variable.
     pub const fn var(v: AeroVar) -> Self {
@@ -125,8 +129,17 @@ impl<S: Scalar, const T: usize> PolynomialAero<S, T> {
         alpha_dot: [f64; 6],
         beta_dot: [f64; 6],
     ) -> Self {
-        let terms = core::array::from_fn(|i| PolynomialTerm { monomial: rows[i].0, coeffs: Coeffs6::c(rows[i].1) });
-        Self { axes, reference_point, terms, alpha_dot: Coeffs6::c(alpha_dot), beta_dot: Coeffs6::c(beta_dot) }
+        let terms = core::array::from_fn(|i| PolynomialTerm {
+            monomial: rows[i].0,
+            coeffs: Coeffs6::c(rows[i].1),
+        });
+        Self {
+            axes,
+            reference_point,
+            terms,
+            alpha_dot: Coeffs6::c(alpha_dot),
+            beta_dot: Coeffs6::c(beta_dot),
+        }
     }
 }
 
@@ -143,6 +156,10 @@ impl<S: Scalar, const T: usize, const M: usize> Aerodynamics<S, M> for Polynomia
         for t in &self.terms {
             base.add_scaled(t.monomial.value(x, u), &t.coeffs);
         }
-        AeroCoefficients { base, alpha_dot: self.alpha_dot, beta_dot: self.beta_dot }
+        AeroCoefficients {
+            base,
+            alpha_dot: self.alpha_dot,
+            beta_dot: self.beta_dot,
+        }
     }
 }

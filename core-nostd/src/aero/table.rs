@@ -96,7 +96,9 @@ pub struct TableAero<S, const L: usize, const K: usize> {
     pub beta_dot: Coeffs6<S>,
 }
 
-impl<S: Scalar, const L: usize, const K: usize, const M: usize> Aerodynamics<S, M> for TableAero<S, L, K> {
+impl<S: Scalar, const L: usize, const K: usize, const M: usize> Aerodynamics<S, M>
+    for TableAero<S, L, K>
+{
     fn axes(&self) -> CoefficientAxes {
         self.axes
     }
@@ -110,7 +112,18 @@ impl<S: Scalar, const L: usize, const K: usize, const M: usize> Aerodynamics<S, 
                 *slot += t.table.eval(t.index.value(x, u)) * t.factor.value(x, u);
             }
         }
-        let base = Coeffs6 { cx: c[0], cy: c[1], cz: c[2], cl: c[3], cm: c[4], cn: c[5] };
-        AeroCoefficients { base, alpha_dot: self.alpha_dot, beta_dot: self.beta_dot }
+        let base = Coeffs6 {
+            cx: c[0],
+            cy: c[1],
+            cz: c[2],
+            cl: c[3],
+            cm: c[4],
+            cn: c[5],
+        };
+        AeroCoefficients {
+            base,
+            alpha_dot: self.alpha_dot,
+            beta_dot: self.beta_dot,
+        }
     }
 }

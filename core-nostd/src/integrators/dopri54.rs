@@ -47,7 +47,13 @@ pub struct DormandPrince54<S> {
 
 impl<S: Scalar> Default for DormandPrince54<S> {
     fn default() -> Self {
-        Self { rtol: S::c(1e-8), atol: S::c(1e-10), h_min: S::c(1e-10), h_max: S::c(1.0), max_steps: 10_000_000 }
+        Self {
+            rtol: S::c(1e-8),
+            atol: S::c(1e-10),
+            h_min: S::c(1e-10),
+            h_max: S::c(1.0),
+            max_steps: 10_000_000,
+        }
     }
 }
 
@@ -55,10 +61,29 @@ const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0]
 const A2: [f64; 1] = [1.0 / 5.0];
 const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
 const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
-const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
-const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+const A5: [f64; 4] = [
+    19372.0 / 6561.0,
+    -25360.0 / 2187.0,
+    64448.0 / 6561.0,
+    -212.0 / 729.0,
+];
+const A6: [f64; 5] = [
+    9017.0 / 3168.0,
+    -355.0 / 33.0,
+    46732.0 / 5247.0,
+    49.0 / 176.0,
+    -5103.0 / 18656.0,
+];
 /// 5th-order weights (also the last stage's row: first-same-as-last).
-const B: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+const B: [f64; 7] = [
+    35.0 / 384.0,
+    0.0,
+    500.0 / 1113.0,
+    125.0 / 192.0,
+    -2187.0 / 6784.0,
+    11.0 / 84.0,
+    0.0,
+];
 /// 5th-order minus 4th-order weights.
 const E: [f64; 7] = [
     71.0 / 57600.0,
@@ -111,7 +136,11 @@ impl<S: Scalar> DormandPrince54<S> {
             let sc = self.atol + self.rtol * x[i].abs().max(x5[i].abs());
             sum += (h * e / sc).sq();
         }
-        let err = if N > 0 { (sum / S::c(N as f64)).sqrt() } else { S::ZERO };
+        let err = if N > 0 {
+            (sum / S::c(N as f64)).sqrt()
+        } else {
+            S::ZERO
+        };
         Ok((x5, k[6], err))
     }
 
@@ -127,7 +156,13 @@ impl<S: Scalar> DormandPrince54<S> {
         observe: &mut impl FnMut(S, &[S; N]),
     ) -> Result<([S; N], AdaptiveStats), AdaptiveError<E2>> {
         let ok = |v: S| v.is_finite() && v > S::ZERO;
-        if !(ok(self.rtol) || ok(self.atol)) || !ok(self.h_min) || !ok(self.h_max) || !ok(h0) || !t0.is_finite() || !(t_end >= t0) {
+        if !(ok(self.rtol) || ok(self.atol))
+            || !ok(self.h_min)
+            || !ok(self.h_max)
+            || !ok(h0)
+            || !t0.is_finite()
+            || !(t_end >= t0)
+        {
             return Err(AdaptiveError::BadSettings);
         }
         let mut stats = AdaptiveStats::default();
@@ -142,7 +177,9 @@ impl<S: Scalar> DormandPrince54<S> {
             }
             let last = t + h >= t_end;
             let hs = if last { t_end - t } else { h };
-            let (x5, k7, err) = self.attempt(f, t, &x, &k1, hs).map_err(AdaptiveError::System)?;
+            let (x5, k7, err) = self
+                .attempt(f, t, &x, &k1, hs)
+                .map_err(AdaptiveError::System)?;
             stats.evaluations += 6;
             let factor = if err > S::ZERO {
                 (S::c(0.9) * err.powf(S::c(-0.2))).clamp_to(S::c(0.2), S::c(5.0))
@@ -163,11 +200,14 @@ impl<S: Scalar> DormandPrince54<S> {
                 if hs <= self.h_min {
                     return Err(AdaptiveError::StepTooSmall);
                 }
-                let shrink = if err.is_finite() { factor.min(S::c(0.9)) } else { S::c(0.2) };
+                let shrink = if err.is_finite() {
+                    factor.min(S::c(0.9))
+                } else {
+                    S::c(0.2)
+                };
                 h = (hs * shrink).max(self.h_min);
             }
         }
         Ok((x, stats))
     }
 }
-

@@ -82,5 +82,7 @@ pub fn rk4_step<S: Scalar, const N: usize, E>(
     let k3 = f(t + half, &axpy(x, half, &k2))?;
     let k4 = f(t + h, &axpy(x, h, &k3))?;
     let h6 = h / S::c(6.0);
-    Ok(core::array::from_fn(|i| x[i] + h6 * (k1[i] + S::c(2.0) * (k2[i] + k3[i]) + k4[i])))
+    Ok(core::array::from_fn(|i| {
+        x[i] + h6 * (k1[i] + S::c(2.0) * (k2[i] + k3[i]) + k4[i])
+    }))
 }

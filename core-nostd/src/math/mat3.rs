@@ -16,7 +16,9 @@ impl<S: Scalar> Mat3<S> {
     /// The identity matrix.
     pub fn identity() -> Self {
         let (o, z) = (S::ONE, S::ZERO);
-        Self { m: [[o, z, z], [z, o, z], [z, z, o]] }
+        Self {
+            m: [[o, z, z], [z, o, z], [z, z, o]],
+        }
     }
     /// A matrix from its rows.
     pub const fn from_rows(m: [[S; 3]; 3]) -> Self {
@@ -26,7 +28,13 @@ impl<S: Scalar> Mat3<S> {
     #[inline]
     pub fn transpose(&self) -> Self {
         let m = &self.m;
-        Self { m: [[m[0][0], m[1][0], m[2][0]], [m[0][1], m[1][1], m[2][1]], [m[0][2], m[1][2], m[2][2]]] }
+        Self {
+            m: [
+                [m[0][0], m[1][0], m[2][0]],
+                [m[0][1], m[1][1], m[2][1]],
+                [m[0][2], m[1][2], m[2][2]],
+            ],
+        }
     }
     /// M v.
     #[inline(always)]
@@ -80,7 +88,9 @@ impl<S: Scalar> Mat3<S> {
             return None;
         }
         let inv_det = S::ONE / det;
-        let c = |a: usize, b: usize, c: usize, d: usize| (m[a][b] * m[c][d] - m[a][d] * m[c][b]) * inv_det;
+        let c = |a: usize, b: usize, c: usize, d: usize| {
+            (m[a][b] * m[c][d] - m[a][d] * m[c][b]) * inv_det
+        };
         Some(Self {
             m: [
                 [c(1, 1, 2, 2), -c(0, 1, 2, 2), c(0, 1, 1, 2)],

@@ -4,7 +4,9 @@ use super::state::{ALPHA, BETA, H, P, PHI, PSI, Q, R, RIGID_BODY_STATES, THETA, 
 use super::{envelope_flags as ef, Aircraft, ModelError, RateTermCoupling};
 use crate::aero::{AeroCoefficients, AeroInput, Aerodynamics, CoefficientAxes, Coeffs6};
 use crate::atmosphere::{Atmosphere, AtmosphereState};
-use crate::frames::{datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, EulerTrig};
+use crate::frames::{
+    datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, EulerTrig,
+};
 use crate::mass::{MassModel, MassProperties};
 use crate::math::{Mat3, Vec3};
 use crate::propulsion::{Propulsion, PropulsionInput, PropulsionOutput};
@@ -60,7 +62,14 @@ impl<S: Scalar, const N: usize> Evaluation<S, N> {
 /// at `arm` from the c.g. (body axes): F = q̄S C_F, M = q̄S (b Cl, c̄ Cm, b Cn) + arm × F,
 /// both rotated to body axes first.
 #[inline(always)]
-fn dimensional<S: Scalar>(c: &Coeffs6<S>, qs: S, b: S, cbar: S, to_body: &Option<Mat3<S>>, arm: Vec3<S>) -> (Vec3<S>, Vec3<S>) {
+fn dimensional<S: Scalar>(
+    c: &Coeffs6<S>,
+    qs: S,
+    b: S,
+    cbar: S,
+    to_body: &Option<Mat3<S>>,
+    arm: Vec3<S>,
+) -> (Vec3<S>, Vec3<S>) {
     let f = c.force().scale(qs);
     let m = Vec3::new(c.cl * qs * b, c.cm * qs * cbar, c.cn * qs * b);
     let (f, m) = match to_body {
@@ -70,7 +79,8 @@ fn dimensional<S: Scalar>(c: &Coeffs6<S>, qs: S, b: S, cbar: S, to_body: &Option
     (f, m + arm.cross(f))
 }
 
-impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
+impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize>
+    Aircraft<S, Atm, Aero, Prop, Mass, N, M>
 where
     S: Scalar,
     Atm: Atmosphere<S>,
@@ -80,7 +90,12 @@ where
 {
     /// The state derivatives ẋ = f(x, u, wind).
     #[inline]
-    pub fn derivatives(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<[S; N], ModelError> {
+    pub fn derivatives(
+        &self,
+        x: &[S; N],
+        u: &[S; M],
+        wind: &WindInput<S>,
+    ) -> Result<[S; N], ModelError> {
         self.evaluate(x, u, wind).map(|e| e.xdot)
     }
 
@@ -102,7 +117,12 @@ where
     /// \[1 − eα·Fα̇, −eα·Fβ̇; −eβ·Fα̇, 1 − eβ·Fβ̇\] (α̇, β̇) = (α̇₀, β̇₀), with eα, eβ the rows
     /// of the α̇ and β̇ equations and Fα̇, Fβ̇ the force per unit α̇, β̇.
     #[inline]
-    pub fn evaluate(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<Evaluation<S, N>, ModelError> {
+    pub fn evaluate(
+        &self,
+        x: &[S; N],
+        u: &[S; M],
+        wind: &WindInput<S>,
+    ) -> Result<Evaluation<S, N>, ModelError> {
         #[allow(clippy::let_unit_value)]
         let () = Self::STATE_SIZE_OK;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -139,9 +159,28 @@ where
         // Propulsion first: its thrust coefficient can drive slipstream aerodynamics.
         let mut xdot = [S::ZERO; N];
         let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
-        let prop_in = PropulsionInput { atmosphere, v, alpha: x[ALPHA], beta: x[BETA], qdyn, cg: mass.cg };
-        let mut propulsion = self.propulsion.evaluate(&prop_in, u, x_eng, xdot.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []));
-        let (fp_c, mp_c) = dimensional(&propulsion.coefficients, qs, geo.span, geo.chord, &None, Vec3::ZERO);
+        let prop_in = PropulsionInput {
+            atmosphere,
+            v,
+            alpha: x[ALPHA],
+            beta: x[BETA],
+            qdyn,
+            cg: mass.cg,
+        };
+        let mut propulsion = self.propulsion.evaluate(
+            &prop_in,
+            u,
+            x_eng,
+            xdot.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []),
+        );
+        let (fp_c, mp_c) = dimensional(
+            &propulsion.coefficients,
+            qs,
+            geo.span,
+            geo.chord,
+            &None,
+            Vec3::ZERO,
+        );
         propulsion.force += fp_c;
         propulsion.moment += mp_c;
 
@@ -161,7 +200,11 @@ where
             mach: v / atmosphere.speed_of_sound,
             thrust_coefficient: propulsion.thrust_coefficient,
         };
-        let AeroCoefficients { base, alpha_dot, beta_dot } = self.aerodynamics.coefficients(&aero_in, u);
+        let AeroCoefficients {
+            base,
+            alpha_dot,
+            beta_dot,
+        } = self.aerodynamics.coefficients(&aero_in, u);
         let to_body = match self.aerodynamics.axes() {
             CoefficientAxes::Body => None,
             CoefficientAxes::Stability => Some(dcm_body_to_stability(x[ALPHA]).transpose()),
@@ -174,7 +217,8 @@ where
         let (fbd, mbd) = dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm);
 
         let g = atmosphere.gravity;
-        let gravity_force = Vec3::new(-euler.sth, euler.cth * euler.sphi, euler.cth * euler.cphi).scale(m * g);
+        let gravity_force =
+            Vec3::new(-euler.sth, euler.cth * euler.sphi, euler.cth * euler.cphi).scale(m * g);
         let wind_force = -(wind.rate + omega.cross(wind.velocity)).scale(m);
 
         // Force equations in air-path form; α̇ and β̇ solved exactly.
@@ -196,7 +240,10 @@ where
         let (alpha_dot, beta_dot) = if a12 == S::ZERO && a21 == S::ZERO {
             (alpha_dot0 / a11, beta_dot0 / a22)
         } else {
-            ((a22 * alpha_dot0 - a12 * beta_dot0) / det, (a11 * beta_dot0 - a21 * alpha_dot0) / det)
+            (
+                (a22 * alpha_dot0 - a12 * beta_dot0) / det,
+                (a11 * beta_dot0 - a21 * alpha_dot0) / det,
+            )
         };
         let aero_force = fa0 + fad.scale(alpha_dot) + fbd.scale(beta_dot);
         let aero_moment = ma0 + mad.scale(alpha_dot) + mbd.scale(beta_dot);
@@ -258,7 +305,12 @@ where
         if x[H] < env.altitude.0 || x[H] > env.altitude.1 {
             envelope |= ef::ALTITUDE;
         }
-        if self.controls.iter().zip(u).any(|(c, &ui)| ui < c.min || ui > c.max) {
+        if self
+            .controls
+            .iter()
+            .zip(u)
+            .any(|(c, &ui)| ui < c.min || ui > c.max)
+        {
             envelope |= ef::CONTROL;
         }
         Ok(Evaluation {

@@ -30,17 +30,37 @@ pub enum ModelError {
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NonFiniteState(i) => write!(f, "state element {i} is NaN or infinite; check the initial state"),
-            Self::NonFiniteInput(i) => write!(f, "input element {i} is NaN or infinite; check the input signals"),
+            Self::NonFiniteState(i) => write!(
+                f,
+                "state element {i} is NaN or infinite; check the initial state"
+            ),
+            Self::NonFiniteInput(i) => write!(
+                f,
+                "input element {i} is NaN or infinite; check the input signals"
+            ),
             Self::NonFiniteDisturbance => write!(f, "a wind or gust input is NaN or infinite"),
-            Self::AirspeedTooLow => write!(f, "true airspeed is below the model's minimum; the air-path equations need V > 0"),
-            Self::SideslipSingular => write!(f, "sideslip angle too close to ±90°; the force equations are singular there"),
-            Self::PitchSingular => write!(f, "pitch angle too close to ±90°; the Euler-angle kinematics are singular there"),
+            Self::AirspeedTooLow => write!(
+                f,
+                "true airspeed is below the model's minimum; the air-path equations need V > 0"
+            ),
+            Self::SideslipSingular => write!(
+                f,
+                "sideslip angle too close to ±90°; the force equations are singular there"
+            ),
+            Self::PitchSingular => write!(
+                f,
+                "pitch angle too close to ±90°; the Euler-angle kinematics are singular there"
+            ),
             Self::Atmosphere(crate::atmosphere::AtmosphereError::OutOfRange) => {
                 write!(f, "altitude outside the atmosphere model's range")
             }
-            Self::Atmosphere(crate::atmosphere::AtmosphereError::NotFinite) => write!(f, "altitude is NaN or infinite"),
-            Self::ImplicitAeroSingular => write!(f, "alpha-dot/beta-dot aerodynamics make the force equations singular"),
+            Self::Atmosphere(crate::atmosphere::AtmosphereError::NotFinite) => {
+                write!(f, "altitude is NaN or infinite")
+            }
+            Self::ImplicitAeroSingular => write!(
+                f,
+                "alpha-dot/beta-dot aerodynamics make the force equations singular"
+            ),
             Self::NonFiniteResult => write!(f, "the model produced a NaN or infinite derivative"),
         }
     }

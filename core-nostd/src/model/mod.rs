@@ -83,7 +83,12 @@ impl<S: Scalar> Envelope<S> {
     /// An envelope that flags nothing but non-positive airspeed.
     pub fn unlimited() -> Self {
         let big = S::c(1e30);
-        Self { airspeed: (S::ZERO, big), alpha: (-big, big), beta_max: big, altitude: (-big, big) }
+        Self {
+            airspeed: (S::ZERO, big),
+            alpha: (-big, big),
+            beta_max: big,
+            altitude: (-big, big),
+        }
     }
 }
 
@@ -179,7 +184,8 @@ pub struct Aircraft<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> {
     pub nav: NavigationAids<S>,
 }
 
-impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
+impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize>
+    Aircraft<S, Atm, Aero, Prop, Mass, N, M>
 where
     S: Scalar,
     Atm: Atmosphere<S>,
@@ -220,7 +226,10 @@ where
     }
 
     /// Compile-time check that the state size is 12 plus the propulsion system's states.
-    pub const STATE_SIZE_OK: () = assert!(N == state::RIGID_BODY_STATES + Prop::STATES, "N must be 12 + engine states");
+    pub const STATE_SIZE_OK: () = assert!(
+        N == state::RIGID_BODY_STATES + Prop::STATES,
+        "N must be 12 + engine states"
+    );
     /// Number of states.
     pub const NX: usize = N;
     /// Number of control inputs.
@@ -228,7 +237,15 @@ where
 
     /// The name of state `i` (rigid-body names, then the engine states'), or `"?"`.
     pub fn state_name(&self, i: usize) -> &'static str {
-        state::STATE_NAMES.get(i).copied().or_else(|| i.checked_sub(12).and_then(|k| self.engine_states.get(k)).map(|s| s.0)).unwrap_or("?")
+        state::STATE_NAMES
+            .get(i)
+            .copied()
+            .or_else(|| {
+                i.checked_sub(12)
+                    .and_then(|k| self.engine_states.get(k))
+                    .map(|s| s.0)
+            })
+            .unwrap_or("?")
     }
 
     /// Control inputs limited to their ranges.

@@ -46,8 +46,10 @@ pub const YE: usize = 10;
 pub const H: usize = 11;
 
 /// Short names of the rigid-body states, in order.
-pub const STATE_NAMES: [&str; RIGID_BODY_STATES] =
-    ["V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H"];
+pub const STATE_NAMES: [&str; RIGID_BODY_STATES] = [
+    "V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H",
+];
 /// Units of the rigid-body states, in order.
-pub const STATE_UNITS: [&str; RIGID_BODY_STATES] =
-    ["m/s", "rad", "rad", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m"];
+pub const STATE_UNITS: [&str; RIGID_BODY_STATES] = [
+    "m/s", "rad", "rad", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m",
+];

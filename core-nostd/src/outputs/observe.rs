@@ -2,7 +2,9 @@ use super::{Outputs, SignalId as Id, COUNT};
 use crate::aero::Aerodynamics;
 use crate::airdata::AirData;
 use crate::atmosphere::{Atmosphere, G0, ISA_R, P0, RHO0, T0};
-use crate::frames::{dcm_body_to_airpath, dcm_body_to_stability, datum_to_body_offset, EulerAngles, Quaternion};
+use crate::frames::{
+    datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, Quaternion,
+};
 use crate::mass::MassModel;
 use crate::math::Vec3;
 use crate::model::state::{ALPHA, BETA, H, P, PHI, PSI, Q, R, THETA, V, XE, YE};
@@ -10,7 +12,8 @@ use crate::model::{Aircraft, Evaluation};
 use crate::propulsion::Propulsion;
 use crate::Scalar;
 
-impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
+impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize>
+    Aircraft<S, Atm, Aero, Prop, Mass, N, M>
 where
     S: Scalar,
     Atm: Atmosphere<S>,
@@ -20,7 +23,9 @@ where
 {
     /// All observation outputs at state `x`, from the evaluation `e` of that state.
     pub fn observe(&self, x: &[S; N], e: &Evaluation<S, N>) -> Outputs<S> {
-        let mut o = Outputs { values: [S::ZERO; COUNT] };
+        let mut o = Outputs {
+            values: [S::ZERO; COUNT],
+        };
         let d = &e.xdot;
         let two = S::c(2.0);
         let g0 = S::c(G0);
@@ -29,7 +34,20 @@ where
         let omega = Vec3::new(x[P], x[Q], x[R]);
 
         // States and derivatives.
-        let states = [Id::V, Id::Alpha, Id::Beta, Id::P, Id::Q, Id::R, Id::Psi, Id::Theta, Id::Phi, Id::Xe, Id::Ye, Id::H];
+        let states = [
+            Id::V,
+            Id::Alpha,
+            Id::Beta,
+            Id::P,
+            Id::Q,
+            Id::R,
+            Id::Psi,
+            Id::Theta,
+            Id::Phi,
+            Id::Xe,
+            Id::Ye,
+            Id::H,
+        ];
         let derivs = [
             Id::VDot,
             Id::AlphaDot,
@@ -75,8 +93,14 @@ where
         let lapse = S::c(0.0065);
         let n = S::c(G0 / (ISA_R * 0.0065));
         let t0 = S::c(T0);
-        o.set(Id::PressureAltitude, t0 / lapse * (S::ONE - (atm.pressure / S::c(P0)).powf(S::ONE / n)));
-        o.set(Id::DensityAltitude, t0 / lapse * (S::ONE - (atm.density / S::c(RHO0)).powf(S::ONE / (n - S::ONE))));
+        o.set(
+            Id::PressureAltitude,
+            t0 / lapse * (S::ONE - (atm.pressure / S::c(P0)).powf(S::ONE / n)),
+        );
+        o.set(
+            Id::DensityAltitude,
+            t0 / lapse * (S::ONE - (atm.density / S::c(RHO0)).powf(S::ONE / (n - S::ONE))),
+        );
 
         // Body velocities and their rates.
         let va = e.v_air;
@@ -135,10 +159,21 @@ where
         let spec = f_ng.scale(S::ONE / m);
         let acc_b = spec + e.gravity_force.scale(S::ONE / m);
         let acc_e = c_be.tmul_vec(acc_b);
-        let chi_dot = if vhor > S::ZERO { (vge.x * acc_e.y - vge.y * acc_e.x) / vhor.sq() } else { S::ZERO };
+        let chi_dot = if vhor > S::ZERO {
+            (vge.x * acc_e.y - vge.y * acc_e.x) / vhor.sq()
+        } else {
+            S::ZERO
+        };
         o.set(Id::ChiDot, chi_dot);
         o.set(Id::AlphaTotal, (va.x / v).clamp_to(-S::ONE, S::ONE).acos());
-        o.set(Id::TurnRadius, if chi_dot.abs() > S::c(1e-9) { vhor / chi_dot.abs() } else { S::ZERO });
+        o.set(
+            Id::TurnRadius,
+            if chi_dot.abs() > S::c(1e-9) {
+                vhor / chi_dot.abs()
+            } else {
+                S::ZERO
+            },
+        );
 
         // Accelerations at the c.g. and at the accelerometer.
         o.set(Id::Fx, spec.x);
@@ -165,7 +200,14 @@ where
         let lb = local(self.sensors.beta_vane);
         o.set(Id::AlphaVane, la.z.atan2(la.x));
         let lbn = lb.norm();
-        o.set(Id::BetaVane, if lbn > S::ZERO { (lb.y / lbn).clamp_to(-S::ONE, S::ONE).asin() } else { S::ZERO });
+        o.set(
+            Id::BetaVane,
+            if lbn > S::ZERO {
+                (lb.y / lbn).clamp_to(-S::ONE, S::ONE).asin()
+            } else {
+                S::ZERO
+            },
+        );
         o.set(Id::VVane, la.norm());
         let r_sp = c_be.tmul_vec(datum_to_body_offset(self.sensors.static_port, e.mass.cg));
         o.set(Id::HSensor, x[H] - r_sp.z);

@@ -30,7 +30,9 @@ impl<S: Scalar> EngineMount<S> {
     }
     /// True when the failure input says the engine has failed.
     pub fn failed<const M: usize>(&self, u: &[S; M]) -> bool {
-        self.failure_input.and_then(|k| u.get(k)).is_some_and(|&f| f >= S::c(0.5))
+        self.failure_input
+            .and_then(|k| u.get(k))
+            .is_some_and(|&f| f >= S::c(0.5))
     }
 }
 
@@ -49,7 +51,15 @@ pub trait EngineModel<S: Scalar, const M: usize> {
     /// Number of states per engine.
     const STATES: usize;
     /// Output of engine number `i`, and the derivatives `dx` of its states `x`.
-    fn evaluate(&self, i: usize, input: &PropulsionInput<S>, u: &[S; M], running: bool, x: &[S], dx: &mut [S]) -> EngineOutput<S>;
+    fn evaluate(
+        &self,
+        i: usize,
+        input: &PropulsionInput<S>,
+        u: &[S; M],
+        running: bool,
+        x: &[S],
+        dx: &mut [S],
+    ) -> EngineOutput<S>;
 }
 
 /// Static thrust: T = δt · T_max (ρ/ρ0)^k, with δt = u[throttle_input] limited to [0, 1].
@@ -65,16 +75,35 @@ pub struct StaticThrust<S> {
 
 impl<S: Scalar> StaticThrust<S> {
     fn available<const M: usize>(&self, input: &PropulsionInput<S>, u: &[S; M]) -> S {
-        let dt = u.get(self.throttle_input).copied().unwrap_or(S::ZERO).clamp_to(S::ZERO, S::ONE);
+        let dt = u
+            .get(self.throttle_input)
+            .copied()
+            .unwrap_or(S::ZERO)
+            .clamp_to(S::ZERO, S::ONE);
         dt * self.max_thrust * (input.atmosphere.density / S::c(RHO0)).powf(self.density_exponent)
     }
 }
 
 impl<S: Scalar, const M: usize> EngineModel<S, M> for StaticThrust<S> {
     const STATES: usize = 0;
-    fn evaluate(&self, _: usize, input: &PropulsionInput<S>, u: &[S; M], running: bool, _: &[S], _: &mut [S]) -> EngineOutput<S> {
-        let thrust = if running { self.available(input, u) } else { S::ZERO };
-        EngineOutput { thrust, power: thrust * input.v }
+    fn evaluate(
+        &self,
+        _: usize,
+        input: &PropulsionInput<S>,
+        u: &[S; M],
+        running: bool,
+        _: &[S],
+        _: &mut [S],
+    ) -> EngineOutput<S> {
+        let thrust = if running {
+            self.available(input, u)
+        } else {
+            S::ZERO
+        };
+        EngineOutput {
+            thrust,
+            power: thrust * input.v,
+        }
     }
 }
 
@@ -90,13 +119,28 @@ pub struct FirstOrderThrust<S> {
 
 impl<S: Scalar, const M: usize> EngineModel<S, M> for FirstOrderThrust<S> {
     const STATES: usize = 1;
-    fn evaluate(&self, _: usize, input: &PropulsionInput<S>, u: &[S; M], running: bool, x: &[S], dx: &mut [S]) -> EngineOutput<S> {
-        let cmd = if running { self.steady.available(input, u) } else { S::ZERO };
+    fn evaluate(
+        &self,
+        _: usize,
+        input: &PropulsionInput<S>,
+        u: &[S; M],
+        running: bool,
+        x: &[S],
+        dx: &mut [S],
+    ) -> EngineOutput<S> {
+        let cmd = if running {
+            self.steady.available(input, u)
+        } else {
+            S::ZERO
+        };
         let t = x.first().copied().unwrap_or(S::ZERO);
         if let Some(d) = dx.first_mut() {
             *d = (cmd - t) / self.time_constant;
         }
-        EngineOutput { thrust: t, power: t * input.v }
+        EngineOutput {
+            thrust: t,
+            power: t * input.v,
+        }
     }
 }
 
@@ -110,9 +154,24 @@ pub struct FeedThroughThrust {
 
 impl<S: Scalar, const M: usize> EngineModel<S, M> for FeedThroughThrust {
     const STATES: usize = 0;
-    fn evaluate(&self, i: usize, input: &PropulsionInput<S>, u: &[S; M], running: bool, _: &[S], _: &mut [S]) -> EngineOutput<S> {
-        let t = if running { u.get(self.thrust_input + i).copied().unwrap_or(S::ZERO) } else { S::ZERO };
-        EngineOutput { thrust: t, power: t * input.v }
+    fn evaluate(
+        &self,
+        i: usize,
+        input: &PropulsionInput<S>,
+        u: &[S; M],
+        running: bool,
+        _: &[S],
+        _: &mut [S],
+    ) -> EngineOutput<S> {
+        let t = if running {
+            u.get(self.thrust_input + i).copied().unwrap_or(S::ZERO)
+        } else {
+            S::ZERO
+        };
+        EngineOutput {
+            thrust: t,
+            power: t * input.v,
+        }
     }
 }
 
@@ -126,9 +185,17 @@ pub struct EngineSet<S, E, const NE: usize> {
     pub model: E,
 }
 
-impl<S: Scalar, E: EngineModel<S, M>, const NE: usize, const M: usize> Propulsion<S, M> for EngineSet<S, E, NE> {
+impl<S: Scalar, E: EngineModel<S, M>, const NE: usize, const M: usize> Propulsion<S, M>
+    for EngineSet<S, E, NE>
+{
     const STATES: usize = NE * E::STATES;
-    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], x: &[S], dx: &mut [S]) -> PropulsionOutput<S> {
+    fn evaluate(
+        &self,
+        input: &PropulsionInput<S>,
+        u: &[S; M],
+        x: &[S],
+        dx: &mut [S],
+    ) -> PropulsionOutput<S> {
         let mut out = PropulsionOutput::default();
         let ns = E::STATES;
         for (i, mount) in self.mounts.iter().enumerate() {

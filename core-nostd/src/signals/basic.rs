@@ -95,16 +95,41 @@ pub enum Signal<S> {
 impl<S: Scalar> Signal<S> {
     /// Checks the parameters: finite, positive durations, sensible frequencies.
     pub fn validate(&self) -> Result<(), SignalError> {
-        let fin = |v: &[S]| if v.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(SignalError::NotFinite) };
-        let pos = |d: S| if d > S::ZERO { Ok(()) } else { Err(SignalError::NonPositiveDuration) };
+        let fin = |v: &[S]| {
+            if v.iter().all(|x| x.is_finite()) {
+                Ok(())
+            } else {
+                Err(SignalError::NotFinite)
+            }
+        };
+        let pos = |d: S| {
+            if d > S::ZERO {
+                Ok(())
+            } else {
+                Err(SignalError::NonPositiveDuration)
+            }
+        };
         match *self {
             Self::Constant { value } => fin(&[value]),
             Self::Step { t0, amplitude } => fin(&[t0, amplitude]),
-            Self::Block { t0, width, amplitude } | Self::Doublet { t0, width, amplitude } => {
+            Self::Block {
+                t0,
+                width,
+                amplitude,
+            }
+            | Self::Doublet {
+                t0,
+                width,
+                amplitude,
+            } => {
                 fin(&[t0, width, amplitude])?;
                 pos(width)
             }
-            Self::Multistep3211 { t0, unit, amplitude } => {
+            Self::Multistep3211 {
+                t0,
+                unit,
+                amplitude,
+            } => {
                 fin(&[t0, unit, amplitude])?;
                 pos(unit)
             }
@@ -112,7 +137,13 @@ impl<S: Scalar> Signal<S> {
                 fin(&[t0, t1, amplitude])?;
                 pos(t1 - t0)
             }
-            Self::Sine { t0, duration, amplitude, frequency, phase } => {
+            Self::Sine {
+                t0,
+                duration,
+                amplitude,
+                frequency,
+                phase,
+            } => {
                 fin(&[t0, duration, amplitude, frequency, phase])?;
                 pos(duration)?;
                 if frequency < S::ZERO {
@@ -120,10 +151,19 @@ impl<S: Scalar> Signal<S> {
                 }
                 Ok(())
             }
-            Self::Sweep { t0, duration, amplitude, f0, f1, kind } => {
+            Self::Sweep {
+                t0,
+                duration,
+                amplitude,
+                f0,
+                f1,
+                kind,
+            } => {
                 fin(&[t0, duration, amplitude, f0, f1])?;
                 pos(duration)?;
-                let bad = f0 < S::ZERO || f1 < S::ZERO || (kind == SweepKind::Logarithmic && !(f0 > S::ZERO && f1 > S::ZERO));
+                let bad = f0 < S::ZERO
+                    || f1 < S::ZERO
+                    || (kind == SweepKind::Logarithmic && !(f0 > S::ZERO && f1 > S::ZERO));
                 if bad {
                     return Err(SignalError::BadFrequency);
                 }
@@ -137,7 +177,14 @@ impl<S: Scalar> Signal<S> {
     pub fn frequency(&self, t: S) -> S {
         match *self {
             Self::Sine { frequency, .. } => frequency,
-            Self::Sweep { t0, duration, f0, f1, kind, .. } if t >= t0 && t < t0 + duration => {
+            Self::Sweep {
+                t0,
+                duration,
+                f0,
+                f1,
+                kind,
+                ..
+            } if t >= t0 && t < t0 + duration => {
                 let tau = (t - t0) / duration;
                 match kind {
                     SweepKind::Linear => f0 + (f1 - f0) * tau,
@@ -161,14 +208,22 @@ impl<S: Scalar> InputSignal<S> for Signal<S> {
                     S::ZERO
                 }
             }
-            Self::Block { t0, width, amplitude } => {
+            Self::Block {
+                t0,
+                width,
+                amplitude,
+            } => {
                 if within(t0, width) {
                     amplitude
                 } else {
                     S::ZERO
                 }
             }
-            Self::Doublet { t0, width, amplitude } => {
+            Self::Doublet {
+                t0,
+                width,
+                amplitude,
+            } => {
                 if within(t0, width) {
                     amplitude
                 } else if within(t0 + width, width) {
@@ -177,7 +232,11 @@ impl<S: Scalar> InputSignal<S> for Signal<S> {
                     S::ZERO
                 }
             }
-            Self::Multistep3211 { t0, unit, amplitude } => {
+            Self::Multistep3211 {
+                t0,
+                unit,
+                amplitude,
+            } => {
                 if !within(t0, S::c(7.0) * unit) {
                     return S::ZERO;
                 }
@@ -197,14 +256,27 @@ impl<S: Scalar> InputSignal<S> for Signal<S> {
                     amplitude * (t - t0) / (t1 - t0)
                 }
             }
-            Self::Sine { t0, duration, amplitude, frequency, phase } => {
+            Self::Sine {
+                t0,
+                duration,
+                amplitude,
+                frequency,
+                phase,
+            } => {
                 if within(t0, duration) {
                     amplitude * (S::c(2.0) * S::PI * frequency * (t - t0) + phase).sin()
                 } else {
                     S::ZERO
                 }
             }
-            Self::Sweep { t0, duration, amplitude, f0, f1, kind } => {
+            Self::Sweep {
+                t0,
+                duration,
+                amplitude,
+                f0,
+                f1,
+                kind,
+            } => {
                 if !within(t0, duration) {
                     return S::ZERO;
                 }
@@ -213,7 +285,9 @@ impl<S: Scalar> InputSignal<S> for Signal<S> {
                 // φ(τ) = 2π ∫ f: linear f0 τ + (f1 − f0) τ²/(2T); logarithmic
                 // f0 T (r^(τ/T) − 1)/ln r with r = f1/f0 (→ f0 τ as r → 1).
                 let phase = match kind {
-                    SweepKind::Linear => two_pi * (f0 * tau + (f1 - f0) * tau * tau / (S::c(2.0) * duration)),
+                    SweepKind::Linear => {
+                        two_pi * (f0 * tau + (f1 - f0) * tau * tau / (S::c(2.0) * duration))
+                    }
                     SweepKind::Logarithmic => {
                         let lr = (f1 / f0).ln();
                         if lr.abs() < S::c(1e-9) {

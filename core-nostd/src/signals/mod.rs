@@ -35,9 +35,16 @@ impl core::fmt::Display for SignalError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             Self::NotFinite => write!(f, "a signal parameter is NaN or infinite"),
-            Self::NonPositiveDuration => write!(f, "a signal duration, width or period must be positive"),
-            Self::BadFrequency => write!(f, "frequencies must be non-negative, and a logarithmic sweep must start above 0 Hz"),
-            Self::NotIncreasing(i) => write!(f, "table times must increase strictly; point {i} does not"),
+            Self::NonPositiveDuration => {
+                write!(f, "a signal duration, width or period must be positive")
+            }
+            Self::BadFrequency => write!(
+                f,
+                "frequencies must be non-negative, and a logarithmic sweep must start above 0 Hz"
+            ),
+            Self::NotIncreasing(i) => {
+                write!(f, "table times must increase strictly; point {i} does not")
+            }
             Self::Full => write!(f, "the table or sum is full; its capacity is fixed"),
         }
     }

@@ -28,7 +28,10 @@ pub struct Sum<S, const K: usize, const CAP: usize> {
 
 impl<S: Scalar, const K: usize, const CAP: usize> Default for Sum<S, K, CAP> {
     fn default() -> Self {
-        Self { terms: [None; K], len: 0 }
+        Self {
+            terms: [None; K],
+            len: 0,
+        }
     }
 }
 
@@ -61,6 +64,9 @@ impl<S: Scalar, const K: usize, const CAP: usize> Sum<S, K, CAP> {
 
 impl<S: Scalar, const K: usize, const CAP: usize> InputSignal<S> for Sum<S, K, CAP> {
     fn value(&self, t: S) -> S {
-        self.terms.iter().flatten().fold(S::ZERO, |acc, term| acc + term.value(t))
+        self.terms
+            .iter()
+            .flatten()
+            .fold(S::ZERO, |acc, term| acc + term.value(t))
     }
 }

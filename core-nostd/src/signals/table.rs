@@ -13,7 +13,11 @@ pub struct PiecewiseLinear<S, const CAP: usize> {
 
 impl<S: Scalar, const CAP: usize> Default for PiecewiseLinear<S, CAP> {
     fn default() -> Self {
-        Self { t: [S::ZERO; CAP], u: [S::ZERO; CAP], len: 0 }
+        Self {
+            t: [S::ZERO; CAP],
+            u: [S::ZERO; CAP],
+            len: 0,
+        }
     }
 }
 

@@ -23,7 +23,11 @@ pub struct WindInput<S> {
 
 impl<S: Scalar> WindInput<S> {
     /// No wind.
-    pub const CALM: Self = Self { velocity: Vec3::ZERO, rate: Vec3::ZERO, rotary: Vec3::ZERO };
+    pub const CALM: Self = Self {
+        velocity: Vec3::ZERO,
+        rate: Vec3::ZERO,
+        rotary: Vec3::ZERO,
+    };
 
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
@@ -69,7 +73,9 @@ impl<S: Scalar> ConstantWind<S> {
     /// W = −speed (cos χ, sin χ, 0).
     pub fn from_direction(speed: S, from_direction: S) -> Self {
         let (s, c) = from_direction.sin_cos();
-        Self { velocity: Vec3::new(-speed * c, -speed * s, S::ZERO) }
+        Self {
+            velocity: Vec3::new(-speed * c, -speed * s, S::ZERO),
+        }
     }
     /// The wind velocity along earth axes (m/s).
     pub fn velocity(&self) -> Vec3<S> {
@@ -79,7 +85,10 @@ impl<S: Scalar> ConstantWind<S> {
 
 impl<S: Scalar> WindField<S> for ConstantWind<S> {
     fn sample(&self, _: Vec3<S>, _: S) -> WindSample<S> {
-        WindSample { velocity: self.velocity, ..Default::default() }
+        WindSample {
+            velocity: self.velocity,
+            ..Default::default()
+        }
     }
 }
 
@@ -91,9 +100,18 @@ impl<S: Scalar> WindField<S> for ConstantWind<S> {
 ///
 /// The ground velocity is ṙ_e = C_eb (v_air + Vw_b); the rate is
 /// V̇w_b = C_be (∂W/∂t + ∇W ṙ_e) − ω × Vw_b.
-pub fn body_wind<S: Scalar>(sample: &WindSample<S>, c_be: &Mat3<S>, omega: Vec3<S>, v_air: Vec3<S>) -> WindInput<S> {
+pub fn body_wind<S: Scalar>(
+    sample: &WindSample<S>,
+    c_be: &Mat3<S>,
+    omega: Vec3<S>,
+    v_air: Vec3<S>,
+) -> WindInput<S> {
     let vw_b = c_be.mul_vec(sample.velocity);
     let v_ground_e = c_be.tmul_vec(v_air + vw_b);
     let dw_e = sample.time_rate + sample.gradient.mul_vec(v_ground_e);
-    WindInput { velocity: vw_b, rate: c_be.mul_vec(dw_e) - omega.cross(vw_b), rotary: Vec3::ZERO }
+    WindInput {
+        velocity: vw_b,
+        rate: c_be.mul_vec(dw_e) - omega.cross(vw_b),
+        rotary: Vec3::ZERO,
+    }
 }

@@ -18,7 +18,9 @@ use crate::aero::PolynomialAero;
 use crate::atmosphere::FdcAtmosphere;
 use crate::mass::{ConstantMass, MassProperties};
 use crate::math::Vec3;
-use crate::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations};
+use crate::model::{
+    Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations,
+};
 use crate::Scalar;
 
 /// Indices of the Beaver's control inputs.
@@ -43,7 +45,15 @@ pub const NX: usize = 12;
 pub const NU: usize = 6;
 
 /// The Beaver as a generic aircraft.
-pub type Beaver<S> = Aircraft<S, FdcAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverPowerplant, ConstantMass<S>, NX, NU>;
+pub type Beaver<S> = Aircraft<
+    S,
+    FdcAtmosphere,
+    PolynomialAero<S, { aero::TERMS }>,
+    BeaverPowerplant,
+    ConstantMass<S>,
+    NX,
+    NU,
+>;
 
 /// Mean aerodynamic chord c̄ (m).
 pub const CHORD: f64 = 1.5875;
@@ -62,22 +72,59 @@ pub const INERTIA: [f64; 4] = [5368.39, 6928.93, 11158.75, 117.64];
 /// δe −30°…+20°, δa and δr ±20°, δf 0…40°, n 1600…2300 RPM, pz 10…30 "Hg.
 pub fn beaver<S: Scalar>() -> Beaver<S> {
     let [ix, iy, iz, jxz] = INERTIA;
-    let mass = MassProperties::new(S::c(MASS), Vec3::ZERO, S::c(ix), S::c(iy), S::c(iz), S::ZERO, S::c(jxz), S::ZERO)
-        // The constants are a valid rigid body; this branch is never taken.
-        .unwrap_or_default();
+    let mass = MassProperties::new(
+        S::c(MASS),
+        Vec3::ZERO,
+        S::c(ix),
+        S::c(iy),
+        S::c(iz),
+        S::ZERO,
+        S::c(jxz),
+        S::ZERO,
+    )
+    // The constants are a valid rigid body; this branch is never taken.
+    .unwrap_or_default();
     let deg = |d: f64| S::c(d.to_radians());
-    let spec = |name, unit, description, min, max| ControlSpec { name, unit, description, min, max };
+    let spec = |name, unit, description, min, max| ControlSpec {
+        name,
+        unit,
+        description,
+        min,
+        max,
+    };
     Aircraft {
         name: "beaver",
-        geometry: Geometry { chord: S::c(CHORD), span: S::c(SPAN), area: S::c(AREA) },
+        geometry: Geometry {
+            chord: S::c(CHORD),
+            span: S::c(SPAN),
+            area: S::c(AREA),
+        },
         atmosphere: FdcAtmosphere,
         aerodynamics: aero::model(),
         propulsion: BeaverPowerplant,
         mass: ConstantMass(mass),
         controls: [
-            spec("deltae", "rad", "elevator deflection, positive trailing edge down", deg(-30.0), deg(20.0)),
-            spec("deltaa", "rad", "aileron deflection, positive rolls left", deg(-20.0), deg(20.0)),
-            spec("deltar", "rad", "rudder deflection, positive yaws left", deg(-20.0), deg(20.0)),
+            spec(
+                "deltae",
+                "rad",
+                "elevator deflection, positive trailing edge down",
+                deg(-30.0),
+                deg(20.0),
+            ),
+            spec(
+                "deltaa",
+                "rad",
+                "aileron deflection, positive rolls left",
+                deg(-20.0),
+                deg(20.0),
+            ),
+            spec(
+                "deltar",
+                "rad",
+                "rudder deflection, positive yaws left",
+                deg(-20.0),
+                deg(20.0),
+            ),
             spec("deltaf", "rad", "flap deflection", S::ZERO, deg(40.0)),
             spec("n", "RPM", "engine speed", S::c(1600.0), S::c(2300.0)),
             spec("pz", "inHg", "manifold pressure", S::c(10.0), S::c(30.0)),

@@ -36,7 +36,13 @@ impl BeaverPowerplant {
 impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverPowerplant {
     const STATES: usize = 0;
     #[inline]
-    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], _: &[S], _: &mut [S]) -> PropulsionOutput<S> {
+    fn evaluate(
+        &self,
+        input: &PropulsionInput<S>,
+        u: &[S; M],
+        _: &[S],
+        _: &mut [S],
+    ) -> PropulsionOutput<S> {
         let n = u.get(N).copied().unwrap_or(S::ZERO);
         let pz = u.get(PZ).copied().unwrap_or(S::ZERO);
         let rho = input.atmosphere.density;
@@ -51,6 +57,11 @@ impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverPowerplant {
             cm: S::c(-0.07895) * dpt,
             cn: S::c(-0.003026) * dpt * dpt * dpt,
         };
-        PropulsionOutput { coefficients, power: p * S::c(1000.0), thrust_coefficient: dpt, ..Default::default() }
+        PropulsionOutput {
+            coefficients,
+            power: p * S::c(1000.0),
+            thrust_coefficient: dpt,
+            ..Default::default()
+        }
     }
 }

@@ -1,0 +1,180 @@
+//! `dasmat bench`: figures for the speed of the core, measured on one core.
+//!
+//! Each figure is the best of several timed repetitions (the least disturbed by the machine's
+//! other work), of a loop long enough (≥ 0.2 s) for the clock to be exact.
+
+use dasmat_core::aircraft::beaver::{beaver, Beaver, NU, NX};
+use dasmat_core::integrators::rk4_step;
+use dasmat_core::wind::WindInput;
+use dasmat_core::Scalar;
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Flags of `dasmat bench`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Print the figures as JSON (one object) instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Seconds to spend on each figure (more: steadier figures).
+    #[arg(long, default_value_t = 1.0)]
+    seconds: f64,
+}
+
+/// One measured figure.
+struct Figure {
+    key: &'static str,
+    label: &'static str,
+    value: f64,
+    unit: &'static str,
+    target: Option<f64>,
+}
+
+/// Runs `work(n)` (which does n operations) for about `seconds`, in repetitions, and returns
+/// the best rate in operations per second.
+fn rate(seconds: f64, mut work: impl FnMut(u64)) -> f64 {
+    // Calibrate the batch size to about 0.05 s.
+    let mut n = 1000u64;
+    loop {
+        let t = Instant::now();
+        work(n);
+        let dt = t.elapsed();
+        if dt > Duration::from_millis(50) {
+            break;
+        }
+        n *= 2;
+    }
+    let deadline = Instant::now() + Duration::from_secs_f64(seconds.max(0.1));
+    let mut best = 0.0f64;
+    while Instant::now() < deadline || best == 0.0 {
+        let t = Instant::now();
+        work(n);
+        best = best.max(n as f64 / t.elapsed().as_secs_f64());
+    }
+    best
+}
+
+/// FDC's 45 m/s, 6000 ft cruise trim: the operating point of the figures.
+fn cruise<S: Scalar>() -> ([S; NX], [S; NU]) {
+    let (a, b) = (0.14438876, -0.01471330);
+    let x = [45.0, a, b, 0.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 1828.8].map(S::c);
+    let u = [-0.04252208, 0.00914145, -0.04597138, 0.0, 1800.0, 21.071626].map(S::c);
+    (x, u)
+}
+
+fn derivative_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
+    let (x, u) = cruise::<S>();
+    rate(seconds, |n| {
+        let mut acc = S::ZERO;
+        for i in 0..n {
+            let mut xi = black_box(x);
+            // Vary the state so nothing is hoisted out of the loop.
+            xi[4] = S::c((i & 7) as f64 * 1e-4);
+            if let Ok(d) = ac.derivatives(&xi, &u, &WindInput::CALM) {
+                acc += d[0];
+            }
+        }
+        black_box(acc);
+    })
+}
+
+fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
+    let (x0, u) = cruise::<S>();
+    let h = S::c(0.01);
+    rate(seconds, |n| {
+        let mut x = black_box(x0);
+        let mut f = |_t: S, x: &[S; NX]| ac.derivatives(x, &u, &WindInput::CALM);
+        for k in 0..n {
+            // Restart every 100 s of flight so the state stays in the envelope.
+            if k % 10_000 == 0 {
+                x = black_box(x0);
+            }
+            match rk4_step(&mut f, S::ZERO, &x, h) {
+                Ok(next) => x = next,
+                Err(_) => x = x0,
+            }
+        }
+        black_box(x);
+    })
+}
+
+/// Runs the benchmark and prints its figures.
+pub fn run(a: &Args) -> Result<(), String> {
+    if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
+        return Err(format!(
+            "--seconds must be between 0 and 600, got {}",
+            a.seconds
+        ));
+    }
+    let s = a.seconds;
+    let (b64, b32) = (beaver::<f64>(), beaver::<f32>());
+    let figures = [
+        Figure {
+            key: "derivatives_per_s_f64",
+            label: "Beaver derivative evaluations, f64",
+            value: derivative_rate(&b64, s),
+            unit: "1/s",
+            target: Some(2e6),
+        },
+        Figure {
+            key: "derivatives_per_s_f32",
+            label: "Beaver derivative evaluations, f32",
+            value: derivative_rate(&b32, s),
+            unit: "1/s",
+            target: None,
+        },
+        Figure {
+            key: "rk4_steps_per_s_f64",
+            label: "Beaver RK4 steps, f64",
+            value: rk4_rate(&b64, s),
+            unit: "1/s",
+            target: Some(5e5),
+        },
+        Figure {
+            key: "rk4_steps_per_s_f32",
+            label: "Beaver RK4 steps, f32",
+            value: rk4_rate(&b32, s),
+            unit: "1/s",
+            target: None,
+        },
+        Figure {
+            key: "beaver_model_bytes_f64",
+            label: "Beaver model size, f64",
+            value: std::mem::size_of::<Beaver<f64>>() as f64,
+            unit: "bytes",
+            target: None,
+        },
+        Figure {
+            key: "beaver_model_bytes_f32",
+            label: "Beaver model size, f32",
+            value: std::mem::size_of::<Beaver<f32>>() as f64,
+            unit: "bytes",
+            target: None,
+        },
+    ];
+    if a.json {
+        let mut obj = serde_json::Map::new();
+        for f in &figures {
+            obj.insert(f.key.into(), serde_json::json!(f.value));
+        }
+        obj.insert("threads".into(), serde_json::json!(1));
+        println!("{}", serde_json::Value::Object(obj));
+        return Ok(());
+    }
+    println!("dasmat bench — one core, best of repeated runs over {s} s per figure, operating point: Beaver 45 m/s, 1828.8 m\n");
+    for f in &figures {
+        let target = match f.target {
+            Some(t) => format!(
+                "(target ≥ {:.0}: {})",
+                t,
+                if f.value >= t { "met" } else { "NOT met" }
+            ),
+            None => String::new(),
+        };
+        println!(
+            "  {:<40} {:>14.0} {:<6} {}",
+            f.label, f.value, f.unit, target
+        );
+    }
+    Ok(())
+}
