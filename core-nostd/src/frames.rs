@@ -137,11 +137,7 @@ pub fn dcm_body_to_stability<S: Scalar>(alpha: S) -> Mat3<S> {
 pub fn dcm_body_to_airpath<S: Scalar>(alpha: S, beta: S) -> Mat3<S> {
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();
-    Mat3::from_rows([
-        [ca * cb, sb, sa * cb],
-        [-ca * sb, cb, -sa * sb],
-        [-sa, S::ZERO, ca],
-    ])
+    Mat3::from_rows([[ca * cb, sb, sa * cb], [-ca * sb, cb, -sa * sb], [-sa, S::ZERO, ca]])
 }
 
 /// Body-axis air velocity (u, v, w) (m/s) from V (m/s), α, β (rad):
@@ -159,11 +155,7 @@ pub fn body_velocity<S: Scalar>(v: S, alpha: S, beta: S) -> Vec3<S> {
 pub fn airspeed_angles<S: Scalar>(vb: Vec3<S>) -> (S, S, S) {
     let v = vb.norm();
     if v > S::ZERO {
-        (
-            v,
-            vb.z.atan2(vb.x),
-            (vb.y / v).clamp_to(-S::ONE, S::ONE).asin(),
-        )
+        (v, vb.z.atan2(vb.x), (vb.y / v).clamp_to(-S::ONE, S::ONE).asin())
     } else {
         (S::ZERO, S::ZERO, S::ZERO)
     }

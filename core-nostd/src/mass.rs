@@ -33,24 +33,11 @@ impl<S: Scalar> MassProperties<S> {
     /// Mass properties from mass (kg), c.g. (datum frame, m), moments of inertia Ix, Iy, Iz and
     /// products of inertia Jxy, Jxz, Jyz (kg m², body axes, J = ∫ xz dm and so on).
     #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        mass: S,
-        cg: Vec3<S>,
-        ix: S,
-        iy: S,
-        iz: S,
-        jxy: S,
-        jxz: S,
-        jyz: S,
-    ) -> Result<Self, MassError> {
+    pub fn new(mass: S, cg: Vec3<S>, ix: S, iy: S, iz: S, jxy: S, jxz: S, jyz: S) -> Result<Self, MassError> {
         if !(mass.is_finite() && mass > S::ZERO) {
             return Err(MassError::BadMass);
         }
-        if !(ix > S::ZERO && iy > S::ZERO && iz > S::ZERO)
-            || ix + iy < iz
-            || iy + iz < ix
-            || ix + iz < iy
-        {
+        if !(ix > S::ZERO && iy > S::ZERO && iz > S::ZERO) || ix + iy < iz || iy + iz < ix || ix + iz < iy {
             return Err(MassError::NotPhysical);
         }
         let inertia = Mat3::from_rows([[ix, -jxy, -jxz], [-jxy, iy, -jyz], [-jxz, -jyz, iz]]);

@@ -202,13 +202,9 @@ macro_rules! impl_scalar {
     };
 }
 
+impl_scalar!(f64, f64, sin, cos, sincos, tan, asin, acos, atan, atan2, sqrt, pow, exp, log, log10, fabs, floor);
 impl_scalar!(
-    f64, f64, sin, cos, sincos, tan, asin, acos, atan, atan2, sqrt, pow, exp, log, log10, fabs,
-    floor
-);
-impl_scalar!(
-    f32, f32, sinf, cosf, sincosf, tanf, asinf, acosf, atanf, atan2f, sqrtf, powf, expf, logf,
-    log10f, fabsf, floorf
+    f32, f32, sinf, cosf, sincosf, tanf, asinf, acosf, atanf, atan2f, sqrtf, powf, expf, logf, log10f, fabsf, floorf
 );
 
 /// True when every element of the slice is finite.

@@ -8,10 +8,7 @@ pub fn reference_dir() -> PathBuf {
         return PathBuf::from(p);
     }
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    for cand in [
-        root.join("../shared/reference"),
-        root.join("shared/reference"),
-    ] {
+    for cand in [root.join("../shared/reference"), root.join("shared/reference")] {
         if cand.is_dir() {
             return cand;
         }
@@ -30,8 +27,7 @@ pub struct Csv {
 impl Csv {
     /// Reads a comma-separated file with a header line.
     pub fn read(path: &std::path::Path) -> Csv {
-        let text = std::fs::read_to_string(path)
-            .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
         let mut lines = text.lines().filter(|l| !l.trim().is_empty());
         let header = lines
             .next()

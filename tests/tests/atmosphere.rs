@@ -26,17 +26,9 @@ fn isa_matches_us76_table_in_every_layer() {
     let isa = Isa1976::new();
     for (h, t, p, rho) in US76 {
         let s = isa.at(h).unwrap();
-        assert!(
-            (s.temperature - t).abs() < 1.5e-3,
-            "T({h}) = {} vs {t}",
-            s.temperature
-        );
+        assert!((s.temperature - t).abs() < 1.5e-3, "T({h}) = {} vs {t}", s.temperature);
         // The table prints 5 significant figures: allow half a unit in the last place.
-        assert!(
-            (s.pressure / p - 1.0).abs() < 6e-5,
-            "p({h}) = {} vs {p}",
-            s.pressure
-        );
+        assert!((s.pressure / p - 1.0).abs() < 6e-5, "p({h}) = {} vs {p}", s.pressure);
         assert!(
             (s.density / rho - 1.0).abs() < 6e-5,
             "rho({h}) = {} vs {rho}",
@@ -63,32 +55,16 @@ fn isa_layer_bases() {
     for (hg, t, p) in BASES {
         let h = r0 * hg / (r0 - hg); // geometric altitude of the geopotential base
         let s = isa.at(h).unwrap();
-        assert!(
-            (s.temperature - t).abs() < 1e-6,
-            "T at {hg} = {}",
-            s.temperature
-        );
-        assert!(
-            (s.pressure / p - 1.0).abs() < 5e-6,
-            "p at {hg} = {} vs {p}",
-            s.pressure
-        );
+        assert!((s.temperature - t).abs() < 1e-6, "T at {hg} = {}", s.temperature);
+        assert!((s.pressure / p - 1.0).abs() < 5e-6, "p at {hg} = {} vs {p}", s.pressure);
     }
 }
 
 #[test]
 fn isa_sea_level_derived_quantities() {
     let s = Atmosphere::<f64>::at(&Isa1976::new(), 0.0).unwrap();
-    assert!(
-        (s.speed_of_sound - 340.294).abs() < 1e-3,
-        "a0 = {}",
-        s.speed_of_sound
-    );
-    assert!(
-        (s.viscosity - 1.7894e-5).abs() < 1e-9,
-        "mu0 = {}",
-        s.viscosity
-    );
+    assert!((s.speed_of_sound - 340.294).abs() < 1e-3, "a0 = {}", s.speed_of_sound);
+    assert!((s.viscosity - 1.7894e-5).abs() < 1e-9, "mu0 = {}", s.viscosity);
     assert_eq!(s.gravity, 9.80665);
     // 11 km: tropopause, T = 216.65 K at geopotential 11 km (geometric 11019 m).
     let s = Atmosphere::<f64>::at(&Isa1976::new(), 11_019.1).unwrap();

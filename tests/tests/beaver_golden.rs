@@ -50,10 +50,7 @@ fn beaver_derivatives_match_fdc_to_1e_12() {
             );
         }
     }
-    println!(
-        "worst absolute error over {} rows: {worst:.3e}",
-        csv.rows.len()
-    );
+    println!("worst absolute error over {} rows: {worst:.3e}", csv.rows.len());
 }
 
 /// Scale of each derivative used for the f32 comparison: g for V̇, g/V for α̇ and β̇, the

@@ -14,8 +14,7 @@ use dasmat_core::wind::WindInput;
 type Ballistic = Aircraft<f64, Isa1976, NoAerodynamics, NoPropulsion, ConstantMass<f64>, 12, 0>;
 
 fn body() -> Ballistic {
-    let mass =
-        MassProperties::new(1000.0, Vec3::ZERO, 1000.0, 2000.0, 2500.0, 0.0, 100.0, 0.0).unwrap();
+    let mass = MassProperties::new(1000.0, Vec3::ZERO, 1000.0, 2000.0, 2500.0, 0.0, 100.0, 0.0).unwrap();
     let geo = Geometry {
         chord: 1.5,
         span: 10.0,
@@ -60,9 +59,7 @@ fn energy(x: &[f64; 12]) -> f64 {
 
 fn run(method: FixedStep, h: f64, t_end: f64) -> [f64; 12] {
     let ac = body();
-    let mut f = |_t: f64, x: &[f64; 12]| -> Result<[f64; 12], ModelError> {
-        ac.derivatives(x, &[], &WindInput::CALM)
-    };
+    let mut f = |_t: f64, x: &[f64; 12]| -> Result<[f64; 12], ModelError> { ac.derivatives(x, &[], &WindInput::CALM) };
     let n = (t_end / h).round() as usize;
     let mut x = x0();
     for k in 0..n {
@@ -140,7 +137,10 @@ fn dormand_prince_meets_its_tolerance_on_the_arc() {
             .integrate(&mut f, 0.0, &x0(), 12.0, 0.1, &mut |_, _| n_obs += 1)
             .unwrap();
         let err = position_error(&x, &reference);
-        println!("DP54 rtol {rtol:e}: {} accepted, {} rejected, {} evaluations, position error {err:.2e} m", stats.accepted, stats.rejected, stats.evaluations);
+        println!(
+            "DP54 rtol {rtol:e}: {} accepted, {} rejected, {} evaluations, position error {err:.2e} m",
+            stats.accepted, stats.rejected, stats.evaluations
+        );
         assert_eq!(n_obs, stats.accepted + 1);
         // Global error: a few hundred times the local tolerance times the ~1 km scale.
         assert!(err < rtol * 1e3 * 50.0, "error {err} for rtol {rtol}");

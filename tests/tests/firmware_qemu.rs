@@ -112,11 +112,7 @@ fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
     }
     let elf = build_firmware();
     let (text, status) = run_qemu(&elf, Duration::from_secs(60));
-    assert_eq!(
-        status,
-        Some(0),
-        "firmware did not exit cleanly; it printed:\n{text}"
-    );
+    assert_eq!(status, Some(0), "firmware did not exit cleanly; it printed:\n{text}");
     assert!(text.contains("dasmat-firmware: ok"), "{text}");
 
     // The same computation on the host, in f32.
@@ -135,14 +131,7 @@ fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
         0.0,
         1828.8,
     ];
-    let u0: [f32; 6] = [
-        -0.042_522_08,
-        0.009_141_45,
-        -0.045_971_38,
-        0.0,
-        1800.0,
-        21.071_626,
-    ];
+    let u0: [f32; 6] = [-0.042_522_08, 0.009_141_45, -0.045_971_38, 0.0, 1800.0, 21.071_626];
     let mut f = |_t: f32, x: &[f32; NX]| ac.derivatives(x, &u0, &WindInput::CALM);
     let xdot = f(0.0, &x0).unwrap();
     let x1 = rk4_step(&mut f, 0.0, &x0, 0.01).unwrap();
@@ -165,11 +154,7 @@ fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
         );
     }
     // And the step moved the aircraft: 0.01 s at 45 m/s is 0.45 m north.
-    assert!(
-        (fw_x1[9] - 0.45).abs() < 1e-3,
-        "xe after one step {}",
-        fw_x1[9]
-    );
+    assert!((fw_x1[9] - 0.45).abs() < 1e-3, "xe after one step {}", fw_x1[9]);
 }
 
 #[test]

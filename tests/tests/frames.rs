@@ -1,8 +1,7 @@
 //! Frame rotations: orthonormal, mutually inverse, consistent with each other.
 
 use dasmat_core::frames::{
-    airspeed_angles, body_velocity, dcm_body_to_airpath, dcm_body_to_stability, euler_rates,
-    EulerAngles, Quaternion,
+    airspeed_angles, body_velocity, dcm_body_to_airpath, dcm_body_to_stability, euler_rates, EulerAngles, Quaternion,
 };
 use dasmat_core::math::{Mat3, Vec3};
 
@@ -50,12 +49,7 @@ fn quaternion_gives_the_same_rotation() {
         let q = Quaternion::from_euler(&e);
         let n = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
         assert!((n - 1.0).abs() < 1e-15);
-        assert!(
-            max_dev_from_identity(
-                &q.dcm_earth_to_body()
-                    .mul_mat(&e.dcm_earth_to_body().transpose())
-            ) < 1e-14
-        );
+        assert!(max_dev_from_identity(&q.dcm_earth_to_body().mul_mat(&e.dcm_earth_to_body().transpose())) < 1e-14);
     }
 }
 
@@ -74,9 +68,7 @@ fn stability_and_airpath_axes() {
             // In stability axes it has no z component.
             assert!(cs.mul_vec(vb).z.abs() < 1e-12);
             let (v, a, b) = airspeed_angles(vb);
-            assert!(
-                (v - 50.0).abs() < 1e-12 && (a - alpha).abs() < 1e-14 && (b - beta).abs() < 1e-14
-            );
+            assert!((v - 50.0).abs() < 1e-12 && (a - alpha).abs() < 1e-14 && (b - beta).abs() < 1e-14);
         }
     }
 }
@@ -88,10 +80,8 @@ fn euler_rates_match_the_dcm_derivative() {
     let (p, q, r): (f64, f64, f64) = (0.1, -0.05, 0.2);
     let (psid, thd, phid) = euler_rates(&e.trig(), p, q, r);
     let h = 1e-6;
-    let cp =
-        EulerAngles::new(e.psi + h * psid, e.theta + h * thd, e.phi + h * phid).dcm_earth_to_body();
-    let cm =
-        EulerAngles::new(e.psi - h * psid, e.theta - h * thd, e.phi - h * phid).dcm_earth_to_body();
+    let cp = EulerAngles::new(e.psi + h * psid, e.theta + h * thd, e.phi + h * phid).dcm_earth_to_body();
+    let cm = EulerAngles::new(e.psi - h * psid, e.theta - h * thd, e.phi - h * phid).dcm_earth_to_body();
     let c = e.dcm_earth_to_body();
     let w = Mat3::from_rows([[0.0, -r, q], [r, 0.0, -p], [-q, p, 0.0]]);
     let expect = w.mul_mat(&c);

@@ -9,8 +9,7 @@ use dasmat_core::mass::{ConstantMass, MassError, MassProperties};
 use dasmat_core::math::Vec3;
 use dasmat_core::model::{Aircraft, ControlSpec, Geometry, ModelError, RateTermCoupling};
 use dasmat_core::propulsion::{
-    EngineMount, EngineSet, FeedThroughThrust, FirstOrderThrust, NoPropulsion, Propulsion,
-    StaticThrust,
+    EngineMount, EngineSet, FeedThroughThrust, FirstOrderThrust, NoPropulsion, Propulsion, StaticThrust,
 };
 use dasmat_core::wind::{body_wind, ConstantWind, WindField, WindInput};
 
@@ -101,9 +100,7 @@ impl Aerodynamics<f64, 1> for TestAero {
 }
 
 fn mass() -> ConstantMass<f64> {
-    ConstantMass(
-        MassProperties::new(1200.0, Vec3::ZERO, 1400.0, 1800.0, 2900.0, 0.0, 60.0, 0.0).unwrap(),
-    )
+    ConstantMass(MassProperties::new(1200.0, Vec3::ZERO, 1400.0, 1800.0, 2900.0, 0.0, 60.0, 0.0).unwrap())
 }
 
 const ELEVATOR: [ControlSpec<f64>; 1] = [ControlSpec {
@@ -114,18 +111,8 @@ const ELEVATOR: [ControlSpec<f64>; 1] = [ControlSpec {
     max: 0.4,
 }];
 
-fn glider(
-    aero: TestAero,
-) -> Aircraft<f64, Isa1976, TestAero, NoPropulsion, ConstantMass<f64>, 12, 1> {
-    Aircraft::new(
-        "test",
-        GEO,
-        Isa1976::new(),
-        aero,
-        NoPropulsion,
-        mass(),
-        ELEVATOR,
-    )
+fn glider(aero: TestAero) -> Aircraft<f64, Isa1976, TestAero, NoPropulsion, ConstantMass<f64>, 12, 1> {
+    Aircraft::new("test", GEO, Isa1976::new(), aero, NoPropulsion, mass(), ELEVATOR)
 }
 
 fn x_test() -> [f64; 12] {
@@ -135,10 +122,7 @@ fn x_test() -> [f64; 12] {
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
 
 #[test]
@@ -149,9 +133,7 @@ fn coefficient_axes_and_reference_point_give_the_same_motion() {
         dot_terms: true,
         folded: None,
     };
-    let want = glider(base)
-        .derivatives(&x_test(), &[0.02], &WindInput::CALM)
-        .unwrap();
+    let want = glider(base).derivatives(&x_test(), &[0.02], &WindInput::CALM).unwrap();
     for axes in [
         CoefficientAxes::Body,
         CoefficientAxes::Stability,
@@ -163,14 +145,9 @@ fn coefficient_axes_and_reference_point_give_the_same_motion() {
                 reference,
                 ..base
             });
-            let got = ac
-                .derivatives(&x_test(), &[0.02], &WindInput::CALM)
-                .unwrap();
+            let got = ac.derivatives(&x_test(), &[0.02], &WindInput::CALM).unwrap();
             let d = max_diff(&got, &want);
-            assert!(
-                d < 1e-12,
-                "{axes:?} about {reference:?}: derivatives differ by {d:e}"
-            );
+            assert!(d < 1e-12, "{axes:?} about {reference:?}: derivatives differ by {d:e}");
         }
     }
     // The check can fail: coefficients about an offset point, declared as about the c.g.
@@ -190,18 +167,8 @@ fn coefficient_axes_and_reference_point_give_the_same_motion() {
         reference: Vec3::new(0.4, 0.0, 0.0),
         ..base
     });
-    let ac = Aircraft::new(
-        "wrong",
-        GEO,
-        Isa1976::new(),
-        wrong,
-        NoPropulsion,
-        mass(),
-        ELEVATOR,
-    );
-    let got = ac
-        .derivatives(&x_test(), &[0.02], &WindInput::CALM)
-        .unwrap();
+    let ac = Aircraft::new("wrong", GEO, Isa1976::new(), wrong, NoPropulsion, mass(), ELEVATOR);
+    let got = ac.derivatives(&x_test(), &[0.02], &WindInput::CALM).unwrap();
     assert!(max_diff(&got, &want) > 1e-3);
 }
 
@@ -214,40 +181,29 @@ fn alpha_dot_and_beta_dot_terms_are_solved_exactly() {
             dot_terms: true,
             folded: None,
         };
-        let xd = glider(aero)
-            .derivatives(&x_test(), &[0.02], &WindInput::CALM)
-            .unwrap();
+        let xd = glider(aero).derivatives(&x_test(), &[0.02], &WindInput::CALM).unwrap();
         // Put the solved α̇ and β̇ back in as known values: a consistent solution reproduces
         // itself, all twelve derivatives.
         let check = TestAero {
             folded: Some((xd[1], xd[2])),
             ..aero
         };
-        let xd2 = glider(check)
-            .derivatives(&x_test(), &[0.02], &WindInput::CALM)
-            .unwrap();
+        let xd2 = glider(check).derivatives(&x_test(), &[0.02], &WindInput::CALM).unwrap();
         let d = max_diff(&xd, &xd2);
-        assert!(
-            d < 1e-13,
-            "{axes:?}: solution is not self-consistent ({d:e})"
-        );
+        assert!(d < 1e-13, "{axes:?}: solution is not self-consistent ({d:e})");
         // And the terms matter (the check above would be empty otherwise).
         let none = TestAero {
             dot_terms: false,
             ..aero
         };
-        let xd0 = glider(none)
-            .derivatives(&x_test(), &[0.02], &WindInput::CALM)
-            .unwrap();
+        let xd0 = glider(none).derivatives(&x_test(), &[0.02], &WindInput::CALM).unwrap();
         assert!((xd0[1] - xd[1]).abs() > 1e-4 && (xd0[4] - xd[4]).abs() > 1e-4);
     }
 }
 
 #[test]
 fn beaver_fdc_vdot_differs_from_exact_by_the_side_force_term() {
-    let x = [
-        35.0, 0.224, -0.0593, 0.0, 0.0, 0.0, 0.0, 0.209, 0.0, 0.0, 0.0, 609.6,
-    ];
+    let x = [35.0, 0.224, -0.0593, 0.0, 0.0, 0.0, 0.0, 0.209, 0.0, 0.0, 0.0, 609.6];
     let u = [-0.107, 0.0281, -0.0598, 0.0, 1800.0, 20.0];
     let fdc = beaver::<f64>();
     let mut exact = beaver::<f64>();
@@ -292,17 +248,9 @@ fn engine_set_moments_failure_toe_and_tilt() {
     };
     let engines = twin(FeedThroughThrust { thrust_input: 0 }, true);
     let out = Propulsion::<f64, 3>::evaluate(&engines, &env, &[1000.0, 1000.0, 0.0], &[], &mut []);
-    assert!(
-        (out.force.x - 2000.0).abs() < 1e-12
-            && out.moment.z.abs() < 1e-9
-            && out.moment.x.abs() < 1e-9
-    );
+    assert!((out.force.x - 2000.0).abs() < 1e-12 && out.moment.z.abs() < 1e-9 && out.moment.x.abs() < 1e-9);
     // Thrust 0.3 m above the c.g. (datum z up): a nose-down pitching moment −2000·0.3.
-    assert!(
-        (out.moment.y + 600.0).abs() < 1e-9,
-        "pitch {}",
-        out.moment.y
-    );
+    assert!((out.moment.y + 600.0).abs() < 1e-9, "pitch {}", out.moment.y);
     // Right engine failed? The failure input fails both here (one input); use separate inputs.
     let mut engines = engines;
     engines.mounts[1].failure_input = Some(2);
@@ -366,15 +314,8 @@ fn dynamic_engines_append_states() {
             self.0.coefficients(x, &[u[0]])
         }
     }
-    let ac: Aircraft<f64, Isa1976, Two, _, _, 14, 2> = Aircraft::new(
-        "twin",
-        GEO,
-        Isa1976::new(),
-        Two(aero),
-        engines,
-        mass(),
-        controls,
-    );
+    let ac: Aircraft<f64, Isa1976, Two, _, _, 14, 2> =
+        Aircraft::new("twin", GEO, Isa1976::new(), Two(aero), engines, mass(), controls);
     let mut x = [0.0; 14];
     x[..12].copy_from_slice(&x_test());
     x[12] = 1000.0;
@@ -416,51 +357,33 @@ fn uniform_wind_changes_only_the_ground_track() {
     assert!((windy[11] - calm[11]).abs() < 1e-12);
     // From 250° (west-south-west) it blows toward 70°: north and east components positive.
     assert!(
-        (w.x - 12.0 * 70f64.to_radians().cos()).abs() < 1e-12
-            && (w.y - 12.0 * 70f64.to_radians().sin()).abs() < 1e-12
+        (w.x - 12.0 * 70f64.to_radians().cos()).abs() < 1e-12 && (w.y - 12.0 * 70f64.to_radians().sin()).abs() < 1e-12
     );
 }
 
 #[test]
 fn bad_inputs_are_errors_not_panics() {
     let ac = beaver::<f64>();
-    let x = [
-        45.0, 0.14, -0.015, 0.0, 0.0, 0.0, 0.0, 0.14, 0.0, 0.0, 0.0, 1828.8,
-    ];
+    let x = [45.0, 0.14, -0.015, 0.0, 0.0, 0.0, 0.0, 0.14, 0.0, 0.0, 0.0, 1828.8];
     let u = [-0.04, 0.009, -0.046, 0.0, 1800.0, 21.07];
     let calm = WindInput::CALM;
     let mut bad = x;
     bad[4] = f64::NAN;
-    assert_eq!(
-        ac.derivatives(&bad, &u, &calm),
-        Err(ModelError::NonFiniteState(4))
-    );
+    assert_eq!(ac.derivatives(&bad, &u, &calm), Err(ModelError::NonFiniteState(4)));
     let mut ub = u;
     ub[inputs::PZ] = f64::INFINITY;
-    assert_eq!(
-        ac.derivatives(&x, &ub, &calm),
-        Err(ModelError::NonFiniteInput(5))
-    );
+    assert_eq!(ac.derivatives(&x, &ub, &calm), Err(ModelError::NonFiniteInput(5)));
     for v in [0.0, -10.0, 0.5] {
         let mut b = x;
         b[0] = v;
-        assert_eq!(
-            ac.derivatives(&b, &u, &calm),
-            Err(ModelError::AirspeedTooLow)
-        );
+        assert_eq!(ac.derivatives(&b, &u, &calm), Err(ModelError::AirspeedTooLow));
     }
     let mut b = x;
     b[7] = core::f64::consts::FRAC_PI_2;
-    assert_eq!(
-        ac.derivatives(&b, &u, &calm),
-        Err(ModelError::PitchSingular)
-    );
+    assert_eq!(ac.derivatives(&b, &u, &calm), Err(ModelError::PitchSingular));
     let mut b = x;
     b[2] = core::f64::consts::FRAC_PI_2;
-    assert_eq!(
-        ac.derivatives(&b, &u, &calm),
-        Err(ModelError::SideslipSingular)
-    );
+    assert_eq!(ac.derivatives(&b, &u, &calm), Err(ModelError::SideslipSingular));
     let mut b = x;
     b[11] = 20_000.0;
     assert_eq!(
@@ -471,10 +394,7 @@ fn bad_inputs_are_errors_not_panics() {
         velocity: Vec3::new(f64::NAN, 0.0, 0.0),
         ..calm
     };
-    assert_eq!(
-        ac.derivatives(&x, &u, &w),
-        Err(ModelError::NonFiniteDisturbance)
-    );
+    assert_eq!(ac.derivatives(&x, &u, &w), Err(ModelError::NonFiniteDisturbance));
     // Huge but finite values give a clear error or finite numbers, never a panic.
     for big in [1e300, -1e300, 1e-300] {
         for i in 0..12 {
@@ -489,10 +409,7 @@ fn bad_inputs_are_errors_not_panics() {
     let mut b = x;
     b[0] = 70.0;
     let e = ac.evaluate(&b, &u, &calm).unwrap();
-    assert_eq!(
-        e.envelope & dasmat_core::model::envelope_flags::AIRSPEED_HIGH,
-        2
-    );
+    assert_eq!(e.envelope & dasmat_core::model::envelope_flags::AIRSPEED_HIGH, 2);
     assert_eq!(ac.evaluate(&x, &u, &calm).unwrap().envelope, 0);
     // Displays say what to do.
     assert!(ModelError::AirspeedTooLow.to_string().contains("V > 0"));

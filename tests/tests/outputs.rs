@@ -27,9 +27,7 @@ fn catalogue_is_consistent() {
         assert!(names.insert(s.name), "duplicate name {}", s.name);
         assert!(!s.unit.is_empty() && !s.description.is_empty());
         assert!(
-            s.name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_'),
+            s.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'),
             "{} is not a plain identifier",
             s.name
         );
@@ -62,11 +60,7 @@ fn every_signal_is_computed_at_a_flight_condition() {
     }
     // Signals that are zero here only by accident of the condition would hide a forgotten
     // assignment; most must be non-zero at this asymmetric, windy condition.
-    let zeros: Vec<_> = SIGNALS
-        .iter()
-        .filter(|s| o.get(s.id) == 0.0)
-        .map(|s| s.name)
-        .collect();
+    let zeros: Vec<_> = SIGNALS.iter().filter(|s| o.get(s.id) == 0.0).map(|s| s.name).collect();
     let allowed = [
         "xe",
         "ye",
@@ -96,11 +90,7 @@ fn outputs_agree_with_the_state_and_each_other() {
     // Near-trim level flight: the body-z load factor is cos θ · g/g0 (the specific force
     // balances gravity), the flight-path angle ≈ 0.
     let nz = x[7].cos() * o.get(Id::Gravity) / 9.80665;
-    assert!(
-        (o.get(Id::Nz) - nz).abs() < 1e-4,
-        "nz {} vs {nz}",
-        o.get(Id::Nz)
-    );
+    assert!((o.get(Id::Nz) - nz).abs() < 1e-4, "nz {} vs {nz}", o.get(Id::Nz));
     assert!((o.get(Id::Nx) - x[7].sin() * o.get(Id::Gravity) / 9.80665).abs() < 1e-4);
     assert!(o.get(Id::GammaA).abs() < 1e-4);
     assert!(
@@ -114,9 +104,7 @@ fn outputs_agree_with_the_state_and_each_other() {
         o.get(Id::Ya) + o.get(Id::Yp),
         o.get(Id::Za) + o.get(Id::Zp),
     );
-    let lift = -dasmat_core::frames::dcm_body_to_airpath(x[1], x[2])
-        .mul_vec(f)
-        .z;
+    let lift = -dasmat_core::frames::dcm_body_to_airpath(x[1], x[2]).mul_vec(f).z;
     assert!(
         (lift / o.get(Id::Weight) - 1.0).abs() < 1e-3,
         "L/W {}",
@@ -128,28 +116,16 @@ fn outputs_agree_with_the_state_and_each_other() {
     assert!((o.get(Id::CL) * o.get(Id::Qdyn) * 23.23 - lift_aero).abs() < 1e-9);
     // Sensors at the c.g. see the c.g. values.
     assert_eq!(o.get(Id::FzS), o.get(Id::Fz));
-    assert!(
-        (o.get(Id::AlphaVane) - x[1]).abs() < 1e-15 && (o.get(Id::BetaVane) - x[2]).abs() < 1e-15
-    );
+    assert!((o.get(Id::AlphaVane) - x[1]).abs() < 1e-15 && (o.get(Id::BetaVane) - x[2]).abs() < 1e-15);
     // Air data at 6000 ft FDC: T = 288.15 − 0.0065·1828.8.
     assert!((o.get(Id::Temperature) - (288.15 - 0.0065 * 1828.8)).abs() < 1e-12);
-    assert!(
-        o.get(Id::Vcas) < 45.0
-            && o.get(Id::Veas) < 45.0
-            && (o.get(Id::Vcas) - o.get(Id::Veas)).abs() < 0.1
-    );
+    assert!(o.get(Id::Vcas) < 45.0 && o.get(Id::Veas) < 45.0 && (o.get(Id::Vcas) - o.get(Id::Veas)).abs() < 0.1);
     // u, v, w recompose V.
     let v = (o.get(Id::U).powi(2) + o.get(Id::Vb).powi(2) + o.get(Id::W).powi(2)).sqrt();
     assert!((v - 45.0).abs() < 1e-12);
     // Energy height and the quaternion.
-    assert!(
-        (o.get(Id::EnergyHeight) - (1828.8 + 45.0f64.powi(2) / (2.0 * o.get(Id::Gravity)))).abs()
-            < 1e-9
-    );
-    let qn: f64 = [Id::Q0, Id::Q1, Id::Q2, Id::Q3]
-        .iter()
-        .map(|&i| o.get(i).powi(2))
-        .sum();
+    assert!((o.get(Id::EnergyHeight) - (1828.8 + 45.0f64.powi(2) / (2.0 * o.get(Id::Gravity)))).abs() < 1e-9);
+    let qn: f64 = [Id::Q0, Id::Q1, Id::Q2, Id::Q3].iter().map(|&i| o.get(i).powi(2)).sum();
     assert!((qn - 1.0).abs() < 1e-15);
     // The body-velocity rates are the derivative of (u, v, w): check by finite differences.
     let h = 1e-6;
@@ -161,12 +137,7 @@ fn outputs_agree_with_the_state_and_each_other() {
     );
     for (rate, val) in [(Id::UDot, Id::U), (Id::VDotB, Id::Vb), (Id::WDot, Id::W)] {
         let fd = (op.get(val) - om.get(val)) / (2.0 * h);
-        assert!(
-            (fd - o.get(rate)).abs() < 1e-7,
-            "{:?}: {fd} vs {}",
-            rate,
-            o.get(rate)
-        );
+        assert!((fd - o.get(rate)).abs() < 1e-7, "{:?}: {fd} vs {}", rate, o.get(rate));
     }
 }
 

@@ -1,8 +1,6 @@
 //! Input-signal generators: shapes, timing, sums, tables and rejected parameters.
 
-use dasmat_core::signals::{
-    InputSignal, PiecewiseLinear, Signal, SignalError, Sum, SweepKind, Term,
-};
+use dasmat_core::signals::{InputSignal, PiecewiseLinear, Signal, SignalError, Sum, SweepKind, Term};
 
 fn at(s: &Signal<f64>, t: f64) -> f64 {
     s.value(t)
@@ -14,22 +12,14 @@ fn step_block_doublet_3211_ramp() {
         t0: 1.0,
         amplitude: 2.0,
     };
-    assert_eq!(
-        [at(&step, 0.999), at(&step, 1.0), at(&step, 50.0)],
-        [0.0, 2.0, 2.0]
-    );
+    assert_eq!([at(&step, 0.999), at(&step, 1.0), at(&step, 50.0)], [0.0, 2.0, 2.0]);
     let block = Signal::Block {
         t0: 1.0,
         width: 2.0,
         amplitude: 0.05,
     };
     assert_eq!(
-        [
-            at(&block, 0.9),
-            at(&block, 1.0),
-            at(&block, 2.99),
-            at(&block, 3.0)
-        ],
+        [at(&block, 0.9), at(&block, 1.0), at(&block, 2.99), at(&block, 3.0)],
         [0.0, 0.05, 0.05, 0.0]
     );
     let d = Signal::Doublet {
@@ -109,15 +99,9 @@ fn sine_and_sweeps() {
 
 #[test]
 fn tables_and_sums() {
-    let tab: PiecewiseLinear<f64, 8> =
-        PiecewiseLinear::from_points(&[(0.0, 0.0), (1.0, 2.0), (3.0, -2.0)]).unwrap();
+    let tab: PiecewiseLinear<f64, 8> = PiecewiseLinear::from_points(&[(0.0, 0.0), (1.0, 2.0), (3.0, -2.0)]).unwrap();
     assert_eq!(
-        [
-            tab.value(-1.0),
-            tab.value(0.5),
-            tab.value(2.0),
-            tab.value(10.0)
-        ],
+        [tab.value(-1.0), tab.value(0.5), tab.value(2.0), tab.value(10.0)],
         [0.0, 1.0, 0.0, -2.0]
     );
     let mut sum: Sum<f64, 4, 8> = Sum::new();
@@ -132,10 +116,7 @@ fn tables_and_sums() {
     assert!((sum.value(0.5) - (-0.05 + 1.0)).abs() < 1e-15);
     assert!((sum.value(1.5) - (-0.05 + 0.0524 + 1.0)).abs() < 1e-15);
     sum.push(Signal::Constant { value: 1.0 }).unwrap();
-    assert_eq!(
-        sum.push(Signal::Constant { value: 1.0 }),
-        Err(SignalError::Full)
-    );
+    assert_eq!(sum.push(Signal::Constant { value: 1.0 }), Err(SignalError::Full));
     assert_eq!(sum.len(), 4);
 }
 
@@ -199,9 +180,7 @@ fn bad_parameters_are_rejected() {
         assert_eq!(sum.push(s), Err(e));
     }
     assert!(sum.is_empty());
-    assert!(SignalError::NotIncreasing(3)
-        .to_string()
-        .contains("point 3"));
+    assert!(SignalError::NotIncreasing(3).to_string().contains("point 3"));
 }
 
 #[test]

@@ -195,14 +195,11 @@ impl<A, B> SumAero<A, B> {
         A: Aerodynamics<S, M>,
         B: Aerodynamics<S, M>,
     {
-        (a.axes() == b.axes() && a.reference_point() == b.reference_point())
-            .then_some(Self { a, b })
+        (a.axes() == b.axes() && a.reference_point() == b.reference_point()).then_some(Self { a, b })
     }
 }
 
-impl<S: Scalar, const M: usize, A: Aerodynamics<S, M>, B: Aerodynamics<S, M>> Aerodynamics<S, M>
-    for SumAero<A, B>
-{
+impl<S: Scalar, const M: usize, A: Aerodynamics<S, M>, B: Aerodynamics<S, M>> Aerodynamics<S, M> for SumAero<A, B> {
     fn axes(&self) -> CoefficientAxes {
         self.a.axes()
     }

@@ -96,9 +96,7 @@ pub struct TableAero<S, const L: usize, const K: usize> {
     pub beta_dot: Coeffs6<S>,
 }
 
-impl<S: Scalar, const L: usize, const K: usize, const M: usize> Aerodynamics<S, M>
-    for TableAero<S, L, K>
-{
+impl<S: Scalar, const L: usize, const K: usize, const M: usize> Aerodynamics<S, M> for TableAero<S, L, K> {
     fn axes(&self) -> CoefficientAxes {
         self.axes
     }

@@ -1,7 +1,4 @@
-use super::{
-    sutherland_viscosity, Atmosphere, AtmosphereError, AtmosphereState, G0, GAMMA_AIR, P0, R_AIR,
-    T0,
-};
+use super::{sutherland_viscosity, Atmosphere, AtmosphereError, AtmosphereState, G0, GAMMA_AIR, P0, R_AIR, T0};
 use crate::Scalar;
 
 /// FDC 1.3's troposphere (`reference/beaver/README.md`):

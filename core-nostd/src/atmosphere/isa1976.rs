@@ -1,6 +1,4 @@
-use super::{
-    sutherland_viscosity, Atmosphere, AtmosphereError, AtmosphereState, G0, GAMMA_AIR, P0, T0,
-};
+use super::{sutherland_viscosity, Atmosphere, AtmosphereError, AtmosphereState, G0, GAMMA_AIR, P0, T0};
 use crate::Scalar;
 
 /// The U.S. Standard Atmosphere 1976 (identical to ICAO ISA below 32 km).
@@ -66,9 +64,7 @@ fn layer_bases() -> [(f64, f64); 7] {
 impl Isa1976 {
     /// The standard atmosphere, with its layer bases computed.
     pub fn new() -> Self {
-        Self {
-            bases: layer_bases(),
-        }
+        Self { bases: layer_bases() }
     }
     /// Geopotential altitude h = r0 H / (r0 + H) (m) of a geometric altitude H (m).
     #[inline]

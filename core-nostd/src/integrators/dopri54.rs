@@ -61,12 +61,7 @@ const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0]
 const A2: [f64; 1] = [1.0 / 5.0];
 const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
 const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
-const A5: [f64; 4] = [
-    19372.0 / 6561.0,
-    -25360.0 / 2187.0,
-    64448.0 / 6561.0,
-    -212.0 / 729.0,
-];
+const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
 const A6: [f64; 5] = [
     9017.0 / 3168.0,
     -355.0 / 33.0,
@@ -136,11 +131,7 @@ impl<S: Scalar> DormandPrince54<S> {
             let sc = self.atol + self.rtol * x[i].abs().max(x5[i].abs());
             sum += (h * e / sc).sq();
         }
-        let err = if N > 0 {
-            (sum / S::c(N as f64)).sqrt()
-        } else {
-            S::ZERO
-        };
+        let err = if N > 0 { (sum / S::c(N as f64)).sqrt() } else { S::ZERO };
         Ok((x5, k[6], err))
     }
 
@@ -177,9 +168,7 @@ impl<S: Scalar> DormandPrince54<S> {
             }
             let last = t + h >= t_end;
             let hs = if last { t_end - t } else { h };
-            let (x5, k7, err) = self
-                .attempt(f, t, &x, &k1, hs)
-                .map_err(AdaptiveError::System)?;
+            let (x5, k7, err) = self.attempt(f, t, &x, &k1, hs).map_err(AdaptiveError::System)?;
             stats.evaluations += 6;
             let factor = if err > S::ZERO {
                 (S::c(0.9) * err.powf(S::c(-0.2))).clamp_to(S::c(0.2), S::c(5.0))

@@ -69,8 +69,7 @@ impl<S: Scalar> Mat3<S> {
     /// det M.
     pub fn determinant(&self) -> S {
         let m = &self.m;
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     }
     /// M⁻¹ by the adjugate, or `None` when |det M| is not above `S::EPSILON` times the size of
@@ -88,9 +87,7 @@ impl<S: Scalar> Mat3<S> {
             return None;
         }
         let inv_det = S::ONE / det;
-        let c = |a: usize, b: usize, c: usize, d: usize| {
-            (m[a][b] * m[c][d] - m[a][d] * m[c][b]) * inv_det
-        };
+        let c = |a: usize, b: usize, c: usize, d: usize| (m[a][b] * m[c][d] - m[a][d] * m[c][b]) * inv_det;
         Some(Self {
             m: [
                 [c(1, 1, 2, 2), -c(0, 1, 2, 2), c(0, 1, 1, 2)],

@@ -4,9 +4,7 @@ use super::state::{ALPHA, BETA, H, P, PHI, PSI, Q, R, RIGID_BODY_STATES, THETA, 
 use super::{envelope_flags as ef, Aircraft, ModelError, RateTermCoupling};
 use crate::aero::{AeroCoefficients, AeroInput, Aerodynamics, CoefficientAxes, Coeffs6};
 use crate::atmosphere::{Atmosphere, AtmosphereState};
-use crate::frames::{
-    datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, EulerTrig,
-};
+use crate::frames::{datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, EulerTrig};
 use crate::mass::{MassModel, MassProperties};
 use crate::math::{Mat3, Vec3};
 use crate::propulsion::{Propulsion, PropulsionInput, PropulsionOutput};
@@ -79,8 +77,7 @@ fn dimensional<S: Scalar>(
     (f, m + arm.cross(f))
 }
 
-impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize>
-    Aircraft<S, Atm, Aero, Prop, Mass, N, M>
+impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
 where
     S: Scalar,
     Atm: Atmosphere<S>,
@@ -90,12 +87,7 @@ where
 {
     /// The state derivatives ẋ = f(x, u, wind).
     #[inline]
-    pub fn derivatives(
-        &self,
-        x: &[S; N],
-        u: &[S; M],
-        wind: &WindInput<S>,
-    ) -> Result<[S; N], ModelError> {
+    pub fn derivatives(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<[S; N], ModelError> {
         self.evaluate(x, u, wind).map(|e| e.xdot)
     }
 
@@ -117,12 +109,7 @@ where
     /// \[1 − eα·Fα̇, −eα·Fβ̇; −eβ·Fα̇, 1 − eβ·Fβ̇\] (α̇, β̇) = (α̇₀, β̇₀), with eα, eβ the rows
     /// of the α̇ and β̇ equations and Fα̇, Fβ̇ the force per unit α̇, β̇.
     #[inline]
-    pub fn evaluate(
-        &self,
-        x: &[S; N],
-        u: &[S; M],
-        wind: &WindInput<S>,
-    ) -> Result<Evaluation<S, N>, ModelError> {
+    pub fn evaluate(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<Evaluation<S, N>, ModelError> {
         #[allow(clippy::let_unit_value)]
         let () = Self::STATE_SIZE_OK;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -167,20 +154,10 @@ where
             qdyn,
             cg: mass.cg,
         };
-        let mut propulsion = self.propulsion.evaluate(
-            &prop_in,
-            u,
-            x_eng,
-            xdot.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []),
-        );
-        let (fp_c, mp_c) = dimensional(
-            &propulsion.coefficients,
-            qs,
-            geo.span,
-            geo.chord,
-            &None,
-            Vec3::ZERO,
-        );
+        let mut propulsion =
+            self.propulsion
+                .evaluate(&prop_in, u, x_eng, xdot.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []));
+        let (fp_c, mp_c) = dimensional(&propulsion.coefficients, qs, geo.span, geo.chord, &None, Vec3::ZERO);
         propulsion.force += fp_c;
         propulsion.moment += mp_c;
 
@@ -217,8 +194,7 @@ where
         let (fbd, mbd) = dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm);
 
         let g = atmosphere.gravity;
-        let gravity_force =
-            Vec3::new(-euler.sth, euler.cth * euler.sphi, euler.cth * euler.cphi).scale(m * g);
+        let gravity_force = Vec3::new(-euler.sth, euler.cth * euler.sphi, euler.cth * euler.cphi).scale(m * g);
         let wind_force = -(wind.rate + omega.cross(wind.velocity)).scale(m);
 
         // Force equations in air-path form; α̇ and β̇ solved exactly.
@@ -305,12 +281,7 @@ where
         if x[H] < env.altitude.0 || x[H] > env.altitude.1 {
             envelope |= ef::ALTITUDE;
         }
-        if self
-            .controls
-            .iter()
-            .zip(u)
-            .any(|(c, &ui)| ui < c.min || ui > c.max)
-        {
+        if self.controls.iter().zip(u).any(|(c, &ui)| ui < c.min || ui > c.max) {
             envelope |= ef::CONTROL;
         }
         Ok(Evaluation {

@@ -30,14 +30,8 @@ pub enum ModelError {
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NonFiniteState(i) => write!(
-                f,
-                "state element {i} is NaN or infinite; check the initial state"
-            ),
-            Self::NonFiniteInput(i) => write!(
-                f,
-                "input element {i} is NaN or infinite; check the input signals"
-            ),
+            Self::NonFiniteState(i) => write!(f, "state element {i} is NaN or infinite; check the initial state"),
+            Self::NonFiniteInput(i) => write!(f, "input element {i} is NaN or infinite; check the input signals"),
             Self::NonFiniteDisturbance => write!(f, "a wind or gust input is NaN or infinite"),
             Self::AirspeedTooLow => write!(
                 f,
@@ -57,10 +51,9 @@ impl fmt::Display for ModelError {
             Self::Atmosphere(crate::atmosphere::AtmosphereError::NotFinite) => {
                 write!(f, "altitude is NaN or infinite")
             }
-            Self::ImplicitAeroSingular => write!(
-                f,
-                "alpha-dot/beta-dot aerodynamics make the force equations singular"
-            ),
+            Self::ImplicitAeroSingular => {
+                write!(f, "alpha-dot/beta-dot aerodynamics make the force equations singular")
+            }
             Self::NonFiniteResult => write!(f, "the model produced a NaN or infinite derivative"),
         }
     }

@@ -184,8 +184,7 @@ pub struct Aircraft<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> {
     pub nav: NavigationAids<S>,
 }
 
-impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize>
-    Aircraft<S, Atm, Aero, Prop, Mass, N, M>
+impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
 where
     S: Scalar,
     Atm: Atmosphere<S>,
@@ -240,11 +239,7 @@ where
         state::STATE_NAMES
             .get(i)
             .copied()
-            .or_else(|| {
-                i.checked_sub(12)
-                    .and_then(|k| self.engine_states.get(k))
-                    .map(|s| s.0)
-            })
+            .or_else(|| i.checked_sub(12).and_then(|k| self.engine_states.get(k)).map(|s| s.0))
             .unwrap_or("?")
     }
 

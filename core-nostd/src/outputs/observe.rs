@@ -2,9 +2,7 @@ use super::{Outputs, SignalId as Id, COUNT};
 use crate::aero::Aerodynamics;
 use crate::airdata::AirData;
 use crate::atmosphere::{Atmosphere, G0, ISA_R, P0, RHO0, T0};
-use crate::frames::{
-    datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, Quaternion,
-};
+use crate::frames::{datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, Quaternion};
 use crate::mass::MassModel;
 use crate::math::Vec3;
 use crate::model::state::{ALPHA, BETA, H, P, PHI, PSI, Q, R, THETA, V, XE, YE};
@@ -12,8 +10,7 @@ use crate::model::{Aircraft, Evaluation};
 use crate::propulsion::Propulsion;
 use crate::Scalar;
 
-impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize>
-    Aircraft<S, Atm, Aero, Prop, Mass, N, M>
+impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
 where
     S: Scalar,
     Atm: Atmosphere<S>,

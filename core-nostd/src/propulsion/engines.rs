@@ -95,11 +95,7 @@ impl<S: Scalar, const M: usize> EngineModel<S, M> for StaticThrust<S> {
         _: &[S],
         _: &mut [S],
     ) -> EngineOutput<S> {
-        let thrust = if running {
-            self.available(input, u)
-        } else {
-            S::ZERO
-        };
+        let thrust = if running { self.available(input, u) } else { S::ZERO };
         EngineOutput {
             thrust,
             power: thrust * input.v,
@@ -185,17 +181,9 @@ pub struct EngineSet<S, E, const NE: usize> {
     pub model: E,
 }
 
-impl<S: Scalar, E: EngineModel<S, M>, const NE: usize, const M: usize> Propulsion<S, M>
-    for EngineSet<S, E, NE>
-{
+impl<S: Scalar, E: EngineModel<S, M>, const NE: usize, const M: usize> Propulsion<S, M> for EngineSet<S, E, NE> {
     const STATES: usize = NE * E::STATES;
-    fn evaluate(
-        &self,
-        input: &PropulsionInput<S>,
-        u: &[S; M],
-        x: &[S],
-        dx: &mut [S],
-    ) -> PropulsionOutput<S> {
+    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], x: &[S], dx: &mut [S]) -> PropulsionOutput<S> {
         let mut out = PropulsionOutput::default();
         let ns = E::STATES;
         for (i, mount) in self.mounts.iter().enumerate() {

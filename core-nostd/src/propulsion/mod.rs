@@ -8,8 +8,7 @@
 mod engines;
 
 pub use engines::{
-    EngineModel, EngineMount, EngineOutput, EngineSet, FeedThroughThrust, FirstOrderThrust,
-    StaticThrust,
+    EngineModel, EngineMount, EngineOutput, EngineSet, FeedThroughThrust, FirstOrderThrust, StaticThrust,
 };
 
 use crate::aero::Coeffs6;
@@ -58,13 +57,7 @@ pub trait Propulsion<S: Scalar, const M: usize> {
     const STATES: usize;
     /// Forces, moments and coefficients, and the time derivatives `dx` of the engine states `x`
     /// (both of length [`Propulsion::STATES`]).
-    fn evaluate(
-        &self,
-        input: &PropulsionInput<S>,
-        u: &[S; M],
-        x: &[S],
-        dx: &mut [S],
-    ) -> PropulsionOutput<S>;
+    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], x: &[S], dx: &mut [S]) -> PropulsionOutput<S>;
 }
 
 /// No propulsion (gliders, ballistic flight, tests).
@@ -73,13 +66,7 @@ pub struct NoPropulsion;
 
 impl<S: Scalar, const M: usize> Propulsion<S, M> for NoPropulsion {
     const STATES: usize = 0;
-    fn evaluate(
-        &self,
-        _: &PropulsionInput<S>,
-        _: &[S; M],
-        _: &[S],
-        _: &mut [S],
-    ) -> PropulsionOutput<S> {
+    fn evaluate(&self, _: &PropulsionInput<S>, _: &[S; M], _: &[S], _: &mut [S]) -> PropulsionOutput<S> {
         PropulsionOutput::default()
     }
 }

@@ -112,24 +112,11 @@ impl<S: Scalar> Signal<S> {
         match *self {
             Self::Constant { value } => fin(&[value]),
             Self::Step { t0, amplitude } => fin(&[t0, amplitude]),
-            Self::Block {
-                t0,
-                width,
-                amplitude,
-            }
-            | Self::Doublet {
-                t0,
-                width,
-                amplitude,
-            } => {
+            Self::Block { t0, width, amplitude } | Self::Doublet { t0, width, amplitude } => {
                 fin(&[t0, width, amplitude])?;
                 pos(width)
             }
-            Self::Multistep3211 {
-                t0,
-                unit,
-                amplitude,
-            } => {
+            Self::Multistep3211 { t0, unit, amplitude } => {
                 fin(&[t0, unit, amplitude])?;
                 pos(unit)
             }
@@ -161,9 +148,8 @@ impl<S: Scalar> Signal<S> {
             } => {
                 fin(&[t0, duration, amplitude, f0, f1])?;
                 pos(duration)?;
-                let bad = f0 < S::ZERO
-                    || f1 < S::ZERO
-                    || (kind == SweepKind::Logarithmic && !(f0 > S::ZERO && f1 > S::ZERO));
+                let bad =
+                    f0 < S::ZERO || f1 < S::ZERO || (kind == SweepKind::Logarithmic && !(f0 > S::ZERO && f1 > S::ZERO));
                 if bad {
                     return Err(SignalError::BadFrequency);
                 }
@@ -208,22 +194,14 @@ impl<S: Scalar> InputSignal<S> for Signal<S> {
                     S::ZERO
                 }
             }
-            Self::Block {
-                t0,
-                width,
-                amplitude,
-            } => {
+            Self::Block { t0, width, amplitude } => {
                 if within(t0, width) {
                     amplitude
                 } else {
                     S::ZERO
                 }
             }
-            Self::Doublet {
-                t0,
-                width,
-                amplitude,
-            } => {
+            Self::Doublet { t0, width, amplitude } => {
                 if within(t0, width) {
                     amplitude
                 } else if within(t0 + width, width) {
@@ -232,11 +210,7 @@ impl<S: Scalar> InputSignal<S> for Signal<S> {
                     S::ZERO
                 }
             }
-            Self::Multistep3211 {
-                t0,
-                unit,
-                amplitude,
-            } => {
+            Self::Multistep3211 { t0, unit, amplitude } => {
                 if !within(t0, S::c(7.0) * unit) {
                     return S::ZERO;
                 }
@@ -285,9 +259,7 @@ impl<S: Scalar> InputSignal<S> for Signal<S> {
                 // φ(τ) = 2π ∫ f: linear f0 τ + (f1 − f0) τ²/(2T); logarithmic
                 // f0 T (r^(τ/T) − 1)/ln r with r = f1/f0 (→ f0 τ as r → 1).
                 let phase = match kind {
-                    SweepKind::Linear => {
-                        two_pi * (f0 * tau + (f1 - f0) * tau * tau / (S::c(2.0) * duration))
-                    }
+                    SweepKind::Linear => two_pi * (f0 * tau + (f1 - f0) * tau * tau / (S::c(2.0) * duration)),
                     SweepKind::Logarithmic => {
                         let lr = (f1 / f0).ln();
                         if lr.abs() < S::c(1e-9) {

@@ -100,12 +100,7 @@ impl<S: Scalar> WindField<S> for ConstantWind<S> {
 ///
 /// The ground velocity is ṙ_e = C_eb (v_air + Vw_b); the rate is
 /// V̇w_b = C_be (∂W/∂t + ∇W ṙ_e) − ω × Vw_b.
-pub fn body_wind<S: Scalar>(
-    sample: &WindSample<S>,
-    c_be: &Mat3<S>,
-    omega: Vec3<S>,
-    v_air: Vec3<S>,
-) -> WindInput<S> {
+pub fn body_wind<S: Scalar>(sample: &WindSample<S>, c_be: &Mat3<S>, omega: Vec3<S>, v_air: Vec3<S>) -> WindInput<S> {
     let vw_b = c_be.mul_vec(sample.velocity);
     let v_ground_e = c_be.tmul_vec(v_air + vw_b);
     let dw_e = sample.time_rate + sample.gradient.mul_vec(v_ground_e);

@@ -101,10 +101,7 @@ fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
 /// Runs the benchmark and prints its figures.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
-        return Err(format!(
-            "--seconds must be between 0 and 600, got {}",
-            a.seconds
-        ));
+        return Err(format!("--seconds must be between 0 and 600, got {}", a.seconds));
     }
     let s = a.seconds;
     let (b64, b32) = (beaver::<f64>(), beaver::<f32>());
@@ -164,17 +161,10 @@ pub fn run(a: &Args) -> Result<(), String> {
     println!("dasmat bench — one core, best of repeated runs over {s} s per figure, operating point: Beaver 45 m/s, 1828.8 m\n");
     for f in &figures {
         let target = match f.target {
-            Some(t) => format!(
-                "(target ≥ {:.0}: {})",
-                t,
-                if f.value >= t { "met" } else { "NOT met" }
-            ),
+            Some(t) => format!("(target ≥ {:.0}: {})", t, if f.value >= t { "met" } else { "NOT met" }),
             None => String::new(),
         };
-        println!(
-            "  {:<40} {:>14.0} {:<6} {}",
-            f.label, f.value, f.unit, target
-        );
+        println!("  {:<40} {:>14.0} {:<6} {}", f.label, f.value, f.unit, target);
     }
     Ok(())
 }

@@ -22,10 +22,7 @@ pub fn run(a: &Args) -> Result<(), String> {
     };
     if let Some(want) = &a.group {
         if !groups.contains(&want.as_str()) {
-            return Err(format!(
-                "unknown group `{want}`; the groups are: {}",
-                groups.join(", ")
-            ));
+            return Err(format!("unknown group `{want}`; the groups are: {}", groups.join(", ")));
         }
     }
     let chosen: Vec<_> = SIGNALS
@@ -37,10 +34,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             .iter()
             .map(|s| serde_json::json!({"name": s.name, "unit": s.unit, "group": s.group.name(), "description": s.description}))
             .collect();
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
-        );
+        println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
         return Ok(());
     }
     let mut last = "";

@@ -46,11 +46,5 @@ pub const BETA_DOT: [f64; 6] = [0.0, -0.1600, 0.0, 0.0, 0.0, 0.0];
 
 /// The Beaver's aerodynamic model in scalar type `S`.
 pub fn model<S: Scalar>() -> PolynomialAero<S, TERMS> {
-    PolynomialAero::from_table(
-        CoefficientAxes::Body,
-        Vec3::ZERO,
-        &TABLE,
-        [0.0; 6],
-        BETA_DOT,
-    )
+    PolynomialAero::from_table(CoefficientAxes::Body, Vec3::ZERO, &TABLE, [0.0; 6], BETA_DOT)
 }

@@ -18,9 +18,7 @@ use crate::aero::PolynomialAero;
 use crate::atmosphere::FdcAtmosphere;
 use crate::mass::{ConstantMass, MassProperties};
 use crate::math::Vec3;
-use crate::model::{
-    Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations,
-};
+use crate::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations};
 use crate::Scalar;
 
 /// Indices of the Beaver's control inputs.
@@ -45,15 +43,8 @@ pub const NX: usize = 12;
 pub const NU: usize = 6;
 
 /// The Beaver as a generic aircraft.
-pub type Beaver<S> = Aircraft<
-    S,
-    FdcAtmosphere,
-    PolynomialAero<S, { aero::TERMS }>,
-    BeaverPowerplant,
-    ConstantMass<S>,
-    NX,
-    NU,
->;
+pub type Beaver<S> =
+    Aircraft<S, FdcAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverPowerplant, ConstantMass<S>, NX, NU>;
 
 /// Mean aerodynamic chord c̄ (m).
 pub const CHORD: f64 = 1.5875;

@@ -36,13 +36,7 @@ impl BeaverPowerplant {
 impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverPowerplant {
     const STATES: usize = 0;
     #[inline]
-    fn evaluate(
-        &self,
-        input: &PropulsionInput<S>,
-        u: &[S; M],
-        _: &[S],
-        _: &mut [S],
-    ) -> PropulsionOutput<S> {
+    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], _: &[S], _: &mut [S]) -> PropulsionOutput<S> {
         let n = u.get(N).copied().unwrap_or(S::ZERO);
         let pz = u.get(PZ).copied().unwrap_or(S::ZERO);
         let rho = input.atmosphere.density;
