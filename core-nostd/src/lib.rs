@@ -15,6 +15,9 @@
 //! | [`outputs`] | observation outputs and their static signal catalogue |
 //! | [`integrators`] | Euler, RK4, Dormand–Prince 5(4) |
 //! | [`signals`] | input-signal generators |
+//! | [`trim`] | steady flight: wings level, turns, pull-up, roll |
+//! | [`linearize`] | A, B, C, D (and wind-input matrices) by central differences |
+//! | [`modes`] | eigenvalues, eigenvectors and the classic modes |
 //!
 //! Units are SI with angles in radians throughout, except where an aircraft's own inputs say
 //! otherwise (the Beaver's engine speed in RPM and manifold pressure in inches of mercury).
@@ -30,13 +33,16 @@ pub mod airdata;
 pub mod atmosphere;
 pub mod frames;
 pub mod integrators;
+pub mod linearize;
 pub mod mass;
 pub mod math;
 pub mod model;
+pub mod modes;
 pub mod outputs;
 pub mod propulsion;
 mod scalar;
 pub mod signals;
+pub mod trim;
 pub mod turbulence;
 pub mod wind;
 

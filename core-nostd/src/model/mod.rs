@@ -152,6 +152,19 @@ pub enum RateTermCoupling {
     FdcVdot,
 }
 
+/// Which control inputs a trim solves for (indices into the control vector).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TrimControls {
+    /// The pitch control (elevator).
+    pub elevator: usize,
+    /// The roll control (aileron).
+    pub aileron: usize,
+    /// The yaw control (rudder).
+    pub rudder: usize,
+    /// The power control (throttle, manifold pressure), if the aircraft has one.
+    pub power: Option<usize>,
+}
+
 /// A generic aircraft: `N` states (12 rigid-body + engine states), `M` control inputs.
 #[derive(Clone, Copy, Debug)]
 pub struct Aircraft<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> {
@@ -178,6 +191,8 @@ pub struct Aircraft<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> {
     /// Smallest true airspeed at which the equations are evaluated at all (m/s); below it the
     /// evaluation is an error.
     pub min_airspeed: S,
+    /// The controls a trim solves for; `None` for aircraft that cannot be trimmed.
+    pub trim_controls: Option<TrimControls>,
     /// Sensor locations.
     pub sensors: SensorLocations<S>,
     /// Navigation aids.
@@ -219,6 +234,7 @@ where
             envelope: Envelope::unlimited(),
             rate_term_coupling: RateTermCoupling::Exact,
             min_airspeed: S::ONE,
+            trim_controls: None,
             sensors: SensorLocations::default(),
             nav: NavigationAids::default(),
         }

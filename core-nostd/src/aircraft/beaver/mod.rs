@@ -18,7 +18,7 @@ use crate::aero::PolynomialAero;
 use crate::atmosphere::FdcAtmosphere;
 use crate::mass::{ConstantMass, MassProperties};
 use crate::math::Vec3;
-use crate::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations};
+use crate::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations, TrimControls};
 use crate::Scalar;
 
 /// Indices of the Beaver's control inputs.
@@ -129,6 +129,12 @@ pub fn beaver<S: Scalar>() -> Beaver<S> {
         },
         rate_term_coupling: RateTermCoupling::FdcVdot,
         min_airspeed: S::c(1.0),
+        trim_controls: Some(TrimControls {
+            elevator: inputs::DELTA_E,
+            aileron: inputs::DELTA_A,
+            rudder: inputs::DELTA_R,
+            power: Some(inputs::PZ),
+        }),
         sensors: SensorLocations::default(),
         nav: NavigationAids::default(),
     }
