@@ -26,6 +26,8 @@
 // `!(x > y)` is the deliberate NaN-catching form of every range check here: it is true for NaN,
 // where `x <= y` would be false and let NaN through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Matrix code indexes rows and columns the way the equations are written.
+#![allow(clippy::needless_range_loop)]
 
 pub mod aero;
 pub mod aircraft;

@@ -57,7 +57,11 @@ pub struct LinearModel<S, const N: usize, const M: usize, const P: usize> {
 }
 
 fn wind_from<S: Scalar>(w: &[S; WIND_INPUTS]) -> WindInput<S> {
-    WindInput { velocity: Vec3::new(w[0], w[1], w[2]), rate: Vec3::new(w[3], w[4], w[5]), rotary: Vec3::ZERO }
+    WindInput {
+        velocity: Vec3::new(w[0], w[1], w[2]),
+        rate: Vec3::new(w[3], w[4], w[5]),
+        rotary: Vec3::ZERO,
+    }
 }
 
 impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
@@ -94,7 +98,13 @@ where
         u0: &[S; M],
         outputs: [SignalId; P],
     ) -> Result<LinearModel<S, N, M, P>, ModelError> {
-        self.linearize_with_step(x0, u0, &[S::ZERO; WIND_INPUTS], outputs, S::EPSILON.powf(S::c(1.0 / 3.0)))
+        self.linearize_with_step(
+            x0,
+            u0,
+            &[S::ZERO; WIND_INPUTS],
+            outputs,
+            S::EPSILON.powf(S::c(1.0 / 3.0)),
+        )
     }
 
     /// Linearizes about (x0, u0, w0) with relative step `step` (see the module docs).
@@ -127,7 +137,10 @@ where
             let hj = h(x0[j]);
             xp[j] += hj;
             xm[j] -= hj;
-            let ((fp, yp), (fm, ym)) = (self.f_and_y(&xp, u0, w0, &outputs)?, self.f_and_y(&xm, u0, w0, &outputs)?);
+            let ((fp, yp), (fm, ym)) = (
+                self.f_and_y(&xp, u0, w0, &outputs)?,
+                self.f_and_y(&xm, u0, w0, &outputs)?,
+            );
             let inv = S::ONE / (xp[j] - xm[j]);
             for i in 0..N {
                 lin.a[i][j] = (fp[i] - fm[i]) * inv;
@@ -141,7 +154,10 @@ where
             let hj = h(u0[j]);
             up[j] += hj;
             um[j] -= hj;
-            let ((fp, yp), (fm, ym)) = (self.f_and_y(x0, &up, w0, &outputs)?, self.f_and_y(x0, &um, w0, &outputs)?);
+            let ((fp, yp), (fm, ym)) = (
+                self.f_and_y(x0, &up, w0, &outputs)?,
+                self.f_and_y(x0, &um, w0, &outputs)?,
+            );
             let inv = S::ONE / (up[j] - um[j]);
             for i in 0..N {
                 lin.b[i][j] = (fp[i] - fm[i]) * inv;
@@ -155,7 +171,10 @@ where
             let hj = h(w0[j]);
             wp[j] += hj;
             wm[j] -= hj;
-            let ((fp, yp), (fm, ym)) = (self.f_and_y(x0, u0, &wp, &outputs)?, self.f_and_y(x0, u0, &wm, &outputs)?);
+            let ((fp, yp), (fm, ym)) = (
+                self.f_and_y(x0, u0, &wp, &outputs)?,
+                self.f_and_y(x0, u0, &wm, &outputs)?,
+            );
             let inv = S::ONE / (wp[j] - wm[j]);
             for i in 0..N {
                 lin.e[i][j] = (fp[i] - fm[i]) * inv;
@@ -171,7 +190,11 @@ where
 impl<S: Scalar, const N: usize, const M: usize, const P: usize> LinearModel<S, N, M, P> {
     /// The sub-model of the chosen states and controls: (A[states, states], B[states, inputs]).
     /// Indices out of range give zero rows/columns.
-    pub fn select<const R: usize, const Q: usize>(&self, states: [usize; R], inputs: [usize; Q]) -> ([[S; R]; R], [[S; Q]; R]) {
+    pub fn select<const R: usize, const Q: usize>(
+        &self,
+        states: [usize; R],
+        inputs: [usize; Q],
+    ) -> ([[S; R]; R], [[S; Q]; R]) {
         let at = |i: usize, j: usize| self.a.get(i).and_then(|r| r.get(j)).copied().unwrap_or(S::ZERO);
         let bt = |i: usize, j: usize| self.b.get(i).and_then(|r| r.get(j)).copied().unwrap_or(S::ZERO);
         (

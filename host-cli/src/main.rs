@@ -2,7 +2,9 @@
 //!
 //! Subcommands live in `commands/`, one file each.
 
+mod aircraft;
 mod commands;
+mod files;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,15 +26,35 @@ enum Command {
     /// Measure the speed of the core: derivative evaluations and RK4 steps per second, f64 and
     /// f32, on one core.
     Bench(commands::bench::Args),
+    /// Trim the aircraft for steady flight (wings level, climbing, turning, pulling up, rolling);
+    /// one condition with a report and an operating-point file, or a sweep to CSV.
+    #[command(allow_negative_numbers = true)]
+    Trim(commands::trim::Args),
+    /// Linearize about a trim or a saved operating point: A, B, C, D, the decoupled models and
+    /// the modes; saved as JSON and CSV matrices.
+    #[command(allow_negative_numbers = true)]
+    Linearize(commands::linearize::Args),
+    /// Print the modes of a saved linear model (from `dasmat linearize --out`).
+    Modes(commands::modes::Args),
     /// List the observation outputs of the signal catalogue (name, unit, group, description).
     Signals(commands::signals::Args),
 }
 
 fn main() -> ExitCode {
+    // Piped into `head` and the like, stop quietly when the reader goes away instead of failing
+    // on the broken pipe.
+    #[cfg(unix)]
+    // SAFETY: restoring the default action of SIGPIPE at start-up, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench(a) => commands::bench::run(&a),
         Command::Signals(a) => commands::signals::run(&a),
+        Command::Trim(a) => commands::trim::run(&a),
+        Command::Linearize(a) => commands::linearize::run(&a),
+        Command::Modes(a) => commands::modes::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -87,3 +87,63 @@ pub fn have_program(program: &str) -> bool {
         .output()
         .is_ok_and(|o| o.status.success())
 }
+
+/// The `dasmat` binary, built once per test process (debug profile, the workspace's target
+/// folder). Tests run it as a user would.
+pub fn dasmat_bin() -> PathBuf {
+    static BIN: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BIN.get_or_init(|| {
+        let root = workspace_root();
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let out = std::process::Command::new(cargo)
+            .current_dir(&root)
+            .args([
+                "build",
+                "--quiet",
+                "-p",
+                "dasmat",
+                "--bin",
+                "dasmat",
+                "--message-format",
+                "short",
+            ])
+            .output()
+            .expect("run cargo build for dasmat");
+        assert!(
+            out.status.success(),
+            "building dasmat failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let target = std::env::var_os("CARGO_TARGET_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| root.join("target"));
+        let bin = target
+            .join("debug")
+            .join(if cfg!(windows) { "dasmat.exe" } else { "dasmat" });
+        assert!(bin.is_file(), "dasmat binary not found at {}", bin.display());
+        bin
+    })
+    .clone()
+}
+
+/// Runs `dasmat ARGS` in `dir`; returns (exit success, stdout, stderr).
+pub fn run_dasmat(dir: &std::path::Path, args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(dasmat_bin())
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("run dasmat");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A fresh, empty folder for one test's files, under the target folder.
+pub fn scratch_dir(name: &str) -> PathBuf {
+    let dir = workspace_root().join("target").join("test-scratch").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create scratch folder");
+    dir
+}

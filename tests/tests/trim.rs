@@ -40,8 +40,16 @@ fn cruise_trim_matches_fdc() {
     let ac = beaver::<f64>();
     let t = ac.trim(&cruise()).unwrap();
     // FDC (cr4560.lin, Nelder–Mead, ~1e-6 rad tolerance).
-    let fdc = [("alpha", t.x[1], 0.14438876), ("theta", t.x[7], 0.14438876), ("beta", t.x[2], -0.01471330)];
-    let fdc_u = [("deltae", t.u[0], -0.04252208), ("deltaa", t.u[1], 0.00914145), ("deltar", t.u[2], -0.04597138)];
+    let fdc = [
+        ("alpha", t.x[1], 0.14438876),
+        ("theta", t.x[7], 0.14438876),
+        ("beta", t.x[2], -0.01471330),
+    ];
+    let fdc_u = [
+        ("deltae", t.u[0], -0.04252208),
+        ("deltaa", t.u[1], 0.00914145),
+        ("deltar", t.u[2], -0.04597138),
+    ];
     for (name, got, want) in fdc.iter().chain(fdc_u.iter()) {
         assert!((got - want).abs() < 1e-5, "{name}: {got} vs FDC {want}");
     }
@@ -51,7 +59,10 @@ fn cruise_trim_matches_fdc() {
     }
     assert_eq!((t.x[3], t.x[4], t.x[5], t.x[6], t.x[8]), (0.0, 0.0, 0.0, 0.0, 0.0));
     assert!(t.iterations < 10 && t.max_residual < 1e-10);
-    println!("cruise trim: {} iterations, {} evaluations, residual {:.1e}", t.iterations, t.evaluations, t.max_residual);
+    println!(
+        "cruise trim: {} iterations, {} evaluations, residual {:.1e}",
+        t.iterations, t.evaluations, t.max_residual
+    );
 }
 
 #[test]
@@ -96,7 +107,10 @@ fn climb_with_gamma_given_and_with_power_given() {
 fn coordinated_turn_holds_turn_rate_and_altitude() {
     let ac = beaver::<f64>();
     let mut req = cruise();
-    req.kind = TrimKind::Turn { turn: Turn::Rate(0.1), sideslip: None };
+    req.kind = TrimKind::Turn {
+        turn: Turn::Rate(0.1),
+        sideslip: None,
+    };
     let t = ac.trim(&req).unwrap();
     let e = ac.evaluate(&t.x, &t.u, &WindInput::CALM).unwrap();
     assert!((e.xdot[6] - 0.1).abs() < 1e-12, "psidot {}", e.xdot[6]);
@@ -118,7 +132,10 @@ fn coordinated_turn_holds_turn_rate_and_altitude() {
 fn turn_by_radius_at_given_sideslip() {
     let ac = beaver::<f64>();
     let mut req = cruise();
-    req.kind = TrimKind::Turn { turn: Turn::Radius(-400.0), sideslip: Some(0.02) };
+    req.kind = TrimKind::Turn {
+        turn: Turn::Radius(-400.0),
+        sideslip: Some(0.02),
+    };
     let t = ac.trim(&req).unwrap();
     assert_eq!(t.x[2], 0.02);
     assert!((t.turn_rate + 45.0 / 400.0).abs() < 1e-12 && t.x[8] < 0.0, "left turn");
@@ -143,8 +160,22 @@ fn pull_up_and_rolls_are_exact_instantaneous_trims() {
     let ac = beaver::<f64>();
     let cases = [
         (TrimKind::PullUp { q: 0.05 }, 4, 0.05),
-        (TrimKind::Roll { p: 0.1, axis: RollAxis::Body }, 3, 0.1),
-        (TrimKind::Roll { p: 0.1, axis: RollAxis::Stability }, 3, f64::NAN),
+        (
+            TrimKind::Roll {
+                p: 0.1,
+                axis: RollAxis::Body,
+            },
+            3,
+            0.1,
+        ),
+        (
+            TrimKind::Roll {
+                p: 0.1,
+                axis: RollAxis::Stability,
+            },
+            3,
+            f64::NAN,
+        ),
     ];
     for (kind, rate_state, rate) in cases {
         let mut req = cruise();
@@ -160,7 +191,10 @@ fn pull_up_and_rolls_are_exact_instantaneous_trims() {
         assert!(dev < 0.05 * rate, "{kind:?}: rate deviates {dev}");
     }
     let mut req = cruise();
-    req.kind = TrimKind::Roll { p: 0.1, axis: RollAxis::Stability };
+    req.kind = TrimKind::Roll {
+        p: 0.1,
+        axis: RollAxis::Stability,
+    };
     let t = ac.trim(&req).unwrap();
     // About the stability axis: r/p = tan α.
     assert!((t.x[5] / t.x[3] - t.x[1].tan()).abs() < 1e-12);
@@ -216,14 +250,20 @@ fn infeasible_requests_are_clear_errors() {
     bad.airspeed = Airspeed::Tas(-45.0);
     assert_eq!(ac.trim(&bad), Err(TrimError::Airspeed));
     let mut bad = cruise();
-    bad.kind = TrimKind::Turn { turn: Turn::Radius(0.0), sideslip: None };
+    bad.kind = TrimKind::Turn {
+        turn: Turn::Radius(0.0),
+        sideslip: None,
+    };
     assert!(matches!(ac.trim(&bad), Err(TrimError::BadRequest(_))));
     let mut bad = cruise();
     bad.altitude = 9000.0;
     assert!(matches!(ac.trim(&bad), Err(TrimError::OutsideEnvelope { .. })));
     let mut bad = cruise();
     bad.max_iterations = 1;
-    assert!(matches!(ac.trim(&bad), Err(TrimError::NotConverged { iterations: 1, .. })));
+    assert!(matches!(
+        ac.trim(&bad),
+        Err(TrimError::NotConverged { iterations: 1, .. })
+    ));
     // Too tight for f64: converges as far as rounding allows, then says so.
     let mut bad = cruise();
     bad.tolerance = 1e-30;

@@ -158,7 +158,10 @@ pub fn eigenvalues<const N: usize>(a: &[[f64; N]; N]) -> Result<[Complex; N], Ei
         }
         // Shifts: the eigenvalues of the trailing 2×2 block (implicitly), or exceptional
         // shifts every tenth iteration to break cycles.
-        let (mut s, mut t) = (h[u - 1][u - 1] + h[u][u], h[u - 1][u - 1] * h[u][u] - h[u - 1][u] * h[u][u - 1]);
+        let (mut s, mut t) = (
+            h[u - 1][u - 1] + h[u][u],
+            h[u - 1][u - 1] * h[u][u] - h[u - 1][u] * h[u][u - 1],
+        );
         if iter % 10 == 0 {
             let w = h[u][u - 1].abs() + h[u - 1][u - 2].abs();
             s = 1.5 * w + h[u][u];

@@ -69,7 +69,7 @@ pub struct Mode<const N: usize> {
     pub oscillatory: bool,
     /// Natural frequency ωn = |λ| (rad/s).
     pub natural_frequency: f64,
-    /// Damping ratio ζ = −σ/ωn (-).
+    /// Damping ratio ζ = −σ/ωn (-); for real modes +1 (stable) or −1 (unstable), 0 if neutral.
     pub damping: f64,
     /// Period 2π/ω (s), oscillatory modes only.
     pub period: Option<f64>,
@@ -135,7 +135,11 @@ fn masked<const N: usize>(a: &[[f64; N]; N], keep: &[bool; N]) -> [[f64; N]; N] 
 }
 
 /// Kinds of the eigenvalues of a decoupled (longitudinal or lateral) system.
-fn classify_decoupled<const N: usize>(ev: &[Complex; N], keep: &[bool; N], longitudinal: bool) -> [(Complex, ModeKind); N] {
+fn classify_decoupled<const N: usize>(
+    ev: &[Complex; N],
+    keep: &[bool; N],
+    longitudinal: bool,
+) -> [(Complex, ModeKind); N] {
     let active = keep.iter().filter(|k| **k).count();
     // The masked-out states contribute exact zeros: drop that many of the smallest |λ|.
     let mut order: [usize; N] = core::array::from_fn(|i| i);
@@ -181,7 +185,11 @@ fn classify_decoupled<const N: usize>(ev: &[Complex; N], keep: &[bool; N], longi
         let kind = if longitudinal {
             // The slowest real longitudinal root is the height mode; faster ones are a split
             // short period or phugoid.
-            if rank + 1 == nr { ModeKind::Height } else { ModeKind::LongitudinalReal }
+            if rank + 1 == nr {
+                ModeKind::Height
+            } else {
+                ModeKind::LongitudinalReal
+            }
         } else if rank == 0 {
             ModeKind::RollSubsidence
         } else if rank + 1 == nr {
@@ -233,7 +241,10 @@ pub fn analyse<const N: usize>(a: &[[f64; N]; N]) -> Result<Modes<N>, EigenError
         let oscillatory = l.im > 0.0;
         let (kind, v) = if zeros_left > 0 && !oscillatory && l.abs() <= 1e-12 * scale {
             zeros_left -= 1;
-            let j = (0..N).filter(|&j| removed[j]).nth(removed.iter().filter(|r| **r).count() - zeros_left - 1).unwrap_or(0);
+            let j = (0..N)
+                .filter(|&j| removed[j])
+                .nth(removed.iter().filter(|r| **r).count() - zeros_left - 1)
+                .unwrap_or(0);
             let mut v = [Complex::ZERO; N];
             if let Some(c) = v.get_mut(j) {
                 *c = Complex::new(1.0, 0.0);
@@ -274,7 +285,9 @@ pub fn analyse<const N: usize>(a: &[[f64; N]; N]) -> Result<Modes<N>, EigenError
                 eigenvalue: l,
                 oscillatory,
                 natural_frequency: wn,
-                damping: if oscillatory && wn > 0.0 {
+                damping: if neutral {
+                    0.0
+                } else if oscillatory && wn > 0.0 {
                     -l.re / wn
                 } else if l.re < 0.0 {
                     1.0

@@ -132,7 +132,11 @@ impl<S: Scalar, const M: usize> TrimRequest<S, M> {
     /// Wings-level flight at true airspeed `v` (m/s), altitude `h` (m), flight-path angle
     /// `gamma` (rad), heading 0, with the given controls; tolerance 1e-12 in f64 (1e-4 in f32).
     pub fn level(v: S, h: S, gamma: S, controls: [S; M]) -> Self {
-        let tolerance = if S::EPSILON < S::c(1e-10) { S::c(1e-12) } else { S::c(1e-4) };
+        let tolerance = if S::EPSILON < S::c(1e-10) {
+            S::c(1e-12)
+        } else {
+            S::c(1e-4)
+        };
         Self {
             airspeed: Airspeed::Tas(v),
             altitude: h,
@@ -281,9 +285,14 @@ where
     /// Trims the aircraft for `req` (see the [module docs](crate::trim)).
     pub fn trim(&self, req: &TrimRequest<S, M>) -> Result<TrimResult<S, N, M>, TrimError> {
         let tc = self.trim_controls.ok_or(TrimError::NoTrimControls)?;
-        for idx in [Some(tc.elevator), Some(tc.aileron), Some(tc.rudder), tc.power].into_iter().flatten() {
+        for idx in [Some(tc.elevator), Some(tc.aileron), Some(tc.rudder), tc.power]
+            .into_iter()
+            .flatten()
+        {
             if idx >= M {
-                return Err(TrimError::BadRequest("a trim control index is beyond the control vector"));
+                return Err(TrimError::BadRequest(
+                    "a trim control index is beyond the control vector",
+                ));
             }
         }
         let fin = |v: S| v.is_finite();
@@ -293,7 +302,10 @@ where
         if !(req.tolerance > S::ZERO) || req.max_iterations == 0 {
             return Err(TrimError::BadRequest("tolerance and iteration limit must be positive"));
         }
-        let atm = self.atmosphere.at(req.altitude).map_err(|e| TrimError::Model(ModelError::Atmosphere(e)))?;
+        let atm = self
+            .atmosphere
+            .at(req.altitude)
+            .map_err(|e| TrimError::Model(ModelError::Atmosphere(e)))?;
         let v = match req.airspeed {
             Airspeed::Tas(v) => v,
             Airspeed::Eas(v) => tas_from_eas(v, &atm),
@@ -319,10 +331,14 @@ where
         }
         match (req.flight_path, tc.power) {
             (FlightPath::Gamma(g), _) if !(g.is_finite() && g.abs() < S::c(1.5)) => {
-                return Err(TrimError::BadRequest("flight-path angle must be finite and within ±86 deg"))
+                return Err(TrimError::BadRequest(
+                    "flight-path angle must be finite and within ±86 deg",
+                ))
             }
             (FlightPath::Gamma(_), None) => {
-                return Err(TrimError::BadRequest("the aircraft has no power control: give the power (glide), not gamma"))
+                return Err(TrimError::BadRequest(
+                    "the aircraft has no power control: give the power (glide), not gamma",
+                ))
             }
             (FlightPath::Power(_), None) => {
                 return Err(TrimError::BadRequest("the aircraft has no power control to set"));
@@ -336,7 +352,9 @@ where
                 Turn::Radius(r) => r.is_finite() && r.abs() > S::ZERO,
             };
             if !ok || sideslip.is_some_and(|b| !(b.abs() < S::c(1.5))) {
-                return Err(TrimError::BadRequest("turn rate/radius must be finite (radius non-zero), sideslip within ±86 deg"));
+                return Err(TrimError::BadRequest(
+                    "turn rate/radius must be finite (radius non-zero), sideslip within ±86 deg",
+                ));
             }
         }
 
@@ -357,7 +375,13 @@ where
         };
         let first_control = n;
         n += 3;
-        let layout = Layout { beta, phi, power_or_gamma: n, engines: n + 1, n: n + 1 + engines };
+        let layout = Layout {
+            beta,
+            phi,
+            power_or_gamma: n,
+            engines: n + 1,
+            n: n + 1 + engines,
+        };
         if layout.n > MAX_UNKNOWNS {
             return Err(TrimError::BadRequest("too many engine states for the trim solver"));
         }
@@ -417,16 +441,26 @@ where
             };
             let theta = pitch_for_flight_path(alpha, beta, phi, gamma).ok_or(TrimError::FlightPathInfeasible)?;
             let turn_rate = match req.kind {
-                TrimKind::Turn { turn: Turn::Rate(w), .. } => w,
-                TrimKind::Turn { turn: Turn::Radius(r), .. } => v * gamma.cos() / r,
+                TrimKind::Turn {
+                    turn: Turn::Rate(w), ..
+                } => w,
+                TrimKind::Turn {
+                    turn: Turn::Radius(r), ..
+                } => v * gamma.cos() / r,
                 _ => S::ZERO,
             };
             let (p, q, r) = match req.kind {
                 TrimKind::WingsLevel => (S::ZERO, S::ZERO, S::ZERO),
                 TrimKind::Turn { .. } => body_rates(turn_rate, theta, phi),
                 TrimKind::PullUp { q } => (S::ZERO, q, S::ZERO),
-                TrimKind::Roll { p, axis: RollAxis::Body } => (p, S::ZERO, S::ZERO),
-                TrimKind::Roll { p, axis: RollAxis::Stability } => (p * alpha.cos(), S::ZERO, p * alpha.sin()),
+                TrimKind::Roll {
+                    p,
+                    axis: RollAxis::Body,
+                } => (p, S::ZERO, S::ZERO),
+                TrimKind::Roll {
+                    p,
+                    axis: RollAxis::Stability,
+                } => (p * alpha.cos(), S::ZERO, p * alpha.sin()),
             };
             let mut x = [S::ZERO; N];
             x[V] = v;
@@ -454,19 +488,23 @@ where
                 r[k] = (e.aero_force.y + e.propulsion.force.y) / e.mass.mass;
                 k += 1;
             }
-            for j in 0..engines {
-                r[k + j] = e.xdot[RIGID_BODY_STATES + j];
+            for (dst, src) in r.iter_mut().skip(k).zip(e.xdot.iter().skip(RIGID_BODY_STATES)) {
+                *dst = *src;
             }
             Ok(r)
         };
-        let (z, stats) = solve(&residual, z, &typical, layout.n, req.tolerance, req.max_iterations).map_err(|e| match e {
-            SolveError::System(e) => e,
-            SolveError::NotConverged { iterations, residual } => TrimError::NotConverged { iterations, residual },
-        })?;
+        let (z, stats) =
+            solve(&residual, z, &typical, layout.n, req.tolerance, req.max_iterations).map_err(|e| match e {
+                SolveError::System(e) => e,
+                SolveError::NotConverged { iterations, residual } => TrimError::NotConverged { iterations, residual },
+            })?;
         let (x, u, gamma, turn_rate) = build(&z)?;
         let e = self.evaluate(&x, &u, &WindInput::CALM).map_err(TrimError::Model)?;
         if x[ALPHA] > env.alpha.1 && !req.allow_outside_envelope {
-            return Err(TrimError::Stall { alpha: x[ALPHA].to_f64(), limit: env.alpha.1.to_f64() });
+            return Err(TrimError::Stall {
+                alpha: x[ALPHA].to_f64(),
+                limit: env.alpha.1.to_f64(),
+            });
         }
         for (i, c) in self.controls.iter().enumerate() {
             if u[i] < c.min || u[i] > c.max {

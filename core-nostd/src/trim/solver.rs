@@ -35,7 +35,9 @@ pub struct SolveStats {
 type Vector<S> = [S; MAX_UNKNOWNS];
 
 fn max_abs<S: Scalar>(r: &Vector<S>, n: usize) -> S {
-    r.iter().take(n).fold(S::ZERO, |m, v| if v.abs() > m || !v.is_finite() { v.abs() } else { m })
+    r.iter()
+        .take(n)
+        .fold(S::ZERO, |m, v| if v.abs() > m || !v.is_finite() { v.abs() } else { m })
 }
 
 fn norm2<S: Scalar>(r: &Vector<S>, n: usize) -> S {
@@ -70,7 +72,10 @@ pub fn solve<S: Scalar, E>(
             return Ok((z, stats));
         }
         if stats.iterations >= max_iterations {
-            return Err(SolveError::NotConverged { iterations: stats.iterations, residual: worst.to_f64() });
+            return Err(SolveError::NotConverged {
+                iterations: stats.iterations,
+                residual: worst.to_f64(),
+            });
         }
         stats.iterations += 1;
         // Central-difference Jacobian.
@@ -113,7 +118,10 @@ pub fn solve<S: Scalar, E>(
         // Levenberg–Marquardt fallback.
         while !accepted {
             if lambda > S::c(1e12) {
-                return Err(SolveError::NotConverged { iterations: stats.iterations, residual: max_abs(&res, n).to_f64() });
+                return Err(SolveError::NotConverged {
+                    iterations: stats.iterations,
+                    residual: max_abs(&res, n).to_f64(),
+                });
             }
             let mut jtj = [[S::ZERO; MAX_UNKNOWNS]; MAX_UNKNOWNS];
             let mut g = [S::ZERO; MAX_UNKNOWNS];

@@ -5,6 +5,7 @@
 
 use dasmat_core::aircraft::beaver::{beaver, Beaver, NU, NX};
 use dasmat_core::integrators::rk4_step;
+use dasmat_core::trim::TrimRequest;
 use dasmat_core::wind::WindInput;
 use dasmat_core::Scalar;
 use std::hint::black_box;
@@ -27,7 +28,16 @@ struct Figure {
     label: &'static str,
     value: f64,
     unit: &'static str,
-    target: Option<f64>,
+    target: Option<Target>,
+}
+
+/// A target a figure should meet.
+#[derive(Clone, Copy)]
+enum Target {
+    /// At least this.
+    AtLeast(f64),
+    /// At most this.
+    AtMost(f64),
 }
 
 /// Runs `work(n)` (which does n operations) for about `seconds`, in repetitions, and returns
@@ -98,6 +108,27 @@ fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
     })
 }
 
+/// Microseconds per trim of the cruise condition (from the default initial guess).
+fn trim_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
+    let req = TrimRequest::level(45.0, 1828.8, 0.0, [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0]);
+    1e6 / rate(seconds, |n| {
+        for _ in 0..n {
+            black_box(ac.trim(black_box(&req)).ok());
+        }
+    })
+}
+
+/// Microseconds per linearization (A 12×12, B 12×6 and the 12×6 wind-input matrix) about the
+/// cruise trim.
+fn linearize_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
+    let (x, u) = cruise::<f64>();
+    1e6 / rate(seconds, |n| {
+        for _ in 0..n {
+            black_box(ac.linearize(black_box(&x), &u, []).ok());
+        }
+    })
+}
+
 /// Runs the benchmark and prints its figures.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
@@ -111,7 +142,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             label: "Beaver derivative evaluations, f64",
             value: derivative_rate(&b64, s),
             unit: "1/s",
-            target: Some(2e6),
+            target: Some(Target::AtLeast(2e6)),
         },
         Figure {
             key: "derivatives_per_s_f32",
@@ -125,7 +156,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             label: "Beaver RK4 steps, f64",
             value: rk4_rate(&b64, s),
             unit: "1/s",
-            target: Some(5e5),
+            target: Some(Target::AtLeast(5e5)),
         },
         Figure {
             key: "rk4_steps_per_s_f32",
@@ -133,6 +164,20 @@ pub fn run(a: &Args) -> Result<(), String> {
             value: rk4_rate(&b32, s),
             unit: "1/s",
             target: None,
+        },
+        Figure {
+            key: "trim_us_f64",
+            label: "Beaver cruise trim, f64",
+            value: trim_us(&b64, s),
+            unit: "us",
+            target: Some(Target::AtMost(100.0)),
+        },
+        Figure {
+            key: "linearize_us_f64",
+            label: "Beaver linearization 12x6 (+ wind), f64",
+            value: linearize_us(&b64, s),
+            unit: "us",
+            target: Some(Target::AtMost(100.0)),
         },
         Figure {
             key: "beaver_model_bytes_f64",
@@ -160,11 +205,14 @@ pub fn run(a: &Args) -> Result<(), String> {
     }
     println!("dasmat bench — one core, best of repeated runs over {s} s per figure, operating point: Beaver 45 m/s, 1828.8 m\n");
     for f in &figures {
+        let verdict = |ok: bool| if ok { "met" } else { "NOT met" };
         let target = match f.target {
-            Some(t) => format!("(target ≥ {:.0}: {})", t, if f.value >= t { "met" } else { "NOT met" }),
+            Some(Target::AtLeast(t)) => format!("(target >= {t:.0}: {})", verdict(f.value >= t)),
+            Some(Target::AtMost(t)) => format!("(target <= {t:.0}: {})", verdict(f.value <= t)),
             None => String::new(),
         };
-        println!("  {:<40} {:>14.0} {:<6} {}", f.label, f.value, f.unit, target);
+        let digits = if f.value < 1000.0 { 2 } else { 0 };
+        println!("  {:<44} {:>14.*} {:<6} {}", f.label, digits, f.value, f.unit, target);
     }
     Ok(())
 }

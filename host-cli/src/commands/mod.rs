@@ -1,4 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod linearize;
+pub mod modes;
 pub mod signals;
+pub mod trim;

@@ -18,7 +18,9 @@ use crate::aero::PolynomialAero;
 use crate::atmosphere::FdcAtmosphere;
 use crate::mass::{ConstantMass, MassProperties};
 use crate::math::Vec3;
-use crate::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations, TrimControls};
+use crate::model::{
+    Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations, TrimControls,
+};
 use crate::Scalar;
 
 /// Indices of the Beaver's control inputs.

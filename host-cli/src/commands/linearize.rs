@@ -1,0 +1,187 @@
+//! `dasmat linearize`: A, B, C, D about a trim or a saved operating point, and the modes.
+
+use super::trim::{describe, Condition};
+use crate::aircraft;
+use crate::files::linear_model::LinearModelFile;
+use crate::files::operating_point::OperatingPoint;
+use crate::files::{num, write_csv, write_json};
+use dasmat_core::linearize::{LATERAL_STATES, LONGITUDINAL_STATES};
+use dasmat_core::model::state::STATE_NAMES;
+use dasmat_core::modes::analyse;
+use dasmat_core::outputs::{SignalId, COUNT, SIGNALS};
+use std::path::PathBuf;
+
+/// Flags of `dasmat linearize`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Linearize about this operating-point file (from `dasmat trim --out`) instead of trimming.
+    #[arg(long, value_name = "FILE")]
+    from: Option<PathBuf>,
+    #[command(flatten)]
+    condition: Condition,
+    /// Observation outputs for C and D, comma-separated catalogue names (`dasmat signals`).
+    #[arg(long, value_delimiter = ',', value_name = "NAMES")]
+    outputs: Vec<String>,
+    /// Save the linear model to this JSON file (schema: docs/file-formats.md).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Also write A.csv, B.csv, C.csv, D.csv (and the decoupled models) into this folder.
+    #[arg(long, value_name = "DIR")]
+    csv_dir: Option<PathBuf>,
+    /// Print the decoupled longitudinal and lateral models too.
+    #[arg(long)]
+    decoupled: bool,
+}
+
+fn parse_outputs(names: &[String]) -> Result<Vec<SignalId>, String> {
+    let all: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
+    names
+        .iter()
+        .filter(|n| !n.trim().is_empty())
+        .map(|n| {
+            dasmat_core::outputs::find(n.trim()).map(|s| s.id).ok_or_else(|| {
+                format!(
+                    "--outputs: unknown signal `{n}`{}; `dasmat signals` lists them",
+                    aircraft::suggest(n, &all)
+                )
+            })
+        })
+        .collect()
+}
+
+fn print_matrix(name: &str, rows: &[String], cols: &[String], m: &[Vec<f64>]) {
+    println!("\n  {name}");
+    print!("    {:>8}", "");
+    for c in cols {
+        print!(" {:>11}", c);
+    }
+    println!();
+    for (r, row) in rows.iter().zip(m) {
+        print!("    {:>8}", r);
+        for v in row {
+            print!(" {:>11.4e}", v);
+        }
+        println!();
+    }
+}
+
+/// Runs `dasmat linearize`.
+pub fn run(a: &Args) -> Result<(), String> {
+    let ac = aircraft::lookup(&a.condition.aircraft)?;
+    let (x, u, condition) = match &a.from {
+        Some(path) => {
+            let op = OperatingPoint::load(path, &ac)?;
+            (op.x(), op.u(), format!("{} (from {})", op.condition, path.display()))
+        }
+        None => {
+            let (_, req) = a.condition.request()?;
+            let t = ac.trim(&req).map_err(|e| format!("trim failed: {e}"))?;
+            (t.x, t.u, describe(&req))
+        }
+    };
+    let outputs = parse_outputs(&a.outputs)?;
+    let all: [SignalId; COUNT] = core::array::from_fn(|i| SIGNALS[i].id);
+    let full = ac
+        .linearize(&x, &u, all)
+        .map_err(|e| format!("linearization failed: {e}"))?;
+    let modes = analyse(&full.a).map_err(|e| format!("eigenvalues failed: {e:?}"))?;
+    let mut file = LinearModelFile::new::<0>(&ac, &ac.linearize(&x, &u, []).map_err(|e| e.to_string())?, &modes);
+    // Keep the chosen rows of the full-catalogue C and D.
+    for id in &outputs {
+        let k = *id as usize;
+        file.outputs.names.push(id.info().name.into());
+        file.outputs.units.push(id.info().unit.into());
+        file.outputs.values.push(full.y0[k]);
+        file.c.push(full.c[k].to_vec());
+        file.d.push(full.d[k].iter().chain(&full.f[k]).copied().collect());
+    }
+    println!("Linear model of the {} about: {condition}", ac.name);
+    print_matrix("A", &file.states.names, &file.states.names, &file.a);
+    print_matrix("B", &file.states.names, &file.inputs.names, &file.b);
+    if !outputs.is_empty() {
+        print_matrix("C", &file.outputs.names, &file.states.names, &file.c);
+        print_matrix("D", &file.outputs.names, &file.inputs.names, &file.d);
+    }
+    let tc = ac.trim_controls.ok_or("this aircraft names no trim controls")?;
+    let (along, blong) = full.longitudinal(&tc);
+    let (alat, blat) = full.lateral(&tc);
+    let names = |idx: &[usize]| idx.iter().map(|&i| STATE_NAMES[i].to_string()).collect::<Vec<_>>();
+    let cname = |i: Option<usize>| i.map(|i| ac.controls[i].name.to_string()).unwrap_or_else(|| "-".into());
+    let long_in = vec![cname(Some(tc.elevator)), cname(tc.power)];
+    let lat_in = vec![cname(Some(tc.aileron)), cname(Some(tc.rudder))];
+    let rows6 = |m: &[[f64; 6]; 6]| m.iter().map(|r| r.to_vec()).collect::<Vec<_>>();
+    let rows2 = |m: &[[f64; 2]; 6]| m.iter().map(|r| r.to_vec()).collect::<Vec<_>>();
+    if a.decoupled {
+        print_matrix(
+            "A longitudinal",
+            &names(&LONGITUDINAL_STATES),
+            &names(&LONGITUDINAL_STATES),
+            &rows6(&along),
+        );
+        print_matrix("B longitudinal", &names(&LONGITUDINAL_STATES), &long_in, &rows2(&blong));
+        print_matrix(
+            "A lateral",
+            &names(&LATERAL_STATES),
+            &names(&LATERAL_STATES),
+            &rows6(&alat),
+        );
+        print_matrix("B lateral", &names(&LATERAL_STATES), &lat_in, &rows2(&blat));
+    }
+    println!("\n  modes");
+    println!(
+        "    {:<28} {:>22} {:>10} {:>8} {:>10} {:>10} {:>10}",
+        "mode", "eigenvalue (1/s)", "wn rad/s", "zeta", "period s", "tau s", "t1/2|t2 s"
+    );
+    for m in modes.iter() {
+        let opt = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
+        let half = m
+            .time_to_half
+            .map(|v| format!("{v:.2}"))
+            .or(m.time_to_double.map(|v| format!("x2 {v:.1}")))
+            .unwrap_or_else(|| "-".into());
+        println!(
+            "    {:<28} {:>10.5} {:>+10.5}i {:>10.4} {:>8.4} {:>10} {:>10} {:>10}",
+            m.kind.name(),
+            m.eigenvalue.re,
+            m.eigenvalue.im,
+            m.natural_frequency,
+            m.damping,
+            opt(m.period),
+            opt(m.time_constant),
+            half
+        );
+    }
+    if let Some(path) = &a.out {
+        write_json(path, &file)?;
+        println!("\nsaved the linear model to {}", path.display());
+    }
+    if let Some(dir) = &a.csv_dir {
+        let mut written = file.write_csv_matrices(dir)?;
+        for (name, a6, b2, st, inp) in [
+            ("long", &along, &blong, &LONGITUDINAL_STATES, &long_in),
+            ("lat", &alat, &blat, &LATERAL_STATES, &lat_in),
+        ] {
+            let sn = names(st);
+            for (m, cols, tag) in [(rows6(a6), sn.clone(), "A"), (rows2(b2), inp.clone(), "B")] {
+                let header: Vec<String> = std::iter::once(format!("{tag}_{name}\\col")).chain(cols).collect();
+                let body: Vec<Vec<String>> = m
+                    .iter()
+                    .zip(&sn)
+                    .map(|(r, rn)| std::iter::once(rn.clone()).chain(r.iter().map(|v| num(*v))).collect())
+                    .collect();
+                let path = dir.join(format!("{tag}_{name}.csv"));
+                write_csv(&path, &header, &body)?;
+                written.push(path);
+            }
+        }
+        println!(
+            "wrote {}",
+            written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(())
+}

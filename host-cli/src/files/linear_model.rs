@@ -1,0 +1,183 @@
+//! The linear-model file (`"format": "dasmat-linear-model"`, version 1) and its CSV matrices.
+
+use super::operating_point::Named;
+use super::{num, write_csv};
+use dasmat_core::aircraft::beaver::{Beaver, NU, NX};
+use dasmat_core::linearize::{LinearModel, WIND_INPUT_NAMES, WIND_INPUT_UNITS};
+use dasmat_core::model::state::{STATE_NAMES, STATE_UNITS};
+use dasmat_core::modes::Modes;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Format name written in every linear-model file.
+pub const FORMAT: &str = "dasmat-linear-model";
+/// Current version.
+pub const VERSION: u32 = 1;
+
+/// One mode as stored.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct ModeRecord {
+    /// Mode name (`short period`, `phugoid`, …).
+    pub kind: String,
+    /// Eigenvalue [re, im] (1/s); for a pair, the one with im ≥ 0.
+    pub eigenvalue: [f64; 2],
+    /// Natural frequency (rad/s).
+    pub natural_frequency_rad_s: f64,
+    /// Damping ratio (-).
+    pub damping: f64,
+    /// Period (s), oscillatory modes.
+    pub period_s: Option<f64>,
+    /// Time constant (s), real modes.
+    pub time_constant_s: Option<f64>,
+    /// Time to half amplitude (s).
+    pub time_to_half_s: Option<f64>,
+    /// Time to double amplitude (s).
+    pub time_to_double_s: Option<f64>,
+    /// Eigenvector magnitudes, in state order (largest 1).
+    pub eigenvector_magnitude: Vec<f64>,
+}
+
+/// A linear model: δẋ = A δx + B δu, δy = C δx + D δu, where u holds the controls and then the
+/// six wind inputs.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct LinearModelFile {
+    /// Always `dasmat-linear-model`.
+    pub format: String,
+    /// Schema version.
+    pub version: u32,
+    /// Aircraft name.
+    pub aircraft: String,
+    /// The operating point: states.
+    pub states: Named,
+    /// The operating point: inputs (controls, then wind inputs).
+    pub inputs: Named,
+    /// Output names, units and operating-point values.
+    pub outputs: Named,
+    /// State derivatives at the operating point.
+    pub xdot0: Vec<f64>,
+    /// A (states × states), row-major.
+    #[serde(rename = "A")]
+    pub a: Vec<Vec<f64>>,
+    /// B (states × inputs).
+    #[serde(rename = "B")]
+    pub b: Vec<Vec<f64>>,
+    /// C (outputs × states).
+    #[serde(rename = "C")]
+    pub c: Vec<Vec<f64>>,
+    /// D (outputs × inputs).
+    #[serde(rename = "D")]
+    pub d: Vec<Vec<f64>>,
+    /// Modes of A.
+    pub modes: Vec<ModeRecord>,
+}
+
+impl LinearModelFile {
+    /// The file contents of a linearization of `ac`, with its modes.
+    pub fn new<const P: usize>(ac: &Beaver<f64>, l: &LinearModel<f64, NX, NU, P>, modes: &Modes<NX>) -> Self {
+        let inputs_names: Vec<String> = ac
+            .controls
+            .iter()
+            .map(|c| c.name.to_string())
+            .chain(WIND_INPUT_NAMES.iter().map(|s| s.to_string()))
+            .collect();
+        let inputs_units: Vec<String> = ac
+            .controls
+            .iter()
+            .map(|c| c.unit.to_string())
+            .chain(WIND_INPUT_UNITS.iter().map(|s| s.to_string()))
+            .collect();
+        let join = |a: &[f64], b: &[f64]| a.iter().chain(b).copied().collect::<Vec<f64>>();
+        Self {
+            format: FORMAT.into(),
+            version: VERSION,
+            aircraft: ac.name.into(),
+            states: Named {
+                names: STATE_NAMES.iter().map(|s| s.to_string()).collect(),
+                units: STATE_UNITS.iter().map(|s| s.to_string()).collect(),
+                values: l.x0.to_vec(),
+            },
+            inputs: Named {
+                names: inputs_names,
+                units: inputs_units,
+                values: join(&l.u0, &l.w0),
+            },
+            outputs: Named {
+                names: l.outputs.iter().map(|o| o.info().name.to_string()).collect(),
+                units: l.outputs.iter().map(|o| o.info().unit.to_string()).collect(),
+                values: l.y0.to_vec(),
+            },
+            xdot0: l.xdot0.to_vec(),
+            a: l.a.iter().map(|r| r.to_vec()).collect(),
+            b: (0..NX).map(|i| join(&l.b[i], &l.e[i])).collect(),
+            c: l.c.iter().map(|r| r.to_vec()).collect(),
+            d: (0..P).map(|i| join(&l.d[i], &l.f[i])).collect(),
+            modes: modes
+                .iter()
+                .map(|m| ModeRecord {
+                    kind: m.kind.name().into(),
+                    eigenvalue: [m.eigenvalue.re, m.eigenvalue.im],
+                    natural_frequency_rad_s: m.natural_frequency,
+                    damping: m.damping,
+                    period_s: m.period,
+                    time_constant_s: m.time_constant,
+                    time_to_half_s: m.time_to_half,
+                    time_to_double_s: m.time_to_double,
+                    eigenvector_magnitude: m.eigenvector.iter().map(|c| c.abs()).collect(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Writes A.csv, B.csv, C.csv, D.csv into `dir`: a header of column names, each row led by
+    /// its row name.
+    pub fn write_csv_matrices(&self, dir: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+        let mut written = vec![];
+        let sets = [
+            ("A", &self.a, &self.states.names, &self.states.names),
+            ("B", &self.b, &self.states.names, &self.inputs.names),
+            ("C", &self.c, &self.outputs.names, &self.states.names),
+            ("D", &self.d, &self.outputs.names, &self.inputs.names),
+        ];
+        for (name, m, rows, cols) in sets {
+            let header: Vec<String> = std::iter::once(format!("{name}\\col"))
+                .chain(cols.iter().cloned())
+                .collect();
+            let body: Vec<Vec<String>> = m
+                .iter()
+                .zip(rows)
+                .map(|(r, rn)| std::iter::once(rn.clone()).chain(r.iter().map(|v| num(*v))).collect())
+                .collect();
+            let path = dir.join(format!("{name}.csv"));
+            write_csv(&path, &header, &body)?;
+            written.push(path);
+        }
+        Ok(written)
+    }
+
+    /// Reads a linear-model file and checks its shape.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let l: Self = super::read_json(path, FORMAT)?;
+        let p = path.display();
+        if l.version != VERSION {
+            return Err(format!(
+                "{p}: version {} is not supported (this dasmat reads version {VERSION})",
+                l.version
+            ));
+        }
+        let (n, m, q) = (l.states.names.len(), l.inputs.names.len(), l.outputs.names.len());
+        for (name, mat, rows, cols) in [
+            ("A", &l.a, n, n),
+            ("B", &l.b, n, m),
+            ("C", &l.c, q, n),
+            ("D", &l.d, q, m),
+        ] {
+            if mat.len() != rows || mat.iter().any(|r| r.len() != cols) {
+                return Err(format!("{p}: matrix {name} must be {rows}×{cols}"));
+            }
+            if mat.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(format!("{p}: matrix {name} holds a value that is not a finite number"));
+            }
+        }
+        Ok(l)
+    }
+}

@@ -1,0 +1,131 @@
+//! The operating-point file (`"format": "dasmat-operating-point"`, version 1).
+
+use dasmat_core::aircraft::beaver::{Beaver, NU, NX};
+use dasmat_core::model::state::{STATE_NAMES, STATE_UNITS};
+use dasmat_core::trim::TrimResult;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Format name written in every operating-point file.
+pub const FORMAT: &str = "dasmat-operating-point";
+/// Current version.
+pub const VERSION: u32 = 1;
+
+/// Named values with units.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct Named {
+    /// Names, in vector order.
+    pub names: Vec<String>,
+    /// Units.
+    pub units: Vec<String>,
+    /// Values.
+    pub values: Vec<f64>,
+}
+
+/// An operating point: a state and inputs, with how they were obtained.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct OperatingPoint {
+    /// Always `dasmat-operating-point`.
+    pub format: String,
+    /// Schema version.
+    pub version: u32,
+    /// Aircraft name.
+    pub aircraft: String,
+    /// A readable description of the trim request.
+    pub condition: String,
+    /// State vector.
+    pub states: Named,
+    /// Control inputs.
+    pub inputs: Named,
+    /// State derivatives at the point.
+    pub derivatives: Vec<f64>,
+    /// Largest residual of the trim equations.
+    pub max_residual: f64,
+    /// Trim iterations.
+    pub iterations: usize,
+    /// Flight-path angle (rad).
+    pub gamma: f64,
+    /// Turn rate (rad/s).
+    pub turn_rate: f64,
+}
+
+impl OperatingPoint {
+    /// The file contents for a trim of `ac`.
+    pub fn from_trim(ac: &Beaver<f64>, t: &TrimResult<f64, NX, NU>, condition: String) -> Self {
+        Self {
+            format: FORMAT.into(),
+            version: VERSION,
+            aircraft: ac.name.into(),
+            condition,
+            states: Named {
+                names: STATE_NAMES.iter().map(|s| s.to_string()).collect(),
+                units: STATE_UNITS.iter().map(|s| s.to_string()).collect(),
+                values: t.x.to_vec(),
+            },
+            inputs: Named {
+                names: ac.controls.iter().map(|c| c.name.to_string()).collect(),
+                units: ac.controls.iter().map(|c| c.unit.to_string()).collect(),
+                values: t.u.to_vec(),
+            },
+            derivatives: t.xdot.to_vec(),
+            max_residual: t.max_residual,
+            iterations: t.iterations,
+            gamma: t.gamma,
+            turn_rate: t.turn_rate,
+        }
+    }
+
+    /// Reads and checks a file: format, version, aircraft, vector sizes and names, finite values.
+    pub fn load(path: &Path, ac: &Beaver<f64>) -> Result<Self, String> {
+        let op: Self = super::read_json(path, FORMAT)?;
+        let p = path.display();
+        if op.version != VERSION {
+            return Err(format!(
+                "{p}: version {} is not supported (this dasmat reads version {VERSION})",
+                op.version
+            ));
+        }
+        if op.aircraft != ac.name {
+            return Err(format!(
+                "{p}: the operating point is for `{}`, not `{}`",
+                op.aircraft, ac.name
+            ));
+        }
+        check(&op.states, &STATE_NAMES, &p.to_string(), "states")?;
+        let controls: Vec<&str> = ac.controls.iter().map(|c| c.name).collect();
+        check(&op.inputs, &controls, &p.to_string(), "inputs")?;
+        Ok(op)
+    }
+
+    /// The state vector.
+    pub fn x(&self) -> [f64; NX] {
+        core::array::from_fn(|i| self.states.values[i])
+    }
+    /// The input vector.
+    pub fn u(&self) -> [f64; NU] {
+        core::array::from_fn(|i| self.inputs.values[i])
+    }
+}
+
+fn check(n: &Named, names: &[&str], path: &str, field: &str) -> Result<(), String> {
+    if n.values.len() != names.len() || n.names.len() != names.len() {
+        return Err(format!(
+            "{path}: `{field}` must have {} names and values, found {} and {}",
+            names.len(),
+            n.names.len(),
+            n.values.len()
+        ));
+    }
+    for (i, (got, want)) in n.names.iter().zip(names).enumerate() {
+        if got != want {
+            return Err(format!("{path}: `{field}.names[{i}]` is `{got}`, expected `{want}`"));
+        }
+    }
+    if let Some(i) = n.values.iter().position(|v| !v.is_finite()) {
+        return Err(format!(
+            "{path}: `{field}.values[{i}]` ({}) is not a finite number",
+            n.names[i]
+        ));
+    }
+    Ok(())
+}
