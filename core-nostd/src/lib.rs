@@ -15,6 +15,7 @@
 //! | [`outputs`] | observation outputs and their static signal catalogue |
 //! | [`integrators`] | Euler, RK4, Dormand–Prince 5(4) |
 //! | [`signals`] | input-signal generators |
+//! | [`control`] | control blocks: gains, limits, PID, transfer functions, state space, actuators, delays, schedules |
 //! | [`trim`] | steady flight: wings level, turns, pull-up, roll |
 //! | [`linearize`] | A, B, C, D (and wind-input matrices) by central differences |
 //! | [`modes`] | eigenvalues, eigenvectors and the classic modes |
@@ -33,6 +34,7 @@ pub mod aero;
 pub mod aircraft;
 pub mod airdata;
 pub mod atmosphere;
+pub mod control;
 pub mod frames;
 pub mod integrators;
 pub mod linearize;
