@@ -15,6 +15,7 @@
 //! | [`outputs`] | observation outputs and their static signal catalogue |
 //! | [`integrators`] | Euler, RK4, Dormand–Prince 5(4) |
 //! | [`signals`] | input-signal generators |
+//! | [`random`] | seeded xoshiro256** generator, uniform and normal samples |
 //! | [`control`] | control blocks: gains, limits, PID, transfer functions, state space, actuators, delays, schedules |
 //! | [`trim`] | steady flight: wings level, turns, pull-up, roll |
 //! | [`linearize`] | A, B, C, D (and wind-input matrices) by central differences |
@@ -44,6 +45,7 @@ pub mod model;
 pub mod modes;
 pub mod outputs;
 pub mod propulsion;
+pub mod random;
 mod scalar;
 pub mod signals;
 pub mod trim;

@@ -73,3 +73,47 @@ pub trait Atmosphere<S: Scalar> {
 pub fn sutherland_viscosity<S: Scalar>(t: S) -> S {
     S::c(SUTHERLAND_BETA) * t * t.sqrt() / (t + S::c(SUTHERLAND_S))
 }
+
+/// An atmosphere chosen at run time: ISA 1976 or the FDC variant. Aircraft definitions use this
+/// so a script can switch the model without changing the aircraft's type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SelectableAtmosphere {
+    /// The U.S. Standard Atmosphere 1976 / ISA.
+    Isa(Isa1976),
+    /// FDC 1.3's troposphere.
+    Fdc(FdcAtmosphere),
+}
+
+impl SelectableAtmosphere {
+    /// The standard atmosphere.
+    pub fn isa() -> Self {
+        Self::Isa(Isa1976::new())
+    }
+    /// FDC's atmosphere.
+    pub fn fdc() -> Self {
+        Self::Fdc(FdcAtmosphere)
+    }
+    /// Short name: `isa` or `fdc`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Isa(_) => "isa",
+            Self::Fdc(_) => "fdc",
+        }
+    }
+}
+
+impl<S: Scalar> Atmosphere<S> for SelectableAtmosphere {
+    #[inline]
+    fn at(&self, h: S) -> Result<AtmosphereState<S>, AtmosphereError> {
+        match self {
+            Self::Isa(a) => a.at(h),
+            Self::Fdc(a) => a.at(h),
+        }
+    }
+    fn altitude_range(&self) -> (S, S) {
+        match self {
+            Self::Isa(a) => a.altitude_range(),
+            Self::Fdc(a) => a.altitude_range(),
+        }
+    }
+}

@@ -3,7 +3,7 @@
 //!
 //! - State: the 12 rigid-body states, no engine states.
 //! - Inputs `u` = [δe, δa, δr, δf (rad), n (RPM), pz (inches Hg)]; see [`inputs`].
-//! - Atmosphere: [`FdcAtmosphere`] (altitude-dependent g).
+//! - Atmosphere: FDC's (altitude-dependent g), selectable as ISA ([`SelectableAtmosphere`]).
 //! - Aerodynamics: polynomial, body axes, about the c.g. ([`aero`]).
 //! - Propulsion: the engine power and propeller slipstream model ([`BeaverPowerplant`]).
 //! - α̇/β̇ terms: [`RateTermCoupling::FdcVdot`], as FDC computes them.
@@ -12,10 +12,10 @@
 pub mod aero;
 mod powerplant;
 
-pub use powerplant::BeaverPowerplant;
+pub use powerplant::{BeaverLaggedPowerplant, BeaverPowerplant};
 
 use crate::aero::PolynomialAero;
-use crate::atmosphere::FdcAtmosphere;
+use crate::atmosphere::SelectableAtmosphere;
 use crate::mass::{ConstantMass, MassProperties};
 use crate::math::Vec3;
 use crate::model::{
@@ -46,7 +46,34 @@ pub const NU: usize = 6;
 
 /// The Beaver as a generic aircraft.
 pub type Beaver<S> =
-    Aircraft<S, FdcAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverPowerplant, ConstantMass<S>, NX, NU>;
+    Aircraft<S, SelectableAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverPowerplant, ConstantMass<S>, NX, NU>;
+
+/// The Beaver with the manifold-pressure lag (13 states: the 12 and the engine's pz).
+pub type BeaverLagged<S> =
+    Aircraft<S, SelectableAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverLaggedPowerplant<S>, ConstantMass<S>, 13, NU>;
+
+/// The Beaver with a manifold-pressure lag of time constant `tau` (s) (see
+/// [`BeaverLaggedPowerplant`]); everything else as [`beaver`]. The engine state is named
+/// `pz_engine`.
+pub fn beaver_lagged<S: Scalar>(tau: S) -> BeaverLagged<S> {
+    let b = beaver::<S>();
+    Aircraft {
+        name: "beaver-lagged",
+        geometry: b.geometry,
+        atmosphere: b.atmosphere,
+        aerodynamics: b.aerodynamics,
+        propulsion: BeaverLaggedPowerplant { time_constant: tau },
+        mass: b.mass,
+        controls: b.controls,
+        engine_states: &[("pz_engine", "inHg")],
+        envelope: b.envelope,
+        rate_term_coupling: b.rate_term_coupling,
+        min_airspeed: b.min_airspeed,
+        trim_controls: b.trim_controls,
+        sensors: b.sensors,
+        nav: b.nav,
+    }
+}
 
 /// Mean aerodynamic chord c̄ (m).
 pub const CHORD: f64 = 1.5875;
@@ -92,7 +119,7 @@ pub fn beaver<S: Scalar>() -> Beaver<S> {
             span: S::c(SPAN),
             area: S::c(AREA),
         },
-        atmosphere: FdcAtmosphere,
+        atmosphere: SelectableAtmosphere::fdc(),
         aerodynamics: aero::model(),
         propulsion: BeaverPowerplant,
         mass: ConstantMass(mass),

@@ -31,14 +31,9 @@ impl BeaverPowerplant {
     pub fn dpt<S: Scalar>(power_kw: S, rho: S, v: S) -> S {
         S::c(0.08696) + S::c(191.18) * power_kw / (S::c(0.5) * rho * v * v * v)
     }
-}
-
-impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverPowerplant {
-    const STATES: usize = 0;
+    /// The output at engine speed `n` (RPM) and manifold pressure `pz` ("Hg).
     #[inline]
-    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], _: &[S], _: &mut [S]) -> PropulsionOutput<S> {
-        let n = u.get(N).copied().unwrap_or(S::ZERO);
-        let pz = u.get(PZ).copied().unwrap_or(S::ZERO);
+    pub fn output<S: Scalar>(input: &PropulsionInput<S>, n: S, pz: S) -> PropulsionOutput<S> {
         let rho = input.atmosphere.density;
         let p = Self::power_kw(n, pz, rho);
         let dpt = Self::dpt(p, rho, input.v);
@@ -51,11 +46,40 @@ impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverPowerplant {
             cm: S::c(-0.07895) * dpt,
             cn: S::c(-0.003026) * dpt * dpt * dpt,
         };
-        PropulsionOutput {
-            coefficients,
-            power: p * S::c(1000.0),
-            thrust_coefficient: dpt,
-            ..Default::default()
+        PropulsionOutput { coefficients, power: p * S::c(1000.0), thrust_coefficient: dpt, ..Default::default() }
+    }
+}
+
+impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverPowerplant {
+    const STATES: usize = 0;
+    #[inline]
+    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], _: &[S], _: &mut [S]) -> PropulsionOutput<S> {
+        let n = u.get(N).copied().unwrap_or(S::ZERO);
+        let pz = u.get(PZ).copied().unwrap_or(S::ZERO);
+        Self::output(input, n, pz)
+    }
+}
+
+/// The Beaver's powerplant with a manifold-pressure lag: one engine state, the manifold
+/// pressure the engine actually has (in "Hg), following the commanded pz with
+/// ṗz = (pz_cmd − pz)/τ. This is this project's extension for engine-dynamics studies (FDC's
+/// Beaver has a static engine); in steady state it equals [`BeaverPowerplant`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BeaverLaggedPowerplant<S> {
+    /// Time constant τ of the manifold pressure (s), > 0.
+    pub time_constant: S,
+}
+
+impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverLaggedPowerplant<S> {
+    const STATES: usize = 1;
+    #[inline]
+    fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], x: &[S], dx: &mut [S]) -> PropulsionOutput<S> {
+        let n = u.get(N).copied().unwrap_or(S::ZERO);
+        let cmd = u.get(PZ).copied().unwrap_or(S::ZERO);
+        let pz = x.first().copied().unwrap_or(cmd);
+        if let Some(d) = dx.first_mut() {
+            *d = (cmd - pz) / self.time_constant;
         }
+        BeaverPowerplant::output(input, n, pz)
     }
 }
