@@ -1,20 +1,33 @@
-//! The aircraft the host knows by name.
+//! The aircraft the host knows by name, and name suggestions for every kind of name.
 
-use dasmat_core::aircraft::beaver::{beaver, Beaver};
+use crate::model::AnyAircraft;
+use dasmat_core::aircraft::beaver::{beaver, beaver_lagged};
 
 /// Names of the known aircraft.
-pub const NAMES: [&str; 1] = ["beaver"];
+pub const NAMES: [&str; 2] = ["beaver", "beaver-lagged"];
 
-/// The aircraft called `name` (f64), or an error naming the known ones and the nearest.
-pub fn lookup(name: &str) -> Result<Beaver<f64>, String> {
+/// Default time constant of the Beaver's manifold-pressure lag (s).
+pub const BEAVER_LAG_S: f64 = 0.5;
+
+/// The aircraft called `name`, or an error naming the known ones and the nearest.
+///
+/// - `beaver`: the FDC DHC-2 Beaver (static engine);
+/// - `beaver-lagged`: the same with a first-order manifold-pressure lag (τ = 0.5 s), an engine
+///   state.
+pub fn lookup(name: &str) -> Result<AnyAircraft, String> {
     match name.to_ascii_lowercase().as_str() {
-        "beaver" | "dhc-2" | "dhc2" => Ok(beaver()),
-        _ => Err(format!(
-            "unknown aircraft `{name}`{}; the known aircraft are: {}",
-            suggest(name, &NAMES),
-            NAMES.join(", ")
-        )),
+        "beaver" | "dhc-2" | "dhc2" => Ok(AnyAircraft::Beaver(Box::new(beaver()))),
+        "beaver-lagged" => Ok(AnyAircraft::BeaverLagged(Box::new(beaver_lagged(BEAVER_LAG_S)))),
+        _ => Err(format!("unknown aircraft `{name}`{}; the known aircraft are: {}", suggest(name, &NAMES), NAMES.join(", "))),
     }
+}
+
+/// The Beaver with a dynamic engine of time constant `tau` (s).
+pub fn beaver_with_engine_lag(tau: f64) -> Result<AnyAircraft, String> {
+    if !(tau.is_finite() && tau > 0.0) {
+        return Err(format!("the engine time constant must be positive, got {tau}"));
+    }
+    Ok(AnyAircraft::BeaverLagged(Box::new(beaver_lagged(tau))))
 }
 
 /// Levenshtein distance between two strings (by characters).

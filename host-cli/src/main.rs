@@ -5,6 +5,10 @@
 mod aircraft;
 mod commands;
 mod files;
+mod model;
+mod plot;
+mod script;
+mod sim;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

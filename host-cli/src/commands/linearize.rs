@@ -2,13 +2,14 @@
 
 use super::trim::{describe, Condition};
 use crate::aircraft;
+use crate::dispatch;
 use crate::files::linear_model::LinearModelFile;
+use crate::model::Model;
 use crate::files::operating_point::OperatingPoint;
 use crate::files::{num, write_csv, write_json};
 use dasmat_core::linearize::{LATERAL_STATES, LONGITUDINAL_STATES};
-use dasmat_core::model::state::STATE_NAMES;
 use dasmat_core::modes::analyse;
-use dasmat_core::outputs::{SignalId, COUNT, SIGNALS};
+use dasmat_core::outputs::{SignalId, SIGNALS};
 use std::path::PathBuf;
 
 /// Flags of `dasmat linearize`.
@@ -67,46 +68,44 @@ fn print_matrix(name: &str, rows: &[String], cols: &[String], m: &[Vec<f64>]) {
 
 /// Runs `dasmat linearize`.
 pub fn run(a: &Args) -> Result<(), String> {
-    let ac = aircraft::lookup(&a.condition.aircraft)?;
+    let name = match &a.from {
+        // The file names its aircraft.
+        Some(path) => crate::files::read_json::<OperatingPoint>(path, crate::files::operating_point::FORMAT)?.aircraft,
+        None => a.condition.aircraft.clone(),
+    };
+    let any = aircraft::lookup(&name)?;
+    dispatch!(&any, ac => run_with(ac.as_ref(), a))
+}
+
+fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) -> Result<(), String> {
     let (x, u, condition) = match &a.from {
         Some(path) => {
-            let op = OperatingPoint::load(path, &ac)?;
+            let op = OperatingPoint::load(path, ac)?;
             (op.x(), op.u(), format!("{} (from {})", op.condition, path.display()))
         }
         None => {
-            let (_, req) = a.condition.request()?;
+            let req = a.condition.request(ac)?;
             let t = ac.trim(&req).map_err(|e| format!("trim failed: {e}"))?;
             (t.x, t.u, describe(&req))
         }
     };
     let outputs = parse_outputs(&a.outputs)?;
-    let all: [SignalId; COUNT] = core::array::from_fn(|i| SIGNALS[i].id);
-    let full = ac
-        .linearize(&x, &u, all)
-        .map_err(|e| format!("linearization failed: {e}"))?;
+        let hl = ac.linearize_outputs(&x, &u, &outputs).map_err(|e| format!("linearization failed: {e}"))?;
+    let full = &hl.base;
     let modes = analyse(&full.a).map_err(|e| format!("eigenvalues failed: {e:?}"))?;
-    let mut file = LinearModelFile::new::<0>(&ac, &ac.linearize(&x, &u, []).map_err(|e| e.to_string())?, &modes);
-    // Keep the chosen rows of the full-catalogue C and D.
-    for id in &outputs {
-        let k = *id as usize;
-        file.outputs.names.push(id.info().name.into());
-        file.outputs.units.push(id.info().unit.into());
-        file.outputs.values.push(full.y0[k]);
-        file.c.push(full.c[k].to_vec());
-        file.d.push(full.d[k].iter().chain(&full.f[k]).copied().collect());
-    }
-    println!("Linear model of the {} about: {condition}", ac.name);
+    let file = LinearModelFile::new(ac, &hl, &modes);
+    println!("Linear model of the {} about: {condition}", ac.name());
     print_matrix("A", &file.states.names, &file.states.names, &file.a);
     print_matrix("B", &file.states.names, &file.inputs.names, &file.b);
     if !outputs.is_empty() {
         print_matrix("C", &file.outputs.names, &file.states.names, &file.c);
         print_matrix("D", &file.outputs.names, &file.inputs.names, &file.d);
     }
-    let tc = ac.trim_controls.ok_or("this aircraft names no trim controls")?;
+    let tc = ac.trim_controls().ok_or("this aircraft names no trim controls")?;
     let (along, blong) = full.longitudinal(&tc);
     let (alat, blat) = full.lateral(&tc);
-    let names = |idx: &[usize]| idx.iter().map(|&i| STATE_NAMES[i].to_string()).collect::<Vec<_>>();
-    let cname = |i: Option<usize>| i.map(|i| ac.controls[i].name.to_string()).unwrap_or_else(|| "-".into());
+    let names = |idx: &[usize]| idx.iter().map(|&i| ac.state_name(i).to_string()).collect::<Vec<_>>();
+    let cname = |i: Option<usize>| i.map(|i| ac.controls()[i].name.to_string()).unwrap_or_else(|| "-".into());
     let long_in = vec![cname(Some(tc.elevator)), cname(tc.power)];
     let lat_in = vec![cname(Some(tc.aileron)), cname(Some(tc.rudder))];
     let rows6 = |m: &[[f64; 6]; 6]| m.iter().map(|r| r.to_vec()).collect::<Vec<_>>();

@@ -1,7 +1,6 @@
 //! `dasmat modes`: the modes of a saved linear model.
 
 use crate::files::linear_model::LinearModelFile;
-use dasmat_core::aircraft::beaver::NX;
 use dasmat_core::modes::analyse;
 use std::path::PathBuf;
 
@@ -14,18 +13,18 @@ pub struct Args {
 
 /// Loads the file, recomputes the eigen-decomposition of its A and prints the modes.
 pub fn run(a: &Args) -> Result<(), String> {
-    let lin = LinearModelFile::load(&a.file)?;
-    if lin.a.len() != NX {
-        return Err(format!(
-            "{}: A is {}×{}; this dasmat analyses {NX}-state models",
-            a.file.display(),
-            lin.a.len(),
-            lin.a.len()
-        ));
-    }
-    let m: [[f64; NX]; NX] = core::array::from_fn(|i| core::array::from_fn(|j| lin.a[i][j]));
-    let modes = analyse(&m).map_err(|e| format!("{}: eigenvalues failed: {e:?}", a.file.display()))?;
+        let lin = LinearModelFile::load(&a.file)?;
     println!("Modes of {} ({})", a.file.display(), lin.aircraft);
+    match lin.a.len() {
+        12 => print_modes::<12>(&lin, a),
+        13 => print_modes::<13>(&lin, a),
+        n => Err(format!("{}: A is {n}×{n}; modes are analysed for 12- and 13-state models", a.file.display())),
+    }
+}
+
+fn print_modes<const N: usize>(lin: &LinearModelFile, a: &Args) -> Result<(), String> {
+    let m: [[f64; N]; N] = core::array::from_fn(|i| core::array::from_fn(|j| lin.a[i][j]));
+    let modes = analyse(&m).map_err(|e| format!("{}: eigenvalues failed: {e:?}", a.file.display()))?;
     for m in modes.iter() {
         let p = m.period.map(|p| format!(", period {p:.3} s")).unwrap_or_default();
         let t = m

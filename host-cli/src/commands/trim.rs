@@ -1,10 +1,10 @@
 //! `dasmat trim`: steady flight conditions, one or a sweep.
 
 use crate::aircraft;
+use crate::dispatch;
 use crate::files::operating_point::OperatingPoint;
 use crate::files::{num, write_csv, write_json};
-use dasmat_core::aircraft::beaver::{Beaver, NU, NX};
-use dasmat_core::model::state::STATE_NAMES;
+use crate::model::{control_index, default_controls, Model};
 use dasmat_core::outputs::SignalId;
 use dasmat_core::trim::{Airspeed, FlightPath, RollAxis, TrimKind, TrimRequest, TrimResult, Turn};
 use dasmat_core::wind::WindInput;
@@ -96,18 +96,9 @@ pub struct Args {
 }
 
 /// Parses a control setting `NAME=VALUE[deg]` against the aircraft's controls.
-fn parse_set(ac: &Beaver<f64>, s: &str) -> Result<(usize, f64), String> {
-    let (name, value) = s
-        .split_once('=')
-        .ok_or_else(|| format!("--set {s}: expected NAME=VALUE, e.g. --set deltaf=10deg"))?;
-    let names: Vec<&str> = ac.controls.iter().map(|c| c.name).collect();
-    let i = names.iter().position(|n| *n == name.trim()).ok_or_else(|| {
-        format!(
-            "--set {s}: unknown control `{name}`{}; the controls are: {}",
-            aircraft::suggest(name, &names),
-            names.join(", ")
-        )
-    })?;
+fn parse_set<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, s: &str) -> Result<(usize, f64), String> {
+    let (name, value) = s.split_once('=').ok_or_else(|| format!("--set {s}: expected NAME=VALUE, e.g. --set deltaf=10deg"))?;
+    let i = control_index(ac.controls(), name.trim()).map_err(|m| format!("--set {s}: {m}"))?;
     let v = value.trim();
     let (v, deg) = match v.strip_suffix("deg") {
         Some(x) => (x.trim(), true),
@@ -115,10 +106,10 @@ fn parse_set(ac: &Beaver<f64>, s: &str) -> Result<(usize, f64), String> {
     };
     let mut x: f64 = v.parse().map_err(|_| format!("--set {s}: `{v}` is not a number"))?;
     if deg {
-        if ac.controls[i].unit != "rad" {
+        if ac.controls()[i].unit != "rad" {
             return Err(format!(
                 "--set {s}: `deg` only applies to controls in rad; {name} is in {}",
-                ac.controls[i].unit
+                ac.controls()[i].unit
             ));
         }
         x = x.to_radians();
@@ -129,25 +120,9 @@ fn parse_set(ac: &Beaver<f64>, s: &str) -> Result<(usize, f64), String> {
     Ok((i, x))
 }
 
-/// Default controls of an aircraft: the trim guesses and fixed settings (Beaver: flaps 0,
-/// 1800 RPM, 20 inHg).
-fn default_controls(ac: &Beaver<f64>) -> [f64; NU] {
-    let mut u = [0.0; NU];
-    for (i, c) in ac.controls.iter().enumerate() {
-        u[i] = match c.name {
-            "n" => 1800.0,
-            "pz" => 20.0,
-            _ if c.min <= 0.0 && c.max >= 0.0 => 0.0,
-            _ => 0.5 * (c.min + c.max),
-        };
-    }
-    u
-}
-
 impl Condition {
-    /// The aircraft and the trim request these flags describe.
-    pub fn request(&self) -> Result<(Beaver<f64>, TrimRequest<f64, NU>), String> {
-        let ac = aircraft::lookup(&self.aircraft)?;
+    /// The trim request these flags describe, for aircraft `ac`.
+    pub fn request<A: Model<N, M>, const N: usize, const M: usize>(&self, ac: &A) -> Result<TrimRequest<f64, M>, String> {
         let speeds = [
             self.tas_m_s.map(Airspeed::Tas),
             self.eas_m_s.map(Airspeed::Eas),
@@ -164,9 +139,9 @@ impl Condition {
             }
             _ => return Err("give only one of --tas-m-s, --eas-m-s, --cas-m-s, --mach".into()),
         };
-        let mut u = default_controls(&ac);
+        let mut u = default_controls(ac.controls());
         for s in &self.set {
-            let (i, v) = parse_set(&ac, s)?;
+            let (i, v) = parse_set(ac, s)?;
             u[i] = v;
         }
         let mut req = TrimRequest::level(0.0, self.altitude_m, 0.0, u);
@@ -205,12 +180,12 @@ impl Condition {
         if sideslip.is_some() && !matches!(req.kind, TrimKind::Turn { .. }) {
             return Err("--sideslip-deg applies to turns only (with --turn-rate-deg-s or --turn-radius-m)".into());
         }
-        Ok((ac, req))
+        Ok(req)
     }
 }
 
 /// A readable one-line description of a request.
-pub fn describe(req: &TrimRequest<f64, NU>) -> String {
+pub fn describe<const M: usize>(req: &TrimRequest<f64, M>) -> String {
     let speed = match req.airspeed {
         Airspeed::Tas(v) => format!("TAS {v} m/s"),
         Airspeed::Eas(v) => format!("EAS {v} m/s"),
@@ -244,25 +219,27 @@ pub fn describe(req: &TrimRequest<f64, NU>) -> String {
 }
 
 /// Prints the trim report.
-pub fn report(ac: &Beaver<f64>, req: &TrimRequest<f64, NU>, t: &TrimResult<f64, NX, NU>) {
-    println!("Trim of the {}: {}", ac.name, describe(req));
+pub fn report<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, req: &TrimRequest<f64, M>, t: &TrimResult<f64, N, M>) {
+    println!("Trim of the {}: {}", ac.name(), describe(req));
     println!(
         "  converged in {} iterations ({} model evaluations), largest residual {:.2e}\n",
         t.iterations, t.evaluations, t.max_residual
     );
     println!("  states");
-    for (i, name) in STATE_NAMES.iter().enumerate() {
+    for i in 0..N {
+        let name = ac.state_name(i);
         let v = t.x[i];
         let shown = match i {
             1 | 2 | 6..=8 => format!("{:>14.8} rad  ({:>10.5} deg)", v, v.to_degrees()),
             3..=5 => format!("{:>14.8} rad/s ({:>9.5} deg/s)", v, v.to_degrees()),
             0 => format!("{v:>14.8} m/s"),
-            _ => format!("{v:>14.6} m"),
+            9..=11 => format!("{v:>14.6} m"),
+            _ => format!("{v:>14.6} {}", ac.state_unit(i)),
         };
         println!("    {name:<6} {shown}");
     }
     println!("  controls");
-    for (c, v) in ac.controls.iter().zip(&t.u) {
+    for (c, v) in ac.controls().iter().zip(&t.u) {
         let extra = if c.unit == "rad" {
             format!("  ({:>9.5} deg)", v.to_degrees())
         } else {
@@ -308,14 +285,19 @@ pub fn report(ac: &Beaver<f64>, req: &TrimRequest<f64, NU>, t: &TrimResult<f64, 
 
 /// Runs `dasmat trim`.
 pub fn run(a: &Args) -> Result<(), String> {
-    let (ac, req) = a.condition.request()?;
+    let any = aircraft::lookup(&a.condition.aircraft)?;
+    dispatch!(&any, ac => run_with(ac.as_ref(), a))
+}
+
+fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) -> Result<(), String> {
+    let req = a.condition.request(ac)?;
     if let Some(spec) = &a.sweep {
-        return sweep(&ac, &req, spec, a.csv.as_deref());
+        return sweep(ac, &req, spec, a.csv.as_deref());
     }
     let t = ac.trim(&req).map_err(|e| format!("trim failed: {e}"))?;
-    report(&ac, &req, &t);
+    report(ac, &req, &t);
     if let Some(path) = &a.out {
-        write_json(path, &OperatingPoint::from_trim(&ac, &t, describe(&req)))?;
+        write_json(path, &OperatingPoint::from_trim(ac, &t, describe(&req)))?;
         println!("\nsaved the operating point to {}", path.display());
     }
     Ok(())
@@ -348,14 +330,14 @@ fn parse_sweep(spec: &str) -> Result<(String, Vec<f64>), String> {
     ))
 }
 
-fn sweep(
-    ac: &Beaver<f64>,
-    base: &TrimRequest<f64, NU>,
+fn sweep<A: Model<N, M>, const N: usize, const M: usize>(
+    ac: &A,
+    base: &TrimRequest<f64, M>,
     spec: &str,
     csv: Option<&std::path::Path>,
 ) -> Result<(), String> {
     let (var, values) = parse_sweep(spec)?;
-    let controls: Vec<&str> = ac.controls.iter().map(|c| c.name).collect();
+    let controls: Vec<&str> = ac.controls().iter().map(|c| c.name).collect();
     let mut vars = vec!["tas", "eas", "cas", "mach", "altitude", "gamma-deg"];
     vars.extend(controls.iter());
     if !vars.contains(&var.as_str()) {
@@ -366,7 +348,7 @@ fn sweep(
         ));
     }
     let mut header: Vec<String> = vec![var.clone()];
-    header.extend(STATE_NAMES[..9].iter().map(|s| s.to_string()));
+    header.extend((0..9).map(|i| ac.state_name(i).to_string()));
     header.extend(controls.iter().map(|s| s.to_string()));
     header.extend(["gamma", "max_residual", "iterations", "status"].map(String::from));
     let mut rows = vec![];
@@ -395,7 +377,7 @@ fn sweep(
             }
             Err(e) => {
                 failures += 1;
-                row.extend(std::iter::repeat_n(String::new(), 9 + NU + 3));
+                row.extend(std::iter::repeat_n(String::new(), 9 + M + 3));
                 row.push(format!("\"{}\"", e.to_string().replace('"', "'")));
             }
         }

@@ -2,9 +2,8 @@
 
 use super::operating_point::Named;
 use super::{num, write_csv};
-use dasmat_core::aircraft::beaver::{Beaver, NU, NX};
-use dasmat_core::linearize::{LinearModel, WIND_INPUT_NAMES, WIND_INPUT_UNITS};
-use dasmat_core::model::state::{STATE_NAMES, STATE_UNITS};
+use crate::model::{HostLinear, Model};
+use dasmat_core::linearize::{WIND_INPUT_NAMES, WIND_INPUT_UNITS};
 use dasmat_core::modes::Modes;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -73,15 +72,16 @@ pub struct LinearModelFile {
 
 impl LinearModelFile {
     /// The file contents of a linearization of `ac`, with its modes.
-    pub fn new<const P: usize>(ac: &Beaver<f64>, l: &LinearModel<f64, NX, NU, P>, modes: &Modes<NX>) -> Self {
+        pub fn new<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, hl: &HostLinear<N, M>, modes: &Modes<N>) -> Self {
+        let l = &hl.base;
         let inputs_names: Vec<String> = ac
-            .controls
+            .controls()
             .iter()
             .map(|c| c.name.to_string())
             .chain(WIND_INPUT_NAMES.iter().map(|s| s.to_string()))
             .collect();
-        let inputs_units: Vec<String> = ac
-            .controls
+                let inputs_units: Vec<String> = ac
+            .controls()
             .iter()
             .map(|c| c.unit.to_string())
             .chain(WIND_INPUT_UNITS.iter().map(|s| s.to_string()))
@@ -90,10 +90,10 @@ impl LinearModelFile {
         Self {
             format: FORMAT.into(),
             version: VERSION,
-            aircraft: ac.name.into(),
+            aircraft: ac.name().into(),
             states: Named {
-                names: STATE_NAMES.iter().map(|s| s.to_string()).collect(),
-                units: STATE_UNITS.iter().map(|s| s.to_string()).collect(),
+                names: (0..N).map(|i| ac.state_name(i).to_string()).collect(),
+                units: (0..N).map(|i| ac.state_unit(i).to_string()).collect(),
                 values: l.x0.to_vec(),
             },
             inputs: Named {
@@ -102,15 +102,15 @@ impl LinearModelFile {
                 values: join(&l.u0, &l.w0),
             },
             outputs: Named {
-                names: l.outputs.iter().map(|o| o.info().name.to_string()).collect(),
-                units: l.outputs.iter().map(|o| o.info().unit.to_string()).collect(),
-                values: l.y0.to_vec(),
+                names: hl.outputs.iter().map(|o| o.info().name.to_string()).collect(),
+                units: hl.outputs.iter().map(|o| o.info().unit.to_string()).collect(),
+                values: hl.y0.clone(),
             },
             xdot0: l.xdot0.to_vec(),
             a: l.a.iter().map(|r| r.to_vec()).collect(),
-            b: (0..NX).map(|i| join(&l.b[i], &l.e[i])).collect(),
-            c: l.c.iter().map(|r| r.to_vec()).collect(),
-            d: (0..P).map(|i| join(&l.d[i], &l.f[i])).collect(),
+            b: (0..N).map(|i| join(&l.b[i], &l.e[i])).collect(),
+            c: hl.c.iter().map(|r| r.to_vec()).collect(),
+            d: (0..hl.outputs.len()).map(|i| join(&hl.d[i], &hl.f[i])).collect(),
             modes: modes
                 .iter()
                 .map(|m| ModeRecord {

@@ -1,7 +1,6 @@
 //! The operating-point file (`"format": "dasmat-operating-point"`, version 1).
 
-use dasmat_core::aircraft::beaver::{Beaver, NU, NX};
-use dasmat_core::model::state::{STATE_NAMES, STATE_UNITS};
+use crate::model::Model;
 use dasmat_core::trim::TrimResult;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -51,20 +50,20 @@ pub struct OperatingPoint {
 
 impl OperatingPoint {
     /// The file contents for a trim of `ac`.
-    pub fn from_trim(ac: &Beaver<f64>, t: &TrimResult<f64, NX, NU>, condition: String) -> Self {
+    pub fn from_trim<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, t: &TrimResult<f64, N, M>, condition: String) -> Self {
         Self {
             format: FORMAT.into(),
             version: VERSION,
-            aircraft: ac.name.into(),
+            aircraft: ac.name().into(),
             condition,
             states: Named {
-                names: STATE_NAMES.iter().map(|s| s.to_string()).collect(),
-                units: STATE_UNITS.iter().map(|s| s.to_string()).collect(),
+                names: (0..N).map(|i| ac.state_name(i).to_string()).collect(),
+                units: (0..N).map(|i| ac.state_unit(i).to_string()).collect(),
                 values: t.x.to_vec(),
             },
             inputs: Named {
-                names: ac.controls.iter().map(|c| c.name.to_string()).collect(),
-                units: ac.controls.iter().map(|c| c.unit.to_string()).collect(),
+                names: ac.controls().iter().map(|c| c.name.to_string()).collect(),
+                units: ac.controls().iter().map(|c| c.unit.to_string()).collect(),
                 values: t.u.to_vec(),
             },
             derivatives: t.xdot.to_vec(),
@@ -76,7 +75,7 @@ impl OperatingPoint {
     }
 
     /// Reads and checks a file: format, version, aircraft, vector sizes and names, finite values.
-    pub fn load(path: &Path, ac: &Beaver<f64>) -> Result<Self, String> {
+    pub fn load<A: Model<N, M>, const N: usize, const M: usize>(path: &Path, ac: &A) -> Result<Self, String> {
         let op: Self = super::read_json(path, FORMAT)?;
         let p = path.display();
         if op.version != VERSION {
@@ -85,25 +84,23 @@ impl OperatingPoint {
                 op.version
             ));
         }
-        if op.aircraft != ac.name {
-            return Err(format!(
-                "{p}: the operating point is for `{}`, not `{}`",
-                op.aircraft, ac.name
-            ));
+                if op.aircraft != ac.name() {
+            return Err(format!("{p}: the operating point is for `{}`, not `{}`", op.aircraft, ac.name()));
         }
-        check(&op.states, &STATE_NAMES, &p.to_string(), "states")?;
-        let controls: Vec<&str> = ac.controls.iter().map(|c| c.name).collect();
+        let states: Vec<&str> = (0..N).map(|i| ac.state_name(i)).collect();
+        check(&op.states, &states, &p.to_string(), "states")?;
+        let controls: Vec<&str> = ac.controls().iter().map(|c| c.name).collect();
         check(&op.inputs, &controls, &p.to_string(), "inputs")?;
         Ok(op)
     }
 
-    /// The state vector.
-    pub fn x(&self) -> [f64; NX] {
-        core::array::from_fn(|i| self.states.values[i])
+    /// The state vector (its length was checked by [`OperatingPoint::load`]).
+    pub fn x<const N: usize>(&self) -> [f64; N] {
+        core::array::from_fn(|i| self.states.values.get(i).copied().unwrap_or(0.0))
     }
     /// The input vector.
-    pub fn u(&self) -> [f64; NU] {
-        core::array::from_fn(|i| self.inputs.values[i])
+    pub fn u<const M: usize>(&self) -> [f64; M] {
+        core::array::from_fn(|i| self.inputs.values.get(i).copied().unwrap_or(0.0))
     }
 }
 

@@ -1,0 +1,161 @@
+//! Rhai scripting: the dasmat API as scripts see it, in a sandboxed engine.
+//!
+//! Scripts read like the domain: `aircraft("beaver")`, `ac.trim(#{ tas: 45.0, altitude: 1828.8 })`,
+//! `simulation(ac, trim)`, `sim.input("deltae", block(1.0, 2.0, deg(3.0)))`, `sim.run(120.0)`,
+//! `plot(res, #{ file: "x.png", panels: [["alpha", "theta"]] })`. The reference is
+//! `docs/scripting.md`.
+//!
+//! Sandbox: limits on operations, call depth, expression depth and the sizes of strings, arrays
+//! and maps; no `import` of files; file access only through the API, inside the output folder
+//! (writes) or the script's folder and the output folder (reads), by relative paths.
+
+mod api_aircraft;
+mod api_batch;
+mod api_files;
+mod api_signals;
+mod api_sim;
+mod convert;
+
+use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope};
+use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
+
+/// Where a script runs and what it may touch.
+#[derive(Debug)]
+pub struct Context {
+    /// Folder of the script (readable).
+    pub script_dir: PathBuf,
+    /// Output folder (writable, readable).
+    pub out_dir: PathBuf,
+    /// The shard of batch jobs this process runs (K, N), 1-based K.
+    pub shard: Option<(usize, usize)>,
+    /// Show progress bars (stderr is a terminal and not quiet).
+    pub progress: bool,
+    /// Files the script wrote, in order.
+    pub written: std::sync::Mutex<Vec<PathBuf>>,
+}
+
+impl Context {
+    /// A path for a file the script writes: relative, no `..`, inside the output folder.
+    pub fn output_path(&self, name: &str) -> Result<PathBuf, String> {
+        let p = relative(name, "write")?;
+        let full = self.out_dir.join(p);
+        if let Ok(mut w) = self.written.lock() {
+            w.push(full.clone());
+        }
+        Ok(full)
+    }
+    /// A path for a file the script reads: relative, no `..`; looked up in the output folder,
+    /// then the script's folder.
+    pub fn input_path(&self, name: &str) -> Result<PathBuf, String> {
+        let p = relative(name, "read")?;
+        for base in [&self.out_dir, &self.script_dir] {
+            let full = base.join(&p);
+            if full.is_file() {
+                return Ok(full);
+            }
+        }
+        Err(format!(
+            "file `{name}` not found in the output folder ({}) or the script's folder ({})",
+            self.out_dir.display(),
+            self.script_dir.display()
+        ))
+    }
+}
+
+fn relative(name: &str, what: &str) -> Result<PathBuf, String> {
+    let p = Path::new(name);
+    if name.is_empty() || p.is_absolute() || p.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
+        return Err(format!(
+            "scripts may only {what} files by relative paths inside their folders, without `..`: `{name}` is not allowed"
+        ));
+    }
+    Ok(p.to_path_buf())
+}
+
+/// Resource limits of the sandbox.
+pub mod limits {
+    /// Operations per script run.
+    pub const OPERATIONS: u64 = 2_000_000_000;
+    /// Function-call depth.
+    pub const CALL_LEVELS: usize = 64;
+    /// Expression nesting depth (global, in functions).
+    pub const EXPR_DEPTH: (usize, usize) = (128, 64);
+    /// Longest string (bytes).
+    pub const STRING: usize = 10_000_000;
+    /// Longest array.
+    pub const ARRAY: usize = 10_000_000;
+    /// Largest map.
+    pub const MAP: usize = 100_000;
+}
+
+/// A sandboxed engine with the dasmat API registered.
+pub fn engine(ctx: Arc<Context>) -> Engine {
+    let mut e = Engine::new();
+    e.set_max_operations(limits::OPERATIONS);
+    e.set_max_call_levels(limits::CALL_LEVELS);
+    e.set_max_expr_depths(limits::EXPR_DEPTH.0, limits::EXPR_DEPTH.1);
+    e.set_max_string_size(limits::STRING);
+    e.set_max_array_size(limits::ARRAY);
+    e.set_max_map_size(limits::MAP);
+    e.set_module_resolver(rhai::module_resolvers::DummyModuleResolver::new());
+    e.disable_symbol("eval");
+    api_signals::register(&mut e);
+    api_aircraft::register(&mut e, ctx.clone());
+    api_sim::register(&mut e, ctx.clone());
+    api_batch::register(&mut e, ctx.clone());
+    api_files::register(&mut e, ctx);
+    e
+}
+
+/// Runs the script at `path` with `args` (the `ARGS` array). Errors name the file, line and
+/// column.
+pub fn run(path: &Path, ctx: Arc<Context>, args: &[String]) -> Result<(), String> {
+    let source = std::fs::read_to_string(path).map_err(|e| format!("cannot read script {}: {e}", path.display()))?;
+    let engine = engine(ctx);
+    let shown = path.display().to_string();
+    let ast = engine.compile(&source).map_err(|e| format!("{shown}:{}: {}", position(e.position()), e.err_type()))?;
+    let mut scope = Scope::new();
+    let argv: rhai::Array = args.iter().map(|a| Dynamic::from(a.clone())).collect();
+    scope.push_constant("ARGS", argv);
+    engine.run_ast_with_scope(&mut scope, &ast).map_err(|e| describe(&shown, &e))
+}
+
+fn position(p: Position) -> String {
+    match (p.line(), p.position()) {
+        (Some(l), Some(c)) => format!("{l}:{c}"),
+        (Some(l), None) => format!("{l}:1"),
+        _ => "?:?".into(),
+    }
+}
+
+/// `file:line:col: message`, with the message of the innermost error and the position of the
+/// outermost call in the script.
+pub fn describe(file: &str, e: &EvalAltResult) -> String {
+    let mut pos = e.position();
+    let mut inner = e;
+    let mut chain = vec![];
+    while let EvalAltResult::ErrorInFunctionCall(name, _, next, p) = inner {
+        if pos.is_none() {
+            pos = *p;
+        }
+        chain.push(name.clone());
+        inner = next;
+    }
+    let msg = match inner {
+        EvalAltResult::ErrorRuntime(v, _) => v.to_string(),
+        EvalAltResult::ErrorFunctionNotFound(sig, _) => format!(
+            "no function `{sig}`: check the name and the argument types (numbers may be written 1.0 or 1; strings in quotes); see docs/scripting.md"
+        ),
+        other => {
+            let s = other.to_string();
+            // Drop Rhai's own " (line x, position y)" suffix: the position leads the message.
+            match s.rfind(" (line ") {
+                Some(i) => s[..i].to_string(),
+                None => s,
+            }
+        }
+    };
+    let inside = if chain.is_empty() { String::new() } else { format!(" (in {})", chain.join(" → ")) };
+    format!("{file}:{}: {msg}{inside}", position(pos))
+}

@@ -1,0 +1,288 @@
+//! The operating shells: open loop (inputs → aircraft → outputs) and closed loop (references →
+//! controller → actuators → aircraft → sensors), on one native loop generic over the aircraft.
+//!
+//! Time is t_k = k·dt (computed, not accumulated). Open-loop inputs are functions of time,
+//! evaluated at each integrator stage; a controller's outputs are held between its samples.
+//! Recording samples the state and the observation outputs every `record_every` steps.
+
+pub mod batch;
+pub mod controller;
+pub mod record;
+pub mod signal;
+
+use crate::model::Model;
+use controller::{Controller, ControllerSpec};
+use dasmat_core::frames::{body_velocity, EulerAngles};
+use dasmat_core::integrators::{euler_step, rk4_step, DormandPrince54};
+use dasmat_core::math::Vec3;
+use dasmat_core::outputs::{Outputs, SignalId};
+use dasmat_core::wind::{body_wind, ConstantWind, WindField, WindInput};
+use record::Recording;
+use signal::HostSignal;
+
+/// Integration method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Forward Euler.
+    Euler,
+    /// Classical Runge–Kutta.
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive within each output interval, with this relative tolerance.
+    Dp54 {
+        /// Relative tolerance (absolute: 1e-3 of it).
+        rtol: f64,
+    },
+}
+
+/// What a column of the recording holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Column {
+    /// An observation output.
+    Output(SignalId),
+    /// A control input (its actual value).
+    Control(usize),
+    /// An engine state (index from 12).
+    EngineState(usize),
+}
+
+/// A condition that ends a run: the column's value goes above (or below) a threshold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StopCondition {
+    /// The watched value.
+    pub column: Column,
+    /// True: stop when it exceeds `value`; false: when it falls below.
+    pub above: bool,
+    /// The threshold.
+    pub value: f64,
+    /// The condition as the script wrote it (for the recording's `ended`).
+    pub text: &'static str,
+}
+
+/// A closure controller: called at its period with the time and the outputs, it sets control
+/// deviations (from trim) through `set(index, value)`.
+pub trait ClosureController {
+    /// Control period (s).
+    fn period(&self) -> f64;
+    /// One sample.
+    fn call(&mut self, t: f64, outputs: &Outputs<f64>, deviations: &mut [f64]) -> Result<(), String>;
+}
+
+/// A simulation run, fully described.
+#[derive(Clone, Debug)]
+pub struct SimSpec {
+    /// Initial state.
+    pub x0: Vec<f64>,
+    /// Trim (base) controls.
+    pub u0: Vec<f64>,
+    /// Open-loop inputs added to the controls: (control index, signal).
+    pub inputs: Vec<(usize, HostSignal)>,
+    /// Integration method.
+    pub method: Method,
+    /// Step (s); for Dp54 the output interval.
+    pub dt: f64,
+    /// End time (s).
+    pub t_end: f64,
+    /// Recorded columns.
+    pub record: Vec<Column>,
+    /// Record every this many steps.
+    pub record_every: usize,
+    /// Stop conditions.
+    pub stop: Vec<StopCondition>,
+    /// Constant wind: (speed m/s, direction it blows from, rad).
+    pub wind: Option<(f64, f64)>,
+    /// A native controller.
+    pub controller: Option<ControllerSpec>,
+}
+
+impl SimSpec {
+    /// A run from (x0, u0), RK4 at 0.01 s, recording nothing yet.
+    pub fn new(x0: Vec<f64>, u0: Vec<f64>) -> Self {
+        Self {
+            x0,
+            u0,
+            inputs: vec![],
+            method: Method::Rk4,
+            dt: 0.01,
+            t_end: 10.0,
+            record: vec![],
+            record_every: 1,
+            stop: vec![],
+            wind: None,
+            controller: None,
+        }
+    }
+}
+
+/// Steps in `span` seconds at `dt`, when `span` is a whole multiple of `dt`.
+pub fn whole_steps(span: f64, dt: f64, what: &str) -> Result<usize, String> {
+    let n = (span / dt).round();
+    if !(n.is_finite() && n >= 0.0) || ((n * dt - span).abs() > 1e-9 * span.abs().max(1.0)) {
+        return Err(format!("{what} ({span} s) must be a whole multiple of the step {dt} s"));
+    }
+    Ok(n as usize)
+}
+
+/// Runs `spec` on `ac`. `progress(fraction)` is called about a hundred times.
+pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
+    ac: &A,
+    spec: &SimSpec,
+    mut closure: Option<&mut dyn ClosureController>,
+    progress: &(dyn Fn(f64) + Sync),
+) -> Result<Recording, String> {
+    let x0: [f64; N] = spec.x0.as_slice().try_into().map_err(|_| format!("initial state needs {N} values, got {}", spec.x0.len()))?;
+    let u_trim: [f64; M] = spec.u0.as_slice().try_into().map_err(|_| format!("controls need {M} values, got {}", spec.u0.len()))?;
+    let dt = spec.dt;
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(format!("the step must be positive, got {dt}"));
+    }
+    if !(spec.t_end.is_finite() && spec.t_end >= 0.0) {
+        return Err(format!("the end time must be a non-negative number, got {}", spec.t_end));
+    }
+    let steps = whole_steps(spec.t_end, dt, "the run length")?;
+    let record_every = spec.record_every.max(1);
+    let names: Vec<&str> = ac.controls().iter().map(|c| c.name).collect();
+    let mut controller = match &spec.controller {
+        Some(c) => Some(Controller::new(c, &names)?),
+        None => None,
+    };
+    let ctl_every = match (&controller, &closure) {
+        (Some(_), Some(_)) => return Err("a run has one controller: a native controller or a closure, not both".into()),
+        (Some(c), None) => Some(whole_steps(c.period, dt, "the control period")?.max(1)),
+        (None, Some(c)) => Some(whole_steps(c.period(), dt, "the control period")?.max(1)),
+        (None, None) => None,
+    };
+    let wind_field = spec.wind.map(|(speed, from)| ConstantWind::from_direction(speed, from));
+    let wind_at = |x: &[f64; N]| -> WindInput<f64> {
+        match &wind_field {
+            None => WindInput::CALM,
+            Some(field) => {
+                let c_be = EulerAngles::new(x[6], x[7], x[8]).dcm_earth_to_body();
+                let sample = field.sample(Vec3::new(x[9], x[10], -x[11]), 0.0);
+                body_wind(&sample, &c_be, Vec3::new(x[3], x[4], x[5]), body_velocity(x[0], x[1], x[2]))
+            }
+        }
+    };
+    // Controls now: trim + open-loop inputs (controls without an actuator) + held controller
+    // outputs.
+    let open_at = |t: f64| -> [f64; M] {
+        let mut d = [0.0; M];
+        for (c, s) in &spec.inputs {
+            d[*c] += s.value(t);
+        }
+        d
+    };
+    let mut held = [0.0; M]; // closure deviations, or actuator outputs (absolute)
+    let driven: [bool; M] = core::array::from_fn(|c| controller.as_ref().is_some_and(|k| k.drives(c)));
+    let controls_at = |t: f64, held: &[f64; M]| -> [f64; M] {
+        let open = open_at(t);
+        core::array::from_fn(|c| if driven[c] { held[c] } else { u_trim[c] + open[c] + held[c] })
+    };
+
+    let mut rec = Recording::default();
+    for col in &spec.record {
+        let (name, unit) = match col {
+            Column::Output(id) => (id.info().name.to_string(), id.info().unit.to_string()),
+            Column::Control(c) => (ac.controls()[*c].name.to_string(), ac.controls()[*c].unit.to_string()),
+            Column::EngineState(k) => (ac.state_name(*k).to_string(), ac.state_unit(*k).to_string()),
+        };
+        rec.names.push(name);
+        rec.units.push(unit);
+        rec.data.push(Vec::with_capacity(steps / record_every + 1));
+    }
+    let value = |col: &Column, x: &[f64; N], u: &[f64; M], o: &Outputs<f64>| match col {
+        Column::Output(id) => o.get(*id),
+        Column::Control(c) => u[*c],
+        Column::EngineState(k) => x.get(*k).copied().unwrap_or(f64::NAN),
+    };
+    let observe = |t: f64, x: &[f64; N], u: &[f64; M]| -> Result<Outputs<f64>, String> {
+        let e = ac.evaluate(x, u, &wind_at(x)).map_err(|e| format!("t = {t:.4} s: {e}"))?;
+        Ok(ac.observe(x, &e))
+    };
+
+    let mut x = x0;
+    if let Some(c) = controller.as_mut() {
+        let o = observe(0.0, &x, &u_trim)?;
+        c.reset(&o, &u_trim);
+        held = u_trim;
+    }
+    let dp = match spec.method {
+        Method::Dp54 { rtol } => {
+            if !(rtol.is_finite() && rtol > 0.0) {
+                return Err(format!("dp54: the tolerance must be positive, got {rtol}"));
+            }
+            Some(DormandPrince54 { rtol, atol: rtol * 1e-3, h_min: 1e-9, h_max: dt, max_steps: 1_000_000_000 })
+        }
+        _ => None,
+    };
+    let report_every = (steps / 100).max(1);
+    rec.ended = "end".into();
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let need_ctl = ctl_every.is_some_and(|n| k % n == 0) && k < steps;
+        let need_rec = k % record_every == 0 || k == steps;
+        let need_stop = !spec.stop.is_empty();
+        if need_ctl || need_rec || need_stop {
+            let u_now = controls_at(t, &held);
+            let o = observe(t, &x, &u_now)?;
+            if need_ctl {
+                if let Some(c) = controller.as_mut() {
+                    c.step(t, &o, &u_trim, &open_at(t), &mut held);
+                } else if let Some(cl) = closure.as_deref_mut() {
+                    let mut dev = [0.0; M];
+                    cl.call(t, &o, &mut dev).map_err(|m| format!("controller at t = {t:.4} s: {m}"))?;
+                    held = dev;
+                }
+            }
+            if need_rec {
+                let u_rec = controls_at(t, &held);
+                rec.time.push(t);
+                for (i, col) in spec.record.iter().enumerate() {
+                    rec.data[i].push(value(col, &x, &u_rec, &o));
+                }
+            }
+            if let Some(s) = spec.stop.iter().find(|s| {
+                let v = value(&s.column, &x, &u_now, &o);
+                if s.above {
+                    v > s.value
+                } else {
+                    v < s.value
+                }
+            }) {
+                if !need_rec {
+                    let u_rec = controls_at(t, &held);
+                    rec.time.push(t);
+                    for (i, col) in spec.record.iter().enumerate() {
+                        rec.data[i].push(value(col, &x, &u_rec, &o));
+                    }
+                }
+                rec.ended = format!("stopped at t = {t} s: {}", s.text);
+                break;
+            }
+        }
+        if k == steps {
+            break;
+        }
+        let held_now = held;
+        let mut f = |ts: f64, xs: &[f64; N]| -> Result<[f64; N], String> {
+            let u = controls_at(ts, &held_now);
+            ac.evaluate(xs, &u, &wind_at(xs)).map(|e| e.xdot).map_err(|e| format!("t = {ts:.4} s: {e}"))
+        };
+        x = match (spec.method, &dp) {
+            (Method::Euler, _) => euler_step(&mut f, t, &x, dt)?,
+            (Method::Rk4, _) => rk4_step(&mut f, t, &x, dt)?,
+            (Method::Dp54 { .. }, dp) => {
+                let dp = dp.as_ref().ok_or("dp54 settings missing")?;
+                let (x1, _) = dp.integrate(&mut f, t, &x, t + dt, dt, &mut |_, _| {}).map_err(|e| match e {
+                    dasmat_core::integrators::AdaptiveError::System(m) => m,
+                    other => format!("t = {t:.4} s: dp54: {other:?}"),
+                })?;
+                x1
+            }
+        };
+        if k % report_every == 0 {
+            progress(k as f64 / steps as f64);
+        }
+    }
+    progress(1.0);
+    Ok(rec)
+}
