@@ -27,6 +27,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run a Rhai script with the dasmat API (simulations, analyses, plots, batches).
+    Run(commands::run::Args),
+    /// Merge the tables of a sharded batch run (NAME.shard-K-of-N.csv) into one.
+    Merge(commands::merge::Args),
     /// Measure the speed of the core: derivative evaluations and RK4 steps per second, f64 and
     /// f32, on one core.
     Bench(commands::bench::Args),
@@ -54,6 +58,8 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Run(a) => commands::run::run(&a),
+        Command::Merge(a) => commands::merge::run(&a),
         Command::Bench(a) => commands::bench::run(&a),
         Command::Signals(a) => commands::signals::run(&a),
         Command::Trim(a) => commands::trim::run(&a),

@@ -1,1 +1,153 @@
-//! plots
+//! Time-response plots: several panels over time, labelled axes with units, legends; PNG or
+//! SVG. The font (DejaVu Sans) is compiled in, so plots render on a machine without fonts.
+
+use crate::sim::record::Recording;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+/// One panel: the signals drawn in it and an optional y-axis label.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Recorded column names.
+    pub signals: Vec<String>,
+    /// Label of the y axis (default: the names and units).
+    pub label: Option<String>,
+}
+
+/// A figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotSpec {
+    /// Title above the first panel.
+    pub title: String,
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel>,
+    /// Size in pixels.
+    pub size: (u32, u32),
+}
+
+static FONT: Once = Once::new();
+
+fn register_font() {
+    FONT.call_once(|| {
+        // The bundled font is valid; a failure would only leave text unrendered.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    });
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(23, 190, 207),
+];
+
+/// Draws `spec` from `rec` into `path` (`.png` or `.svg`).
+pub fn plot(rec: &Recording, spec: &PlotSpec, path: &Path) -> Result<(), String> {
+    register_font();
+    if spec.panels.is_empty() {
+        return Err("plot: give at least one panel".into());
+    }
+    for p in &spec.panels {
+        if p.signals.is_empty() {
+            return Err("plot: a panel needs at least one signal".into());
+        }
+        for s in &p.signals {
+            rec.get(s).map_err(|e| format!("plot: {e}"))?;
+        }
+    }
+    if rec.len() < 2 {
+        return Err("plot: the results hold fewer than two samples".into());
+    }
+    let (w, h) = spec.size;
+    if !(200..=10_000).contains(&w) || !(200..=10_000).contains(&h) {
+        return Err(format!("plot: the size must be 200 to 10000 pixels each way, got {w}×{h}"));
+    }
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create folder {}: {e}", dir.display()))?;
+    }
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    match ext.as_str() {
+        "png" => draw(BitMapBackend::new(path, (w, h)).into_drawing_area(), rec, spec),
+        "svg" => draw(SVGBackend::new(path, (w, h)).into_drawing_area(), rec, spec),
+        _ => Err(format!("plot: the file must end in .png or .svg: {}", path.display())),
+    }
+    .map_err(|e| format!("plot {}: {e}", path.display()))
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, rec: &Recording, spec: &PlotSpec) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let (t0, t1) = (rec.time[0], *rec.time.last().unwrap_or(&1.0));
+    let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
+    let areas = root.split_evenly((spec.panels.len(), 1));
+    for (k, (area, panel)) in areas.iter().zip(&spec.panels).enumerate() {
+        let series: Vec<(&str, &[f64], &str)> = panel
+            .signals
+            .iter()
+            .map(|s| {
+                let unit = if s == "t" { "s" } else { rec.column(s).map(|c| rec.units[c].as_str()).unwrap_or("") };
+                (s.as_str(), rec.get(s).unwrap_or(&[]), unit)
+            })
+            .collect();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (_, v, _) in &series {
+            for x in v.iter().filter(|x| x.is_finite()) {
+                lo = lo.min(*x);
+                hi = hi.max(*x);
+            }
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (-1.0, 1.0);
+        }
+        let pad = if hi > lo { 0.08 * (hi - lo) } else { 0.5 * lo.abs().max(1e-3) };
+        let (lo, hi) = (lo - pad, hi + pad);
+        let units: Vec<&str> = series.iter().map(|s| s.2).collect();
+        let label = panel.label.clone().unwrap_or_else(|| {
+            if units.iter().all(|u| *u == units[0]) {
+                format!("{} [{}]", panel.signals.join(", "), units[0])
+            } else {
+                series.iter().map(|(n, _, u)| format!("{n} [{u}]")).collect::<Vec<_>>().join(", ")
+            }
+        });
+        let mut builder = ChartBuilder::on(area);
+        builder.margin(8).margin_right(24).x_label_area_size(34).y_label_area_size(70);
+        if k == 0 && !spec.title.is_empty() {
+            builder.caption(&spec.title, ("sans-serif", 20));
+        }
+        let mut chart = builder.build_cartesian_2d(t0..t1, lo..hi).map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("t [s]")
+            .y_desc(label)
+            .label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(err)?;
+        for (i, (name, v, _)) in series.iter().enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(rec.time.iter().copied().zip(v.iter().copied()).filter(|p| p.1.is_finite()), color.stroke_width(2)))
+                .map_err(err)?
+                .label(*name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

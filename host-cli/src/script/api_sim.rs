@@ -1,5 +1,418 @@
-//! api_sim
-use rhai::Engine;
-use std::sync::Arc;
+//! Simulations in scripts: the open- and closed-loop shells, controllers built from blocks or a
+//! script closure, the engine-only shell, and results.
+
+use super::api_aircraft::{signal_id, AircraftH, OpPoint};
+use super::convert::{array, fail, finite, lift, numbers, strings, R};
 use super::Context;
-pub fn register(_e: &mut Engine, _c: Arc<Context>) {}
+use crate::aircraft;
+use crate::dispatch;
+use crate::model::{control_index, AnyAircraft, Model};
+use crate::sim::controller::{ActuatorSpec, BlockSpec, ControllerSpec, LawSpec};
+use crate::sim::record::Recording;
+use crate::sim::signal::HostSignal;
+use crate::sim::{simulate, whole_steps, ClosureController, Column, Method, SimSpec, StopCondition};
+use dasmat_core::outputs::{Outputs, SignalId, SIGNALS};
+use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
+use std::sync::Arc;
+
+/// A simulation being set up.
+#[derive(Clone, Debug)]
+pub struct SimH {
+    /// The aircraft.
+    pub ac: AnyAircraft,
+    /// The run.
+    pub spec: SimSpec,
+    /// Recorded names (resolved against the aircraft at run time).
+    pub record: Vec<String>,
+    /// Recording interval (s); 0: every step.
+    pub record_dt: f64,
+    /// Stop conditions: (name, above, value, text).
+    pub stop: Vec<(String, bool, f64, String)>,
+    /// A closure controller: period and function.
+    pub closure: Option<(f64, FnPtr)>,
+}
+
+/// A chain of blocks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlockH(pub Vec<BlockSpec>);
+
+/// A controller being set up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControllerH(pub ControllerSpec);
+
+/// Simulation results.
+#[derive(Clone, Debug)]
+pub struct ResultsH(pub Arc<Recording>);
+
+/// Outputs handed to a closure controller.
+#[derive(Clone, Debug)]
+pub struct OutputsH(pub Arc<Outputs<f64>>);
+
+/// The recorded columns: default all 12 states (and engine states) and the controls.
+pub fn default_record(ac: &AnyAircraft) -> Vec<String> {
+    let mut v: Vec<String> = ac.state_names().iter().map(|s| s.to_string()).collect();
+    v.extend(ac.controls().iter().map(|c| c.name.to_string()));
+    v
+}
+
+/// Resolves recorded names to columns.
+fn columns<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, names: &[String]) -> Result<Vec<Column>, String> {
+    names
+        .iter()
+        .map(|n| {
+            if let Some(i) = ac.controls().iter().position(|c| c.name == n) {
+                return Ok(Column::Control(i));
+            }
+            if let Some(k) = (12..N).find(|&k| ac.state_name(k) == n) {
+                return Ok(Column::EngineState(k));
+            }
+            if let Some(s) = dasmat_core::outputs::find(n) {
+                return Ok(Column::Output(s.id));
+            }
+            let mut all: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
+            all.extend(ac.controls().iter().map(|c| c.name));
+            Err(format!("cannot record `{n}`{}: not an output signal, a control or an engine state", aircraft::suggest(n, &all)))
+        })
+        .collect()
+}
+
+/// The complete run for an aircraft: columns and stop conditions resolved.
+pub fn resolved<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, sim: &SimH) -> Result<SimSpec, String> {
+    let mut spec = sim.spec.clone();
+    spec.record = columns(ac, &sim.record)?;
+    spec.record_every = if sim.record_dt > 0.0 { whole_steps(sim.record_dt, spec.dt, "the recording interval")?.max(1) } else { 1 };
+    spec.stop = vec![];
+    for (name, above, value, text) in &sim.stop {
+                let col = columns(ac, std::slice::from_ref(name))?[0];
+        spec.stop.push(StopCondition { column: col, above: *above, value: *value, text: text.clone() });
+    }
+    Ok(spec)
+}
+
+/// A progress bar on stderr when enabled.
+pub fn progress_bar(ctx: &Context, len: u64, what: &str) -> indicatif::ProgressBar {
+    if !ctx.progress {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(len);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{msg:12} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    pb.set_message(what.to_string());
+    pb
+}
+
+struct ScriptController<'a, 'b> {
+    ctx: &'a NativeCallContext<'b>,
+    f: FnPtr,
+    period: f64,
+    controls: Vec<String>,
+}
+
+impl ClosureController for ScriptController<'_, '_> {
+    fn period(&self) -> f64 {
+        self.period
+    }
+    fn call(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
+        let r: Dynamic = self
+            .f
+            .call_within_context(self.ctx, (t, OutputsH(Arc::new(*outputs))))
+            .map_err(|e| super::describe("controller closure", &e))?;
+        let m = r.read_lock::<Map>().ok_or("the controller closure must return a map of control deviations, e.g. #{ deltae: 0.01 }")?;
+        for (k, v) in m.iter() {
+            let i = self.controls.iter().position(|c| c == k.as_str()).ok_or_else(|| {
+                let all: Vec<&str> = self.controls.iter().map(String::as_str).collect();
+                format!("controller returned unknown control `{k}`{}", aircraft::suggest(k, &all))
+            })?;
+            dev[i] = super::convert::num(v, k).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}
+
+fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R<ResultsH> {
+    let mut sim = sim.clone();
+    sim.spec.t_end = t_end;
+    let steps = (t_end / sim.spec.dt).max(1.0) as u64;
+    let pb = progress_bar(ctx, steps, "simulating");
+    let rec = dispatch!(&sim.ac, ac => {
+        let ac = ac.as_ref();
+        let spec = lift(resolved(ac, &sim))?;
+        let progress = |f: f64| pb.set_position((f * steps as f64) as u64);
+        match &sim.closure {
+            Some((period, f)) => {
+                let mut c = ScriptController {
+                    ctx: call,
+                    f: f.clone(),
+                    period: *period,
+                    controls: ac.controls().iter().map(|c| c.name.to_string()).collect(),
+                };
+                lift(simulate(ac, &spec, Some(&mut c), &progress))?
+            }
+            None => lift(simulate(ac, &spec, None, &progress))?,
+        }
+    });
+    pb.finish_and_clear();
+    Ok(ResultsH(Arc::new(rec)))
+}
+
+fn chain(v: &Dynamic, what: &str) -> R<Vec<BlockSpec>> {
+    if let Some(b) = v.read_lock::<BlockH>() {
+        return Ok(b.0.clone());
+    }
+    if let Some(a) = v.read_lock::<Array>() {
+        let mut out = vec![];
+        for (i, x) in a.iter().enumerate() {
+            out.extend(chain(x, &format!("{what}[{i}]"))?);
+        }
+        return Ok(out);
+    }
+    fail(format!("{what} must be a block (gain, pid, tf, first_order, …) or an array of blocks, got {}", v.type_name()))
+}
+
+fn block(b: BlockSpec) -> BlockH {
+    BlockH(vec![b])
+}
+
+/// Registers the simulation API.
+pub fn register(e: &mut Engine, ctx: Arc<Context>) {
+    e.register_type_with_name::<SimH>("Simulation");
+    e.register_type_with_name::<BlockH>("Block");
+    e.register_type_with_name::<ControllerH>("Controller");
+    e.register_type_with_name::<ResultsH>("Results");
+    e.register_type_with_name::<OutputsH>("Outputs");
+
+    // Simulations.
+    e.register_fn("simulation", |a: AircraftH, op: OpPoint| -> R<SimH> {
+        op.check_for(&a.0)?;
+        let record = default_record(&a.0);
+        Ok(SimH { spec: SimSpec::new(op.x.clone(), op.u.clone()), ac: a.0, record, record_dt: 0.0, stop: vec![], closure: None })
+    });
+    e.register_fn("input", |s: &mut SimH, control: &str, sig: HostSignal| -> R<()> {
+        let i = dispatch!(&s.ac, ac => lift(control_index(ac.controls(), control).map_err(|m| format!("input: {m}"))))?;
+        s.spec.inputs.push((i, sig));
+        Ok(())
+    });
+    e.register_fn("integrator", |s: &mut SimH, method: &str, dt: Dynamic| -> R<()> {
+        let dt = finite(&dt, "integrator: step")?;
+        if dt <= 0.0 {
+            return fail(format!("integrator: the step must be positive, got {dt}"));
+        }
+        s.spec.method = match method {
+            "rk4" => Method::Rk4,
+            "euler" => Method::Euler,
+            "dp54" => Method::Dp54 { rtol: 1e-8 },
+            o => {
+                return fail(format!(
+                    "integrator: unknown method `{o}`{}; use \"rk4\", \"euler\" or \"dp54\"",
+                    aircraft::suggest(o, &["rk4", "euler", "dp54"])
+                ))
+            }
+        };
+        s.spec.dt = dt;
+        Ok(())
+    });
+    e.register_fn("integrator", |s: &mut SimH, method: &str, dt: Dynamic, rtol: Dynamic| -> R<()> {
+        if method != "dp54" {
+            return fail("integrator: a tolerance applies to \"dp54\" only");
+        }
+        let (dt, rtol) = (finite(&dt, "integrator: output interval")?, finite(&rtol, "integrator: rtol")?);
+        if dt <= 0.0 || rtol <= 0.0 {
+            return fail("integrator: the output interval and the tolerance must be positive");
+        }
+        s.spec.method = Method::Dp54 { rtol };
+        s.spec.dt = dt;
+        Ok(())
+    });
+    e.register_fn("record", |s: &mut SimH, names: Dynamic| -> R<()> {
+        s.record = strings(&names, "record: names")?;
+        Ok(())
+    });
+    e.register_fn("record", |s: &mut SimH, names: Dynamic, dt: Dynamic| -> R<()> {
+        s.record = strings(&names, "record: names")?;
+        let dt = finite(&dt, "record: interval")?;
+        if dt <= 0.0 {
+            return fail("record: the interval must be positive");
+        }
+        s.record_dt = dt;
+        Ok(())
+    });
+    e.register_fn("stop_when", |s: &mut SimH, name: &str, op: &str, v: Dynamic| -> R<()> {
+        let above = match op {
+            ">" => true,
+            "<" => false,
+            o => return fail(format!("stop_when: the comparison must be \">\" or \"<\", got \"{o}\"")),
+        };
+        let v = finite(&v, "stop_when: value")?;
+        s.stop.push((name.to_string(), above, v, format!("{name} {op} {v}")));
+        Ok(())
+    });
+    e.register_fn("wind", |s: &mut SimH, speed: Dynamic, from: Dynamic| -> R<()> {
+        s.spec.wind = Some((finite(&speed, "wind: speed (m/s)")?, finite(&from, "wind: direction it blows from (rad)")?));
+        Ok(())
+    });
+    e.register_fn("controller", |s: &mut SimH, c: ControllerH| {
+        s.spec.controller = Some(c.0);
+        s.closure = None;
+    });
+    e.register_fn("controller", |s: &mut SimH, period: Dynamic, f: FnPtr| -> R<()> {
+        let p = finite(&period, "controller: period")?;
+        if p <= 0.0 {
+            return fail("controller: the period must be positive");
+        }
+        s.closure = Some((p, f));
+        s.spec.controller = None;
+        Ok(())
+    });
+    let c = ctx.clone();
+    e.register_fn("run", move |call: NativeCallContext, s: &mut SimH, t_end: Dynamic| -> R<ResultsH> {
+        run_sim(&c, &call, s, finite(&t_end, "run: end time")?)
+    });
+
+    // The engine-only shell.
+    e.register_fn("engine_run", |a: AircraftH, op: OpPoint, inputs: Map, t_end: Dynamic, dt: Dynamic| -> R<ResultsH> {
+        op.check_for(&a.0)?;
+        let (t_end, dt) = (finite(&t_end, "engine_run: end time")?, finite(&dt, "engine_run: step")?);
+        dispatch!(&a.0, ac => {
+            let ac = ac.as_ref();
+            let mut ins = vec![];
+            for (k, v) in inputs.iter() {
+                let i = lift(control_index(ac.controls(), k).map_err(|m| format!("engine_run: {m}")))?;
+                let s = v.read_lock::<HostSignal>().ok_or(format!("engine_run: the input for {k} must be a signal"))?.clone();
+                ins.push((i, s));
+            }
+            Ok(ResultsH(Arc::new(lift(crate::sim::engine::engine_run(ac, &op.x, &op.u, &ins, t_end, dt))?)))
+        })
+    });
+
+    // Blocks.
+    e.register_fn("gain", |k: Dynamic| -> R<BlockH> { Ok(block(BlockSpec::Gain(finite(&k, "gain")?))) });
+    e.register_fn("saturation", |lo: Dynamic, hi: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::Saturation(finite(&lo, "saturation: lo")?, finite(&hi, "saturation: hi")?)))
+    });
+    e.register_fn("rate_limit", |r: Dynamic| -> R<BlockH> { Ok(block(BlockSpec::RateLimit(finite(&r, "rate_limit")?))) });
+    let pid = |kp: &Dynamic, ki: &Dynamic, kd: &Dynamic, tf: f64| -> R<BlockH> {
+        Ok(block(BlockSpec::Pid { kp: finite(kp, "pid: kp")?, ki: finite(ki, "pid: ki")?, kd: finite(kd, "pid: kd")?, tf, limits: None }))
+    };
+    e.register_fn("pid", move |kp: Dynamic, ki: Dynamic, kd: Dynamic| pid(&kp, &ki, &kd, 0.05));
+    e.register_fn("pid", move |kp: Dynamic, ki: Dynamic, kd: Dynamic, tf: Dynamic| -> R<BlockH> {
+        pid(&kp, &ki, &kd, finite(&tf, "pid: derivative filter time constant")?)
+    });
+    e.register_fn("lead_lag", |k: Dynamic, t1: Dynamic, t2: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::LeadLag { k: finite(&k, "lead_lag: k")?, t1: finite(&t1, "lead_lag: t1")?, t2: finite(&t2, "lead_lag: t2")? }))
+    });
+    e.register_fn("tf", |num: Dynamic, den: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::Tf { num: numbers(&num, "tf: numerator")?, den: numbers(&den, "tf: denominator")? }))
+    });
+    e.register_fn("ss", |a: Dynamic, b: Dynamic, c: Dynamic, d: Dynamic| -> R<BlockH> {
+        let rows = a.read_lock::<Array>().ok_or("ss: A must be an array of rows")?.clone();
+        let a = rows.iter().enumerate().map(|(i, r)| numbers(r, &format!("ss: A[{i}]"))).collect::<R<Vec<_>>>()?;
+        Ok(block(BlockSpec::StateSpace { a, b: numbers(&b, "ss: B")?, c: numbers(&c, "ss: C")?, d: finite(&d, "ss: D")? }))
+    });
+    e.register_fn("first_order", |tau: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::FirstOrder { tau: finite(&tau, "first_order: tau")?, limits: None, rate: None }))
+    });
+    e.register_fn("second_order", |wn: Dynamic, z: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::SecondOrder { wn: finite(&wn, "second_order: wn")?, zeta: finite(&z, "second_order: zeta")?, limits: None, rate: None }))
+    });
+    e.register_fn("delay", |s: Dynamic| -> R<BlockH> { Ok(block(BlockSpec::Delay(finite(&s, "delay (s)")?))) });
+    e.register_fn("schedule", |source: &str, at: Dynamic, gains: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::Schedule {
+            source: source.into(),
+            at: numbers(&at, "schedule: breakpoints")?,
+            gains: numbers(&gains, "schedule: gains")?,
+        }))
+    });
+    e.register_fn("limits", |b: BlockH, lo: Dynamic, hi: Dynamic| -> R<BlockH> {
+        let (lo, hi) = (finite(&lo, "limits: lo")?, finite(&hi, "limits: hi")?);
+        let mut v = b.0;
+        match v.last_mut() {
+            Some(BlockSpec::Pid { limits, .. } | BlockSpec::FirstOrder { limits, .. } | BlockSpec::SecondOrder { limits, .. }) => {
+                *limits = Some((lo, hi))
+            }
+            _ => v.push(BlockSpec::Saturation(lo, hi)),
+        }
+        Ok(BlockH(v))
+    });
+    e.register_fn("rate_limit", |b: BlockH, r: Dynamic| -> R<BlockH> {
+        let r = finite(&r, "rate_limit")?;
+        let mut v = b.0;
+        match v.last_mut() {
+            Some(BlockSpec::FirstOrder { rate, .. } | BlockSpec::SecondOrder { rate, .. }) => *rate = Some(r),
+            _ => v.push(BlockSpec::RateLimit(r)),
+        }
+        Ok(BlockH(v))
+    });
+    e.register_fn("then", |a: BlockH, b: BlockH| -> BlockH { BlockH(a.0.into_iter().chain(b.0).collect()) });
+    e.register_fn("chain", |v: Array| -> R<BlockH> { Ok(BlockH(chain(&Dynamic::from_array(v), "chain")?)) });
+
+    // Controllers.
+    e.register_fn("controller", |period: Dynamic| -> R<ControllerH> {
+        let p = finite(&period, "controller: period")?;
+        if p <= 0.0 {
+            return fail("controller: the period must be positive");
+        }
+        Ok(ControllerH(ControllerSpec { period: p, ..Default::default() }))
+    });
+    e.register_fn("reference", |c: &mut ControllerH, name: &str, s: HostSignal| c.0.references.push((name.into(), s)));
+    e.register_fn("reference", |c: &mut ControllerH, name: &str, v: Dynamic| -> R<()> {
+        let v = finite(&v, "reference: value")?;
+        c.0.references.push((name.into(), HostSignal::Basic(dasmat_core::signals::Signal::Constant { value: v })));
+        Ok(())
+    });
+    e.register_fn("sensor", |c: &mut ControllerH, name: &str, b: Dynamic| -> R<()> {
+        lift(signal_id(name).map_err(|m| format!("sensor: {m}")))?;
+        c.0.sensors.push((name.into(), chain(&b, "sensor model")?));
+        Ok(())
+    });
+    e.register_fn("law", |c: &mut ControllerH, name: &str, b: Dynamic, inputs: Map| -> R<()> {
+        let inputs = inputs.iter().map(|(k, v)| Ok((k.to_string(), finite(v, &format!("law {name}: gain of {k}"))?))).collect::<R<Vec<_>>>()?;
+        if inputs.is_empty() {
+            return fail(format!("law {name}: give its inputs as a map of source: gain, e.g. #{{ theta_ref: 1.0, theta: -1.0 }}"));
+        }
+        c.0.laws.push(LawSpec { name: name.into(), inputs, blocks: chain(&b, &format!("law {name}"))? });
+        Ok(())
+    });
+    e.register_fn("actuator", |c: &mut ControllerH, control: &str, source: &str, b: Dynamic| -> R<()> {
+        c.0.actuators.push(ActuatorSpec { control: control.into(), source: source.into(), blocks: chain(&b, "actuator model")? });
+        Ok(())
+    });
+    e.register_fn("actuator", |c: &mut ControllerH, control: &str, source: &str| {
+        c.0.actuators.push(ActuatorSpec { control: control.into(), source: source.into(), blocks: vec![] });
+    });
+
+    // Outputs inside a closure controller: y["theta"] and y.theta.
+    e.register_indexer_get(|o: &mut OutputsH, name: &str| -> R<f64> { Ok(o.0.get(lift(signal_id(name))?)) });
+    for s in SIGNALS {
+        let id: SignalId = s.id;
+        e.register_get(s.name, move |o: &mut OutputsH| o.0.get(id));
+    }
+
+    // Results.
+    e.register_fn("get", |r: &mut ResultsH, name: &str| -> R<Array> { Ok(array(lift(r.0.get(name))?)) });
+    e.register_get("time", |r: &mut ResultsH| array(&r.0.time));
+    e.register_get("names", |r: &mut ResultsH| -> Array { r.0.names.iter().map(|n| Dynamic::from(n.clone())).collect() });
+    e.register_get("ended", |r: &mut ResultsH| r.0.ended.clone());
+    e.register_get("len", |r: &mut ResultsH| r.0.len() as i64);
+    let stat = |f: fn(&[f64]) -> f64| move |r: &mut ResultsH, name: &str| -> R<f64> { Ok(f(lift(r.0.get(name))?)) };
+    e.register_fn("last", stat(|v| v.last().copied().unwrap_or(f64::NAN)));
+    e.register_fn("first", stat(|v| v.first().copied().unwrap_or(f64::NAN)));
+    e.register_fn("max", stat(|v| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)));
+    e.register_fn("min", stat(|v| v.iter().cloned().fold(f64::INFINITY, f64::min)));
+    e.register_fn("mean", stat(|v| v.iter().sum::<f64>() / v.len().max(1) as f64));
+    e.register_fn("rms", stat(|v| (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()));
+    e.register_fn("at", |r: &mut ResultsH, name: &str, t: Dynamic| -> R<f64> {
+        let t = finite(&t, "at: time")?;
+        let col = lift(r.0.get(name))?;
+        let ts = &r.0.time;
+        if r.0.is_empty() {
+            return fail("at: the results are empty");
+        }
+        Ok(HostSignal::Table(ts.clone(), col.to_vec()).value(t))
+    });
+    let c = ctx.clone();
+    e.register_fn("write_csv", move |r: &mut ResultsH, file: &str| -> R<()> { lift(r.0.write_csv(&lift(c.output_path(file))?)) });
+    let c = ctx;
+    e.register_fn("write_json", move |r: &mut ResultsH, file: &str| -> R<()> { lift(r.0.write_json(&lift(c.output_path(file))?)) });
+}

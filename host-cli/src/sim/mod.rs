@@ -7,6 +7,7 @@
 
 pub mod batch;
 pub mod controller;
+pub mod engine;
 pub mod record;
 pub mod signal;
 
@@ -46,7 +47,7 @@ pub enum Column {
 }
 
 /// A condition that ends a run: the column's value goes above (or below) a threshold.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct StopCondition {
     /// The watched value.
     pub column: Column,
@@ -54,8 +55,8 @@ pub struct StopCondition {
     pub above: bool,
     /// The threshold.
     pub value: f64,
-    /// The condition as the script wrote it (for the recording's `ended`).
-    pub text: &'static str,
+        /// The condition as the script wrote it (for the recording's `ended`).
+    pub text: String,
 }
 
 /// A closure controller: called at its period with the time and the outputs, it sets control
@@ -171,7 +172,9 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         }
         d
     };
-    let mut held = [0.0; M]; // closure deviations, or actuator outputs (absolute)
+    // Held between controller samples: the actuators' outputs (absolute control values) for the
+    // controls they drive, the closure's deviations from trim for the others.
+    let mut held = [0.0; M];
     let driven: [bool; M] = core::array::from_fn(|c| controller.as_ref().is_some_and(|k| k.drives(c)));
     let controls_at = |t: f64, held: &[f64; M]| -> [f64; M] {
         let open = open_at(t);
@@ -203,7 +206,11 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
     if let Some(c) = controller.as_mut() {
         let o = observe(0.0, &x, &u_trim)?;
         c.reset(&o, &u_trim);
-        held = u_trim;
+        for (k, h) in held.iter_mut().enumerate() {
+            if driven[k] {
+                *h = u_trim[k];
+            }
+        }
     }
     let dp = match spec.method {
         Method::Dp54 { rtol } => {
