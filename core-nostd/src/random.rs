@@ -25,7 +25,15 @@ impl Rng {
     /// A generator from a 64-bit seed.
     pub fn new(seed: u64) -> Self {
         let mut x = seed;
-        Self { s: [splitmix64(&mut x), splitmix64(&mut x), splitmix64(&mut x), splitmix64(&mut x)], spare: None }
+        Self {
+            s: [
+                splitmix64(&mut x),
+                splitmix64(&mut x),
+                splitmix64(&mut x),
+                splitmix64(&mut x),
+            ],
+            spare: None,
+        }
     }
 
     /// An independent stream for sub-task `index` of a run seeded with `seed` (e.g. Monte Carlo

@@ -18,7 +18,11 @@ pub fn lookup(name: &str) -> Result<AnyAircraft, String> {
     match name.to_ascii_lowercase().as_str() {
         "beaver" | "dhc-2" | "dhc2" => Ok(AnyAircraft::Beaver(Box::new(beaver()))),
         "beaver-lagged" => Ok(AnyAircraft::BeaverLagged(Box::new(beaver_lagged(BEAVER_LAG_S)))),
-        _ => Err(format!("unknown aircraft `{name}`{}; the known aircraft are: {}", suggest(name, &NAMES), NAMES.join(", "))),
+        _ => Err(format!(
+            "unknown aircraft `{name}`{}; the known aircraft are: {}",
+            suggest(name, &NAMES),
+            NAMES.join(", ")
+        )),
     }
 }
 

@@ -34,9 +34,22 @@ pub trait Model<const N: usize, const M: usize>: Send + Sync {
     /// A trim.
     fn trim(&self, req: &TrimRequest<f64, M>) -> Result<TrimResult<f64, N, M>, TrimError>;
     /// A linearization for the outputs `outputs` (any number, as a slice).
-    fn linearize_outputs(&self, x: &[f64; N], u: &[f64; M], outputs: &[SignalId]) -> Result<HostLinear<N, M>, ModelError>;
+    fn linearize_outputs(
+        &self,
+        x: &[f64; N],
+        u: &[f64; M],
+        outputs: &[SignalId],
+    ) -> Result<HostLinear<N, M>, ModelError>;
     /// The propulsion system alone at a flight condition: output and engine-state derivatives.
-    fn engine(&self, v: f64, alpha: f64, h: f64, u: &[f64; M], x_engine: &[f64], dx: &mut [f64]) -> Result<PropulsionOutput<f64>, ModelError>;
+    fn engine(
+        &self,
+        v: f64,
+        alpha: f64,
+        h: f64,
+        u: &[f64; M],
+        x_engine: &[f64],
+        dx: &mut [f64],
+    ) -> Result<PropulsionOutput<f64>, ModelError>;
 }
 
 /// A linear model with a run-time number of outputs.
@@ -90,10 +103,22 @@ where
     fn trim(&self, req: &TrimRequest<f64, M>) -> Result<TrimResult<f64, N, M>, TrimError> {
         Aircraft::trim(self, req)
     }
-    fn linearize_outputs(&self, x: &[f64; N], u: &[f64; M], outputs: &[SignalId]) -> Result<HostLinear<N, M>, ModelError> {
+    fn linearize_outputs(
+        &self,
+        x: &[f64; N],
+        u: &[f64; M],
+        outputs: &[SignalId],
+    ) -> Result<HostLinear<N, M>, ModelError> {
         use dasmat_core::outputs::{COUNT, SIGNALS};
         let base = self.linearize(x, u, [])?;
-        let mut lin = HostLinear { base, outputs: outputs.to_vec(), y0: vec![], c: vec![], d: vec![], f: vec![] };
+        let mut lin = HostLinear {
+            base,
+            outputs: outputs.to_vec(),
+            y0: vec![],
+            c: vec![],
+            d: vec![],
+            f: vec![],
+        };
         if !outputs.is_empty() {
             let all: [SignalId; COUNT] = core::array::from_fn(|i| SIGNALS[i].id);
             let full = Box::new(self.linearize(x, u, all)?);
@@ -107,10 +132,25 @@ where
         }
         Ok(lin)
     }
-    fn engine(&self, v: f64, alpha: f64, h: f64, u: &[f64; M], x_engine: &[f64], dx: &mut [f64]) -> Result<PropulsionOutput<f64>, ModelError> {
+    fn engine(
+        &self,
+        v: f64,
+        alpha: f64,
+        h: f64,
+        u: &[f64; M],
+        x_engine: &[f64],
+        dx: &mut [f64],
+    ) -> Result<PropulsionOutput<f64>, ModelError> {
         let atmosphere = self.atmosphere.at(h)?;
         let qdyn = 0.5 * atmosphere.density * v * v;
-        let input = PropulsionInput { atmosphere, v, alpha, beta: 0.0, qdyn, cg: self.mass.properties().cg };
+        let input = PropulsionInput {
+            atmosphere,
+            v,
+            alpha,
+            beta: 0.0,
+            qdyn,
+            cg: self.mass.properties().cg,
+        };
         Ok(self.propulsion.evaluate(&input, u, x_engine, dx))
     }
 }
@@ -191,6 +231,10 @@ pub fn default_controls<const M: usize>(controls: &[ControlSpec<f64>; M]) -> [f6
 pub fn control_index<const M: usize>(controls: &[ControlSpec<f64>; M], name: &str) -> Result<usize, String> {
     let names: Vec<&str> = controls.iter().map(|c| c.name).collect();
     names.iter().position(|n| *n == name).ok_or_else(|| {
-        format!("unknown control `{name}`{}; the controls are: {}", crate::aircraft::suggest(name, &names), names.join(", "))
+        format!(
+            "unknown control `{name}`{}; the controls are: {}",
+            crate::aircraft::suggest(name, &names),
+            names.join(", ")
+        )
     })
 }

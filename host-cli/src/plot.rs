@@ -64,12 +64,18 @@ pub fn plot(rec: &Recording, spec: &PlotSpec, path: &Path) -> Result<(), String>
     }
     let (w, h) = spec.size;
     if !(200..=10_000).contains(&w) || !(200..=10_000).contains(&h) {
-        return Err(format!("plot: the size must be 200 to 10000 pixels each way, got {w}×{h}"));
+        return Err(format!(
+            "plot: the size must be 200 to 10000 pixels each way, got {w}×{h}"
+        ));
     }
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create folder {}: {e}", dir.display()))?;
     }
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
     match ext.as_str() {
         "png" => draw(BitMapBackend::new(path, (w, h)).into_drawing_area(), rec, spec),
         "svg" => draw(SVGBackend::new(path, (w, h)).into_drawing_area(), rec, spec),
@@ -92,7 +98,11 @@ where
             .signals
             .iter()
             .map(|s| {
-                let unit = if s == "t" { "s" } else { rec.column(s).map(|c| rec.units[c].as_str()).unwrap_or("") };
+                let unit = if s == "t" {
+                    "s"
+                } else {
+                    rec.column(s).map(|c| rec.units[c].as_str()).unwrap_or("")
+                };
                 (s.as_str(), rec.get(s).unwrap_or(&[]), unit)
             })
             .collect();
@@ -106,18 +116,30 @@ where
         if !lo.is_finite() {
             (lo, hi) = (-1.0, 1.0);
         }
-        let pad = if hi > lo { 0.08 * (hi - lo) } else { 0.5 * lo.abs().max(1e-3) };
+        let pad = if hi > lo {
+            0.08 * (hi - lo)
+        } else {
+            0.5 * lo.abs().max(1e-3)
+        };
         let (lo, hi) = (lo - pad, hi + pad);
         let units: Vec<&str> = series.iter().map(|s| s.2).collect();
         let label = panel.label.clone().unwrap_or_else(|| {
             if units.iter().all(|u| *u == units[0]) {
                 format!("{} [{}]", panel.signals.join(", "), units[0])
             } else {
-                series.iter().map(|(n, _, u)| format!("{n} [{u}]")).collect::<Vec<_>>().join(", ")
+                series
+                    .iter()
+                    .map(|(n, _, u)| format!("{n} [{u}]"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             }
         });
         let mut builder = ChartBuilder::on(area);
-        builder.margin(8).margin_right(24).x_label_area_size(34).y_label_area_size(70);
+        builder
+            .margin(8)
+            .margin_right(24)
+            .x_label_area_size(34)
+            .y_label_area_size(70);
         if k == 0 && !spec.title.is_empty() {
             builder.caption(&spec.title, ("sans-serif", 20));
         }
@@ -134,7 +156,14 @@ where
         for (i, (name, v, _)) in series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             chart
-                .draw_series(LineSeries::new(rec.time.iter().copied().zip(v.iter().copied()).filter(|p| p.1.is_finite()), color.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    rec.time
+                        .iter()
+                        .copied()
+                        .zip(v.iter().copied())
+                        .filter(|p| p.1.is_finite()),
+                    color.stroke_width(2),
+                ))
                 .map_err(err)?
                 .label(*name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));

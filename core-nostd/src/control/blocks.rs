@@ -60,7 +60,10 @@ impl<S: Scalar> RateLimit<S> {
         if !(rate > S::ZERO) {
             return Err(BlockError::NotPositive);
         }
-        Ok(Self { max_step: rate * dt, y: S::ZERO })
+        Ok(Self {
+            max_step: rate * dt,
+            y: S::ZERO,
+        })
     }
 }
 
@@ -88,7 +91,11 @@ impl<S: Scalar, const CAP: usize> Delay<S, CAP> {
         if samples >= CAP {
             return Err(BlockError::TooLong);
         }
-        Ok(Self { buf: [S::ZERO; CAP], n: samples, head: 0 })
+        Ok(Self {
+            buf: [S::ZERO; CAP],
+            n: samples,
+            head: 0,
+        })
     }
 }
 

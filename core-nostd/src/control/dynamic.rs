@@ -34,7 +34,18 @@ impl<S: Scalar> Pid<S> {
         positive(&[tf])?;
         // "No limit": the largest magnitude both f32 and f64 hold.
         let big = S::c(3e38);
-        Ok(Self { kp, ki, kd, tf, dt, lo: -big, hi: big, integral: S::ZERO, deriv: S::ZERO, e_prev: S::ZERO })
+        Ok(Self {
+            kp,
+            ki,
+            kd,
+            tf,
+            dt,
+            lo: -big,
+            hi: big,
+            integral: S::ZERO,
+            deriv: S::ZERO,
+            e_prev: S::ZERO,
+        })
     }
     /// With output limits [lo, hi].
     pub fn with_limits(mut self, lo: S, hi: S) -> Result<Self, BlockError> {
@@ -121,13 +132,12 @@ impl<S: Scalar, const N: usize> TransferFunction<S, N> {
                 // poly = (1 − q)^(n−i) (1 + q)^i, coefficients in q.
                 let mut poly = [S::ZERO; 9];
                 poly[0] = S::ONE;
-                let mut deg = 0;
+                                // After multiplying by f factors the polynomial has degree f.
                 for f in 0..n {
                     let sign = if f < n - i { -S::ONE } else { S::ONE };
-                    for j in (1..=deg + 1).rev() {
+                    for j in (1..=f + 1).rev() {
                         poly[j] += sign * poly[j - 1];
                     }
-                    deg += 1;
                 }
                 let mut scale = *ci;
                 for _ in 0..(n - i) {
@@ -148,7 +158,12 @@ impl<S: Scalar, const N: usize> TransferFunction<S, N> {
             bd[j] /= a0;
             ad[j] /= a0;
         }
-        Ok(Self { b: bd, a: ad, z: [S::ZERO; 8], order: n })
+        Ok(Self {
+            b: bd,
+            a: ad,
+            z: [S::ZERO; 8],
+            order: n,
+        })
     }
     /// The discrete coefficients (b, a), a₀ = 1, in powers of z⁻¹.
     pub fn coefficients(&self) -> (&[S], &[S]) {
@@ -224,7 +239,13 @@ impl<S: Scalar> FirstOrder<S> {
             return Err(BlockError::BadSampleTime);
         }
         positive(&[tau])?;
-        Ok(Self { phi: (-dt / tau).exp(), y: S::ZERO, rate: None, dt, limits: None })
+        Ok(Self {
+            phi: (-dt / tau).exp(),
+            y: S::ZERO,
+            rate: None,
+            dt,
+            limits: None,
+        })
     }
     /// Limits the output to [lo, hi] (position limit).
     pub fn with_limits(mut self, lo: S, hi: S) -> Result<Self, BlockError> {
@@ -287,7 +308,15 @@ impl<S: Scalar> SecondOrder<S> {
             return Err(BlockError::BadSampleTime);
         }
         positive(&[wn, zeta])?;
-        Ok(Self { wn, zeta, dt, y: S::ZERO, yd: S::ZERO, rate: None, limits: None })
+        Ok(Self {
+            wn,
+            zeta,
+            dt,
+            y: S::ZERO,
+            yd: S::ZERO,
+            rate: None,
+            limits: None,
+        })
     }
     /// Limits the output to [lo, hi].
     pub fn with_limits(mut self, lo: S, hi: S) -> Result<Self, BlockError> {
@@ -394,7 +423,13 @@ impl<S: Scalar, const NX: usize> StateSpace<S, NX> {
                 }
             }
         }
-        Ok(Self { ad, bd, c, d, x: [S::ZERO; NX] })
+        Ok(Self {
+            ad,
+            bd,
+            c,
+            d,
+            x: [S::ZERO; NX],
+        })
     }
 }
 

@@ -129,6 +129,54 @@ fn linearize_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
     })
 }
 
+/// Steps per second of a Beaver open-loop run made by a Rhai script (RK4, 0.01 s, block inputs
+/// on three controls, recording once a second), with or without a per-step script closure as
+/// the controller. The script's set-up (trim) is timed separately and subtracted.
+fn script_steps_per_s(seconds: f64, closure: bool) -> Result<f64, String> {
+    let dir = std::env::temp_dir().join(format!("dasmat-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let run = |t_end: f64| -> Result<f64, String> {
+        let ctl = if closure {
+            "let th0 = trim.get(\"theta\");\nsim.controller(0.01, |t, y| #{ deltae: -0.5 * (y.theta - th0) });"
+        } else {
+            ""
+        };
+        let src = format!(
+            "let ac = aircraft(\"beaver\");\nlet trim = ac.trim(#{{ tas: 45.0, altitude: 1828.8 }});\nlet sim = simulation(ac, trim);\n\
+             sim.input(\"deltae\", block(1.0, 2.0, deg(3.0)));\nsim.input(\"deltaa\", block(1.0, 2.0, deg(3.0)));\n\
+             sim.input(\"deltar\", block(1.0, 2.0, deg(3.0)));\n{ctl}\nsim.integrator(\"rk4\", 0.01);\nsim.record([\"V\", \"H\"], 1.0);\nlet r = sim.run({t_end:.1});\n"
+        );
+        let path = dir.join("bench.rhai");
+        std::fs::write(&path, src).map_err(|e| e.to_string())?;
+        let ctx = std::sync::Arc::new(crate::script::Context {
+            script_dir: dir.clone(),
+            out_dir: dir.clone(),
+            shard: None,
+            progress: false,
+            max_operations: crate::script::limits::OPERATIONS,
+            written: std::sync::Mutex::new(vec![]),
+        });
+        let t = Instant::now();
+        crate::script::run(&path, ctx, &[])?;
+        Ok(t.elapsed().as_secs_f64())
+    };
+    // Runs of 100 s (10,000 steps: the aircraft stays in its envelope), repeated for the time
+    // given; the set-up time of a zero-length run is subtracted from each.
+    let setup = (0..3)
+        .map(|_| run(0.0))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    let deadline = Instant::now() + Duration::from_secs_f64(seconds);
+    let mut best = 0.0f64;
+    while Instant::now() < deadline || best == 0.0 {
+        let total = run(100.0)?;
+        best = best.max(10_000.0 / (total - setup).max(1e-9));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(best)
+}
+
 /// Runs the benchmark and prints its figures.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
@@ -136,7 +184,7 @@ pub fn run(a: &Args) -> Result<(), String> {
     }
     let s = a.seconds;
     let (b64, b32) = (beaver::<f64>(), beaver::<f32>());
-    let figures = [
+    let mut figures = vec![
         Figure {
             key: "derivatives_per_s_f64",
             label: "Beaver derivative evaluations, f64",
@@ -162,6 +210,20 @@ pub fn run(a: &Args) -> Result<(), String> {
             key: "rk4_steps_per_s_f32",
             label: "Beaver RK4 steps, f32",
             value: rk4_rate(&b32, s),
+            unit: "1/s",
+            target: None,
+        },
+        Figure {
+            key: "script_open_loop_steps_per_s",
+            label: "Script open-loop run (native signals), RK4",
+            value: script_steps_per_s(s, false)?,
+            unit: "1/s",
+            target: None,
+        },
+        Figure {
+            key: "script_closure_steps_per_s",
+            label: "Script run, closure controller every step",
+            value: script_steps_per_s(s, true)?,
             unit: "1/s",
             target: None,
         },
@@ -194,6 +256,15 @@ pub fn run(a: &Args) -> Result<(), String> {
             target: None,
         },
     ];
+    let value = |k: &str| figures.iter().find(|f| f.key == k).map(|f| f.value).unwrap_or(f64::NAN);
+    let ratio = value("script_open_loop_steps_per_s") / value("rk4_steps_per_s_f64");
+    figures.push(Figure {
+        key: "script_vs_core_rk4",
+        label: "Script open-loop steps / core RK4 steps",
+        value: ratio,
+        unit: "-",
+        target: Some(Target::AtLeast(0.8)),
+    });
     if a.json {
         let mut obj = serde_json::Map::new();
         for f in &figures {
@@ -207,11 +278,17 @@ pub fn run(a: &Args) -> Result<(), String> {
     for f in &figures {
         let verdict = |ok: bool| if ok { "met" } else { "NOT met" };
         let target = match f.target {
-            Some(Target::AtLeast(t)) => format!("(target >= {t:.0}: {})", verdict(f.value >= t)),
-            Some(Target::AtMost(t)) => format!("(target <= {t:.0}: {})", verdict(f.value <= t)),
+            Some(Target::AtLeast(t)) => format!("(target >= {t}: {})", verdict(f.value >= t)),
+            Some(Target::AtMost(t)) => format!("(target <= {t}: {})", verdict(f.value <= t)),
             None => String::new(),
         };
-        let digits = if f.value < 1000.0 { 2 } else { 0 };
+        let digits = if f.value < 10.0 {
+            3
+        } else if f.value < 1000.0 {
+            2
+        } else {
+            0
+        };
         println!("  {:<44} {:>14.*} {:<6} {}", f.label, digits, f.value, f.unit, target);
     }
     Ok(())

@@ -4,9 +4,9 @@ use super::trim::{describe, Condition};
 use crate::aircraft;
 use crate::dispatch;
 use crate::files::linear_model::LinearModelFile;
-use crate::model::Model;
 use crate::files::operating_point::OperatingPoint;
 use crate::files::{num, write_csv, write_json};
+use crate::model::Model;
 use dasmat_core::linearize::{LATERAL_STATES, LONGITUDINAL_STATES};
 use dasmat_core::modes::analyse;
 use dasmat_core::outputs::{SignalId, SIGNALS};
@@ -90,7 +90,9 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
         }
     };
     let outputs = parse_outputs(&a.outputs)?;
-        let hl = ac.linearize_outputs(&x, &u, &outputs).map_err(|e| format!("linearization failed: {e}"))?;
+    let hl = ac
+        .linearize_outputs(&x, &u, &outputs)
+        .map_err(|e| format!("linearization failed: {e}"))?;
     let full = &hl.base;
     let modes = analyse(&full.a).map_err(|e| format!("eigenvalues failed: {e:?}"))?;
     let file = LinearModelFile::new(ac, &hl, &modes);
@@ -105,7 +107,10 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
     let (along, blong) = full.longitudinal(&tc);
     let (alat, blat) = full.lateral(&tc);
     let names = |idx: &[usize]| idx.iter().map(|&i| ac.state_name(i).to_string()).collect::<Vec<_>>();
-    let cname = |i: Option<usize>| i.map(|i| ac.controls()[i].name.to_string()).unwrap_or_else(|| "-".into());
+    let cname = |i: Option<usize>| {
+        i.map(|i| ac.controls()[i].name.to_string())
+            .unwrap_or_else(|| "-".into())
+    };
     let long_in = vec![cname(Some(tc.elevator)), cname(tc.power)];
     let lat_in = vec![cname(Some(tc.aileron)), cname(Some(tc.rudder))];
     let rows6 = |m: &[[f64; 6]; 6]| m.iter().map(|r| r.to_vec()).collect::<Vec<_>>();

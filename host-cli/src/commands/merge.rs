@@ -28,18 +28,26 @@ pub fn run(a: &Args) -> Result<(), String> {
     let mut rows: Vec<(usize, String)> = vec![];
     let mut shards = vec![];
     for f in &a.files {
-        let (k, n) = shard_of(f).ok_or_else(|| format!("{}: not a shard table (expected NAME.shard-K-of-N.csv)", f.display()))?;
+        let (k, n) = shard_of(f)
+            .ok_or_else(|| format!("{}: not a shard table (expected NAME.shard-K-of-N.csv)", f.display()))?;
         shards.push((k, n, f.clone()));
         let text = std::fs::read_to_string(f).map_err(|e| format!("cannot read {}: {e}", f.display()))?;
         let mut lines = text.lines();
-        let h = lines.next().ok_or_else(|| format!("{}: empty", f.display()))?.to_string();
+        let h = lines
+            .next()
+            .ok_or_else(|| format!("{}: empty", f.display()))?
+            .to_string();
         match &header {
             None => header = Some(h),
             Some(h0) if *h0 != h => return Err(format!("{}: its columns differ from the other shards'", f.display())),
             _ => {}
         }
         for (i, l) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-            let job = l.split(',').next().and_then(|j| j.parse::<usize>().ok()).ok_or_else(|| format!("{}:{}: no job number", f.display(), i + 2))?;
+            let job = l
+                .split(',')
+                .next()
+                .and_then(|j| j.parse::<usize>().ok())
+                .ok_or_else(|| format!("{}:{}: no job number", f.display(), i + 2))?;
             rows.push((job, l.to_string()));
         }
     }

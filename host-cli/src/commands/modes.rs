@@ -13,12 +13,15 @@ pub struct Args {
 
 /// Loads the file, recomputes the eigen-decomposition of its A and prints the modes.
 pub fn run(a: &Args) -> Result<(), String> {
-        let lin = LinearModelFile::load(&a.file)?;
+    let lin = LinearModelFile::load(&a.file)?;
     println!("Modes of {} ({})", a.file.display(), lin.aircraft);
     match lin.a.len() {
         12 => print_modes::<12>(&lin, a),
         13 => print_modes::<13>(&lin, a),
-        n => Err(format!("{}: A is {n}×{n}; modes are analysed for 12- and 13-state models", a.file.display())),
+        n => Err(format!(
+            "{}: A is {n}×{n}; modes are analysed for 12- and 13-state models",
+            a.file.display()
+        )),
     }
 }
 

@@ -97,7 +97,9 @@ pub struct Args {
 
 /// Parses a control setting `NAME=VALUE[deg]` against the aircraft's controls.
 fn parse_set<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, s: &str) -> Result<(usize, f64), String> {
-    let (name, value) = s.split_once('=').ok_or_else(|| format!("--set {s}: expected NAME=VALUE, e.g. --set deltaf=10deg"))?;
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("--set {s}: expected NAME=VALUE, e.g. --set deltaf=10deg"))?;
     let i = control_index(ac.controls(), name.trim()).map_err(|m| format!("--set {s}: {m}"))?;
     let v = value.trim();
     let (v, deg) = match v.strip_suffix("deg") {
@@ -122,7 +124,10 @@ fn parse_set<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, s: &str) ->
 
 impl Condition {
     /// The trim request these flags describe, for aircraft `ac`.
-    pub fn request<A: Model<N, M>, const N: usize, const M: usize>(&self, ac: &A) -> Result<TrimRequest<f64, M>, String> {
+    pub fn request<A: Model<N, M>, const N: usize, const M: usize>(
+        &self,
+        ac: &A,
+    ) -> Result<TrimRequest<f64, M>, String> {
         let speeds = [
             self.tas_m_s.map(Airspeed::Tas),
             self.eas_m_s.map(Airspeed::Eas),
@@ -219,7 +224,11 @@ pub fn describe<const M: usize>(req: &TrimRequest<f64, M>) -> String {
 }
 
 /// Prints the trim report.
-pub fn report<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, req: &TrimRequest<f64, M>, t: &TrimResult<f64, N, M>) {
+pub fn report<A: Model<N, M>, const N: usize, const M: usize>(
+    ac: &A,
+    req: &TrimRequest<f64, M>,
+    t: &TrimResult<f64, N, M>,
+) {
     println!("Trim of the {}: {}", ac.name(), describe(req));
     println!(
         "  converged in {} iterations ({} model evaluations), largest residual {:.2e}\n",

@@ -72,7 +72,11 @@ pub struct LinearModelFile {
 
 impl LinearModelFile {
     /// The file contents of a linearization of `ac`, with its modes.
-        pub fn new<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, hl: &HostLinear<N, M>, modes: &Modes<N>) -> Self {
+    pub fn new<A: Model<N, M>, const N: usize, const M: usize>(
+        ac: &A,
+        hl: &HostLinear<N, M>,
+        modes: &Modes<N>,
+    ) -> Self {
         let l = &hl.base;
         let inputs_names: Vec<String> = ac
             .controls()
@@ -80,7 +84,7 @@ impl LinearModelFile {
             .map(|c| c.name.to_string())
             .chain(WIND_INPUT_NAMES.iter().map(|s| s.to_string()))
             .collect();
-                let inputs_units: Vec<String> = ac
+        let inputs_units: Vec<String> = ac
             .controls()
             .iter()
             .map(|c| c.unit.to_string())

@@ -50,7 +50,11 @@ pub struct OperatingPoint {
 
 impl OperatingPoint {
     /// The file contents for a trim of `ac`.
-    pub fn from_trim<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, t: &TrimResult<f64, N, M>, condition: String) -> Self {
+    pub fn from_trim<A: Model<N, M>, const N: usize, const M: usize>(
+        ac: &A,
+        t: &TrimResult<f64, N, M>,
+        condition: String,
+    ) -> Self {
         Self {
             format: FORMAT.into(),
             version: VERSION,
@@ -84,8 +88,12 @@ impl OperatingPoint {
                 op.version
             ));
         }
-                if op.aircraft != ac.name() {
-            return Err(format!("{p}: the operating point is for `{}`, not `{}`", op.aircraft, ac.name()));
+        if op.aircraft != ac.name() {
+            return Err(format!(
+                "{p}: the operating point is for `{}`, not `{}`",
+                op.aircraft,
+                ac.name()
+            ));
         }
         let states: Vec<&str> = (0..N).map(|i| ac.state_name(i)).collect();
         check(&op.states, &states, &p.to_string(), "states")?;

@@ -50,7 +50,11 @@ pub struct LinModel(pub Arc<LinearModelFile>);
 pub fn signal_id(name: &str) -> Result<SignalId, String> {
     find(name).map(|s| s.id).ok_or_else(|| {
         let all: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
-        format!("unknown signal `{name}`{}; `dasmat signals` lists the {} signals", aircraft::suggest(name, &all), all.len())
+        format!(
+            "unknown signal `{name}`{}; `dasmat signals` lists the {} signals",
+            aircraft::suggest(name, &all),
+            all.len()
+        )
     })
 }
 
@@ -91,7 +95,9 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
     };
     let mut u = default_controls(ac.controls());
     if let Some(c) = field(m, "controls") {
-        let cm = c.read_lock::<Map>().ok_or("trim: controls must be a map, e.g. #{ n: 1800.0, deltaf: deg(10.0) }")?;
+        let cm = c
+            .read_lock::<Map>()
+            .ok_or("trim: controls must be a map, e.g. #{ n: 1800.0, deltaf: deg(10.0) }")?;
         for (k, v) in cm.iter() {
             let i = lift(control_index(ac.controls(), k).map_err(|e| format!("trim: {e}")))?;
             u[i] = finite(v, &format!("trim.controls.{k}"))?;
@@ -107,16 +113,31 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
         (g, None) => FlightPath::Gamma(g.unwrap_or(0.0)),
     };
     let sideslip = num_opt(m, "sideslip", w)?;
-    req.kind = match (num_opt(m, "turn_rate", w)?, num_opt(m, "turn_radius", w)?, num_opt(m, "pitch_rate", w)?, num_opt(m, "roll_rate", w)?) {
+    req.kind = match (
+        num_opt(m, "turn_rate", w)?,
+        num_opt(m, "turn_radius", w)?,
+        num_opt(m, "pitch_rate", w)?,
+        num_opt(m, "roll_rate", w)?,
+    ) {
         (None, None, None, None) => TrimKind::WingsLevel,
-        (Some(r), None, None, None) => TrimKind::Turn { turn: Turn::Rate(r), sideslip },
-        (None, Some(r), None, None) => TrimKind::Turn { turn: Turn::Radius(r), sideslip },
+        (Some(r), None, None, None) => TrimKind::Turn {
+            turn: Turn::Rate(r),
+            sideslip,
+        },
+        (None, Some(r), None, None) => TrimKind::Turn {
+            turn: Turn::Radius(r),
+            sideslip,
+        },
         (None, None, Some(q), None) => TrimKind::PullUp { q },
         (None, None, None, Some(p)) => {
             let axis = match str_opt(m, "roll_axis", w)?.as_deref() {
                 None | Some("stability") => RollAxis::Stability,
                 Some("body") => RollAxis::Body,
-                Some(o) => return fail(format!("trim: roll_axis must be \"stability\" or \"body\", got \"{o}\"")),
+                Some(o) => {
+                    return fail(format!(
+                        "trim: roll_axis must be \"stability\" or \"body\", got \"{o}\""
+                    ))
+                }
             };
             TrimKind::Roll { p, axis }
         }
@@ -126,7 +147,9 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
         return fail("trim: sideslip applies to turns (with turn_rate or turn_radius)");
     }
     if let Some(v) = field(m, "allow_outside_envelope") {
-        req.allow_outside_envelope = v.as_bool().map_err(|_| "trim: allow_outside_envelope must be true or false")?;
+        req.allow_outside_envelope = v
+            .as_bool()
+            .map_err(|_| "trim: allow_outside_envelope must be true or false")?;
     }
     Ok(req)
 }
@@ -146,7 +169,11 @@ impl OpPoint {
     /// Checks that this point belongs to the aircraft.
     pub fn check_for(&self, ac: &AnyAircraft) -> R<()> {
         if self.aircraft != ac.name() {
-            return fail(format!("the operating point is for `{}`, not `{}`", self.aircraft, ac.name()));
+            return fail(format!(
+                "the operating point is for `{}`, not `{}`",
+                self.aircraft,
+                ac.name()
+            ));
         }
         Ok(())
     }
@@ -159,7 +186,11 @@ impl OpPoint {
             return Ok(self.u[i]);
         }
         let all: Vec<&str> = self.states.iter().chain(&self.controls).map(String::as_str).collect();
-        fail(format!("`{name}` is neither a state nor a control{}; they are: {}", aircraft::suggest(name, &all), all.join(", ")))
+        fail(format!(
+            "`{name}` is neither a state nor a control{}; they are: {}",
+            aircraft::suggest(name, &all),
+            all.join(", ")
+        ))
     }
     /// Sets a state or control by name.
     pub fn set(&mut self, name: &str, v: f64) -> R<()> {
@@ -181,7 +212,8 @@ impl OpPoint {
 }
 
 fn arr<const K: usize>(v: &[f64]) -> R<[f64; K]> {
-    v.try_into().map_err(|_| format!("expected {K} values, got {}", v.len()).into())
+    v.try_into()
+        .map_err(|_| format!("expected {K} values, got {}", v.len()).into())
 }
 
 fn outputs_map<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, op: &OpPoint, names: &[String]) -> R<Map> {
@@ -199,13 +231,20 @@ fn outputs_map<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, op: &OpPo
 fn linearize<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, op: &OpPoint, outputs: &[String]) -> R<LinModel> {
     let (x, u) = (arr::<N>(&op.x)?, arr::<M>(&op.u)?);
     let ids = outputs.iter().map(|n| lift(signal_id(n))).collect::<R<Vec<_>>>()?;
-    let hl = lift(ac.linearize_outputs(&x, &u, &ids).map_err(|e| format!("linearize: {e}")))?;
+    let hl = lift(
+        ac.linearize_outputs(&x, &u, &ids)
+            .map_err(|e| format!("linearize: {e}")),
+    )?;
     let modes = analyse(&hl.base.a).map_err(|e| format!("linearize: eigenvalues failed: {e:?}"))?;
     Ok(LinModel(Arc::new(LinearModelFile::new(ac, &hl, &modes))))
 }
 
 fn configure(ac: &mut AnyAircraft, m: &Map) -> R<()> {
-    only_keys(m, &["atmosphere", "engine", "engine_time_constant", "sensors", "limits"], "aircraft")?;
+    only_keys(
+        m,
+        &["atmosphere", "engine", "engine_time_constant", "sensors", "limits"],
+        "aircraft",
+    )?;
     if let Some(kind) = str_opt(m, "engine", "aircraft")? {
         match kind.as_str() {
             "static" => {}
@@ -216,20 +255,28 @@ fn configure(ac: &mut AnyAircraft, m: &Map) -> R<()> {
                 }
                 *ac = lift(aircraft::beaver_with_engine_lag(tau))?;
             }
-            o => return fail(format!("aircraft: engine must be \"static\" or \"dynamic\", got \"{o}\"")),
+            o => {
+                return fail(format!(
+                    "aircraft: engine must be \"static\" or \"dynamic\", got \"{o}\""
+                ))
+            }
         }
     }
     if let Some(a) = str_opt(m, "atmosphere", "aircraft")? {
         ac.set_atmosphere(lift(atmosphere(&a))?);
     }
     if let Some(s) = field(m, "sensors") {
-        let sm = s.read_lock::<Map>().ok_or("aircraft: sensors must be a map of name: [x, y, z] (datum frame, m)")?;
+        let sm = s
+            .read_lock::<Map>()
+            .ok_or("aircraft: sensors must be a map of name: [x, y, z] (datum frame, m)")?;
         for (k, v) in sm.iter() {
             set_sensor(ac, k, &numbers(v, &format!("aircraft.sensors.{k}"))?)?;
         }
     }
     if let Some(l) = field(m, "limits") {
-        let lm = l.read_lock::<Map>().ok_or("aircraft: limits must be a map of control: [lo, hi]")?;
+        let lm = l
+            .read_lock::<Map>()
+            .ok_or("aircraft: limits must be a map of control: [lo, hi]")?;
         for (k, v) in lm.iter() {
             let lh = numbers(v, &format!("aircraft.limits.{k}"))?;
             set_limits(ac, k, &lh)?;
@@ -242,12 +289,17 @@ fn atmosphere(name: &str) -> Result<SelectableAtmosphere, String> {
     match name {
         "isa" | "isa1976" => Ok(SelectableAtmosphere::isa()),
         "fdc" => Ok(SelectableAtmosphere::fdc()),
-        o => Err(format!("unknown atmosphere `{o}`{}; use \"isa\" or \"fdc\"", aircraft::suggest(o, &["isa", "fdc"]))),
+        o => Err(format!(
+            "unknown atmosphere `{o}`{}; use \"isa\" or \"fdc\"",
+            aircraft::suggest(o, &["isa", "fdc"])
+        )),
     }
 }
 
 fn set_sensor(ac: &mut AnyAircraft, name: &str, p: &[f64]) -> R<()> {
-    let [x, y, z] = p[..] else { return fail(format!("sensor {name}: give [x, y, z] in the datum frame (m)")) };
+    let [x, y, z] = p[..] else {
+        return fail(format!("sensor {name}: give [x, y, z] in the datum frame (m)"));
+    };
     let v = Vec3::new(x, y, z);
     let s = ac.sensors_mut();
     match name {
@@ -257,16 +309,24 @@ fn set_sensor(ac: &mut AnyAircraft, name: &str, p: &[f64]) -> R<()> {
         "static_port" => s.static_port = v,
         o => {
             let all = ["accelerometer", "alpha_vane", "beta_vane", "static_port"];
-            return fail(format!("unknown sensor `{o}`{}; the sensors are: {}", aircraft::suggest(o, &all), all.join(", ")));
+            return fail(format!(
+                "unknown sensor `{o}`{}; the sensors are: {}",
+                aircraft::suggest(o, &all),
+                all.join(", ")
+            ));
         }
     }
     Ok(())
 }
 
 fn set_limits(ac: &mut AnyAircraft, name: &str, lh: &[f64]) -> R<()> {
-    let [lo, hi] = lh[..] else { return fail(format!("limits of {name}: give [lo, hi]")) };
+    let [lo, hi] = lh[..] else {
+        return fail(format!("limits of {name}: give [lo, hi]"));
+    };
     if lo > hi {
-        return fail(format!("limits of {name}: the lower limit {lo} is above the upper {hi}"));
+        return fail(format!(
+            "limits of {name}: the lower limit {lo} is above the upper {hi}"
+        ));
     }
     let i = dispatch!(&*ac, a => lift(control_index(a.controls(), name)))?;
     ac.set_limits(i, lo, hi);
@@ -278,7 +338,9 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_type_with_name::<AircraftH>("Aircraft");
     e.register_type_with_name::<OpPoint>("OperatingPoint");
     e.register_type_with_name::<LinModel>("LinearModel");
-    e.register_fn("aircraft", |name: &str| -> R<AircraftH> { Ok(AircraftH(lift(aircraft::lookup(name))?)) });
+    e.register_fn("aircraft", |name: &str| -> R<AircraftH> {
+        Ok(AircraftH(lift(aircraft::lookup(name))?))
+    });
     e.register_fn("aircraft", |name: &str, m: Map| -> R<AircraftH> {
         let mut ac = lift(aircraft::lookup(name))?;
         configure(&mut ac, &m)?;
@@ -286,8 +348,15 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     e.register_get("name", |a: &mut AircraftH| a.0.name().to_string());
     e.register_get("atmosphere", |a: &mut AircraftH| a.0.atmosphere_name().to_string());
-    e.register_get("controls", |a: &mut AircraftH| -> Array { a.0.controls().iter().map(|c| Dynamic::from(c.name.to_string())).collect() });
-    e.register_get("states", |a: &mut AircraftH| -> Array { a.0.state_names().iter().map(|s| Dynamic::from(s.to_string())).collect() });
+    e.register_get("controls", |a: &mut AircraftH| -> Array {
+        a.0.controls()
+            .iter()
+            .map(|c| Dynamic::from(c.name.to_string()))
+            .collect()
+    });
+    e.register_get("states", |a: &mut AircraftH| -> Array {
+        a.0.state_names().iter().map(|s| Dynamic::from(s.to_string())).collect()
+    });
     e.register_fn("set_atmosphere", |a: &mut AircraftH, name: &str| -> R<()> {
         a.0.set_atmosphere(lift(atmosphere(name))?);
         Ok(())
@@ -295,9 +364,16 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_fn("set_sensor", |a: &mut AircraftH, name: &str, p: Dynamic| -> R<()> {
         set_sensor(&mut a.0, name, &numbers(&p, "set_sensor: position")?)
     });
-    e.register_fn("set_limits", |a: &mut AircraftH, name: &str, lo: Dynamic, hi: Dynamic| -> R<()> {
-        set_limits(&mut a.0, name, &[finite(&lo, "set_limits: lo")?, finite(&hi, "set_limits: hi")?])
-    });
+    e.register_fn(
+        "set_limits",
+        |a: &mut AircraftH, name: &str, lo: Dynamic, hi: Dynamic| -> R<()> {
+            set_limits(
+                &mut a.0,
+                name,
+                &[finite(&lo, "set_limits: lo")?, finite(&hi, "set_limits: hi")?],
+            )
+        },
+    );
     e.register_fn("trim", |a: &mut AircraftH, m: Map| -> R<OpPoint> {
         dispatch!(&a.0, ac => {
             let ac = ac.as_ref();
@@ -306,35 +382,38 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             Ok(op_from(ac, OperatingPoint::from_trim(ac, &t, crate::commands::trim::describe(&req))))
         })
     });
-    e.register_fn("operating_point", |a: &mut AircraftH, states: Map, controls: Map| -> R<OpPoint> {
-        dispatch!(&a.0, ac => {
-            let ac = ac.as_ref();
-            let t = dasmat_core::trim::TrimResult {
-                x: core::array::from_fn(|_| 0.0),
-                u: default_controls(ac.controls()),
-                xdot: core::array::from_fn(|_| 0.0),
-                max_residual: f64::NAN,
-                iterations: 0,
-                evaluations: 0,
-                gamma: f64::NAN,
-                turn_rate: f64::NAN,
-                envelope: 0,
-            };
-            let mut op = op_from(ac, OperatingPoint::from_trim(ac, &t, "given by the script".into()));
-            for (k, v) in states.iter() {
-                if !op.states.iter().any(|s| s == k.as_str()) {
-                    let all: Vec<&str> = op.states.iter().map(String::as_str).collect();
-                    return fail(format!("operating_point: unknown state `{k}`{}", aircraft::suggest(k, &all)));
+    e.register_fn(
+        "operating_point",
+        |a: &mut AircraftH, states: Map, controls: Map| -> R<OpPoint> {
+            dispatch!(&a.0, ac => {
+                let ac = ac.as_ref();
+                let t = dasmat_core::trim::TrimResult {
+                    x: core::array::from_fn(|_| 0.0),
+                    u: default_controls(ac.controls()),
+                    xdot: core::array::from_fn(|_| 0.0),
+                    max_residual: f64::NAN,
+                    iterations: 0,
+                    evaluations: 0,
+                    gamma: f64::NAN,
+                    turn_rate: f64::NAN,
+                    envelope: 0,
+                };
+                let mut op = op_from(ac, OperatingPoint::from_trim(ac, &t, "given by the script".into()));
+                for (k, v) in states.iter() {
+                    if !op.states.iter().any(|s| s == k.as_str()) {
+                        let all: Vec<&str> = op.states.iter().map(String::as_str).collect();
+                        return fail(format!("operating_point: unknown state `{k}`{}", aircraft::suggest(k, &all)));
+                    }
+                    op.set(k, finite(v, &format!("operating_point: {k}"))?)?;
                 }
-                op.set(k, finite(v, &format!("operating_point: {k}"))?)?;
-            }
-            for (k, v) in controls.iter() {
-                lift(control_index(ac.controls(), k))?;
-                op.set(k, finite(v, &format!("operating_point: {k}"))?)?;
-            }
-            Ok(op)
-        })
-    });
+                for (k, v) in controls.iter() {
+                    lift(control_index(ac.controls(), k))?;
+                    op.set(k, finite(v, &format!("operating_point: {k}"))?)?;
+                }
+                Ok(op)
+            })
+        },
+    );
     e.register_fn("derivatives", |a: &mut AircraftH, op: OpPoint| -> R<Map> {
         op.check_for(&a.0)?;
         dispatch!(&a.0, ac => {
@@ -362,26 +441,43 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         op.check_for(&a.0)?;
         dispatch!(&a.0, ac => linearize(ac.as_ref(), &op, &[]))
     });
-    e.register_fn("linearize", |a: &mut AircraftH, op: OpPoint, outputs: Dynamic| -> R<LinModel> {
-        op.check_for(&a.0)?;
-        let names = strings(&outputs, "linearize: outputs")?;
-        dispatch!(&a.0, ac => linearize(ac.as_ref(), &op, &names))
-    });
+    e.register_fn(
+        "linearize",
+        |a: &mut AircraftH, op: OpPoint, outputs: Dynamic| -> R<LinModel> {
+            op.check_for(&a.0)?;
+            let names = strings(&outputs, "linearize: outputs")?;
+            dispatch!(&a.0, ac => linearize(ac.as_ref(), &op, &names))
+        },
+    );
     // Operating points.
     e.register_fn("get", |op: &mut OpPoint, name: &str| op.get(name));
-    e.register_fn("set", |op: &mut OpPoint, name: &str, v: Dynamic| -> R<()> { op.set(name, finite(&v, name)?) });
+    e.register_fn("set", |op: &mut OpPoint, name: &str, v: Dynamic| -> R<()> {
+        op.set(name, finite(&v, name)?)
+    });
     e.register_get("x", |op: &mut OpPoint| array(&op.x));
     e.register_get("u", |op: &mut OpPoint| array(&op.u));
     e.register_get("residual", |op: &mut OpPoint| op.file.max_residual);
     e.register_get("iterations", |op: &mut OpPoint| op.file.iterations as i64);
     e.register_get("gamma", |op: &mut OpPoint| op.file.gamma);
     e.register_fn("to_string", |op: &mut OpPoint| {
-        let xs: Vec<String> = op.states.iter().zip(&op.x).map(|(n, v)| format!("{n} = {v:.6}")).collect();
-        let us: Vec<String> = op.controls.iter().zip(&op.u).map(|(n, v)| format!("{n} = {v:.6}")).collect();
+        let xs: Vec<String> = op
+            .states
+            .iter()
+            .zip(&op.x)
+            .map(|(n, v)| format!("{n} = {v:.6}"))
+            .collect();
+        let us: Vec<String> = op
+            .controls
+            .iter()
+            .zip(&op.u)
+            .map(|(n, v)| format!("{n} = {v:.6}"))
+            .collect();
         format!("{} operating point: {}; {}", op.aircraft, xs.join(", "), us.join(", "))
     });
     let c = ctx.clone();
-    e.register_fn("save", move |op: &mut OpPoint, file: &str| -> R<()> { lift(write_json(&lift(c.output_path(file))?, &op.file)) });
+    e.register_fn("save", move |op: &mut OpPoint, file: &str| -> R<()> {
+        lift(write_json(&lift(c.output_path(file))?, &op.file))
+    });
     // Linear models.
     let rows = |m: &[Vec<f64>]| -> Array { m.iter().map(|r| Dynamic::from_array(array(r))).collect() };
     e.register_get("a", move |l: &mut LinModel| rows(&l.0.a));
@@ -412,17 +508,28 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             .collect()
     });
     e.register_fn("print_modes", |l: &mut LinModel| {
-        println!("{:<28} {:>22} {:>10} {:>8} {:>10} {:>10}", "mode", "eigenvalue (1/s)", "wn rad/s", "zeta", "period s", "tau s");
+        println!(
+            "{:<28} {:>22} {:>10} {:>8} {:>10} {:>10}",
+            "mode", "eigenvalue (1/s)", "wn rad/s", "zeta", "period s", "tau s"
+        );
         for m in &l.0.modes {
             let o = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
             println!(
                 "{:<28} {:>10.5} {:>+10.5}i {:>10.4} {:>8.4} {:>10} {:>10}",
-                m.kind, m.eigenvalue[0], m.eigenvalue[1], m.natural_frequency_rad_s, m.damping, o(m.period_s), o(m.time_constant_s)
+                m.kind,
+                m.eigenvalue[0],
+                m.eigenvalue[1],
+                m.natural_frequency_rad_s,
+                m.damping,
+                o(m.period_s),
+                o(m.time_constant_s)
             );
         }
     });
     let c = ctx.clone();
-    e.register_fn("save", move |l: &mut LinModel, file: &str| -> R<()> { lift(write_json(&lift(c.output_path(file))?, &*l.0)) });
+    e.register_fn("save", move |l: &mut LinModel, file: &str| -> R<()> {
+        lift(write_json(&lift(c.output_path(file))?, &*l.0))
+    });
     let c = ctx;
     e.register_fn("save_csv", move |l: &mut LinModel, dir: &str| -> R<()> {
         lift(l.0.write_csv_matrices(&lift(c.output_path(dir))?)).map(|_| ())

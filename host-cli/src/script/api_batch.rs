@@ -79,7 +79,7 @@ fn run_batch(ctx: &Context, b: &BatchH) -> R<BatchResultsH> {
         let monte_carlo = match b.monte_carlo {
             Some((n, seed)) => {
                 let draws = b.draws.iter().map(|(k, d)| Ok((k.clone(), lift(param(ac, k))?, d.clone()))).collect::<R<Vec<_>>>()?;
-                Some((n, seed, draws))
+                Some(crate::sim::batch::MonteCarlo { runs: n, seed, draws })
             }
             None => None,
         };
@@ -117,7 +117,13 @@ pub fn shard_file(name: &str, shard: Option<(usize, usize)>) -> String {
 pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_type_with_name::<BatchH>("Batch");
     e.register_type_with_name::<BatchResultsH>("BatchResults");
-    e.register_fn("batch", |s: SimH| BatchH { sim: s, sweep: None, monte_carlo: None, draws: vec![], metrics: vec![] });
+    e.register_fn("batch", |s: SimH| BatchH {
+        sim: s,
+        sweep: None,
+        monte_carlo: None,
+        draws: vec![],
+        metrics: vec![],
+    });
     e.register_fn("sweep", |b: &mut BatchH, key: &str, values: Dynamic| -> R<()> {
         let v = numbers(&values, "sweep: values")?;
         if v.is_empty() {
@@ -128,31 +134,39 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     e.register_fn("monte_carlo", |b: &mut BatchH, runs: i64, seed: i64| -> R<()> {
         if runs <= 0 || runs > 10_000_000 {
-            return fail(format!("monte_carlo: the number of runs must be 1 to 10000000, got {runs}"));
+            return fail(format!(
+                "monte_carlo: the number of runs must be 1 to 10000000, got {runs}"
+            ));
         }
         b.monte_carlo = Some((runs as usize, seed as u64));
         Ok(())
     });
-    e.register_fn("vary", |b: &mut BatchH, key: &str, dist: &str, p1: Dynamic, p2: Dynamic| -> R<()> {
-        let (p1, p2) = (finite(&p1, "vary")?, finite(&p2, "vary")?);
-        let d = match dist {
-            "normal" => {
-                if p2 < 0.0 {
-                    return fail("vary: the standard deviation must not be negative");
-                }
-                Draw::Normal(p1, p2)
-            }
-            "uniform" => {
-                if p2 < p1 {
-                    return fail("vary: uniform needs lo ≤ hi");
-                }
-                Draw::Uniform(p1, p2)
-            }
-            o => return fail(format!("vary: the distribution must be \"normal\" (mean, sigma) or \"uniform\" (lo, hi), got \"{o}\"")),
-        };
-        b.draws.push((key.into(), d));
-        Ok(())
-    });
+    e.register_fn(
+        "vary",
+        |b: &mut BatchH, key: &str, dist: &str, p1: Dynamic, p2: Dynamic| -> R<()> {
+            let (p1, p2) = (finite(&p1, "vary")?, finite(&p2, "vary")?);
+            let d =
+                match dist {
+                    "normal" => {
+                        if p2 < 0.0 {
+                            return fail("vary: the standard deviation must not be negative");
+                        }
+                        Draw::Normal(p1, p2)
+                    }
+                    "uniform" => {
+                        if p2 < p1 {
+                            return fail("vary: uniform needs lo ≤ hi");
+                        }
+                        Draw::Uniform(p1, p2)
+                    }
+                    o => return fail(format!(
+                        "vary: the distribution must be \"normal\" (mean, sigma) or \"uniform\" (lo, hi), got \"{o}\""
+                    )),
+                };
+            b.draws.push((key.into(), d));
+            Ok(())
+        },
+    );
     e.register_fn("metric", |b: &mut BatchH, stat: &str, signal: &str| -> R<()> {
         b.metrics.push((lift(Statistic::parse(stat))?, signal.into()));
         Ok(())
@@ -161,7 +175,9 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_fn("run", move |b: &mut BatchH| run_batch(&c, b));
     e.register_get("len", |r: &mut BatchResultsH| r.0.rows.len() as i64);
     e.register_get("jobs", |r: &mut BatchResultsH| r.0.jobs as i64);
-    e.register_fn("metric", |r: &mut BatchResultsH, name: &str| -> R<Array> { Ok(array(&lift(r.0.metric(name))?)) });
+    e.register_fn("metric", |r: &mut BatchResultsH, name: &str| -> R<Array> {
+        Ok(array(&lift(r.0.metric(name))?))
+    });
     e.register_get("rows", |r: &mut BatchResultsH| -> Array {
         r.0.rows
             .iter()
@@ -182,6 +198,9 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     let c = ctx;
     e.register_fn("write_csv", move |r: &mut BatchResultsH, file: &str| -> R<()> {
         let name = shard_file(file, c.shard);
-        lift(crate::sim::record::write_text(&lift(c.output_path(&name))?, &r.0.to_csv()))
+        lift(crate::sim::record::write_text(
+            &lift(c.output_path(&name))?,
+            &r.0.to_csv(),
+        ))
     });
 }

@@ -16,31 +16,56 @@ use rhai::{Array, Dynamic, Engine, Map};
 use std::sync::Arc;
 
 fn panels(v: &Dynamic) -> R<Vec<Panel>> {
-    let a = v.read_lock::<Array>().ok_or("plot: panels must be an array, e.g. [[\"alpha\", \"theta\"], [\"H\"]]")?;
+    let a = v
+        .read_lock::<Array>()
+        .ok_or("plot: panels must be an array, e.g. [[\"alpha\", \"theta\"], [\"H\"]]")?;
     a.iter()
         .enumerate()
         .map(|(i, p)| {
             if let Some(m) = p.read_lock::<Map>() {
                 only_keys(&m, &["signals", "label"], "plot panel")?;
-                let signals = strings(field(&m, "signals").ok_or("plot: a panel map needs `signals`")?, &format!("panels[{i}].signals"))?;
-                return Ok(Panel { signals, label: str_opt(&m, "label", "plot panel")? });
+                let signals = strings(
+                    field(&m, "signals").ok_or("plot: a panel map needs `signals`")?,
+                    &format!("panels[{i}].signals"),
+                )?;
+                return Ok(Panel {
+                    signals,
+                    label: str_opt(&m, "label", "plot panel")?,
+                });
             }
-            Ok(Panel { signals: strings(p, &format!("panels[{i}]"))?, label: None })
+            Ok(Panel {
+                signals: strings(p, &format!("panels[{i}]"))?,
+                label: None,
+            })
         })
         .collect()
 }
 
 fn csv_columns(text: &str, file: &str) -> R<(Vec<String>, Vec<Vec<f64>>)> {
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines.next().ok_or(format!("{file}: empty"))?.split(',').map(|s| s.trim().to_string()).collect();
+    let header: Vec<String> = lines
+        .next()
+        .ok_or(format!("{file}: empty"))?
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
     let mut cols = vec![vec![]; header.len()];
     for (n, l) in lines.enumerate() {
         let f: Vec<&str> = l.split(',').collect();
         if f.len() != header.len() {
-            return fail(format!("{file}:{}: {} fields, the header has {}", n + 2, f.len(), header.len()));
+            return fail(format!(
+                "{file}:{}: {} fields, the header has {}",
+                n + 2,
+                f.len(),
+                header.len()
+            ));
         }
         for (c, x) in f.iter().enumerate() {
-            cols[c].push(x.trim().parse::<f64>().map_err(|_| format!("{file}:{}: `{}` is not a number", n + 2, x.trim()))?);
+            cols[c].push(
+                x.trim()
+                    .parse::<f64>()
+                    .map_err(|_| format!("{file}:{}: `{}` is not a number", n + 2, x.trim()))?,
+            );
         }
     }
     Ok((header, cols))
@@ -55,7 +80,10 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         let spec = PlotSpec {
             title: str_opt(&m, "title", "plot")?.unwrap_or_default(),
             panels: panels(field(&m, "panels").ok_or("plot: give the panels, e.g. panels: [[\"alpha\"], [\"H\"]]")?)?,
-            size: (num_or(&m, "width", 1000.0, "plot")? as u32, num_or(&m, "height", 260.0 * 3.0, "plot")? as u32),
+            size: (
+                num_or(&m, "width", 1000.0, "plot")? as u32,
+                num_or(&m, "height", 260.0 * 3.0, "plot")? as u32,
+            ),
         };
         lift(plot(&r.0, &spec, &lift(c.output_path(&file))?))
     });
@@ -100,22 +128,34 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     let c = ctx.clone();
     e.register_fn("load_linear_model", move |file: &str| -> R<LinModel> {
-        Ok(LinModel(Arc::new(lift(LinearModelFile::load(&lift(c.input_path(file))?))?)))
+        Ok(LinModel(Arc::new(lift(LinearModelFile::load(&lift(
+            c.input_path(file),
+        )?))?)))
     });
     let c = ctx.clone();
-    e.register_fn("table_csv", move |file: &str, tcol: &str, ucol: &str| -> R<HostSignal> {
-        let path = lift(c.input_path(file))?;
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let (header, cols) = csv_columns(&text, file)?;
-        let find = |n: &str| {
-            header.iter().position(|h| h == n || h.split(" [").next() == Some(n)).ok_or_else(|| {
-                let all: Vec<&str> = header.iter().map(String::as_str).collect();
-                format!("{file}: no column `{n}`{}; the columns are: {}", crate::aircraft::suggest(n, &all), all.join(", "))
-            })
-        };
-        let (it, iu) = (lift(find(tcol))?, lift(find(ucol))?);
-        lift(HostSignal::table(cols[it].clone(), cols[iu].clone()).map_err(|m| format!("{file}: {m}")))
-    });
+    e.register_fn(
+        "table_csv",
+        move |file: &str, tcol: &str, ucol: &str| -> R<HostSignal> {
+            let path = lift(c.input_path(file))?;
+            let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let (header, cols) = csv_columns(&text, file)?;
+            let find = |n: &str| {
+                header
+                    .iter()
+                    .position(|h| h == n || h.split(" [").next() == Some(n))
+                    .ok_or_else(|| {
+                        let all: Vec<&str> = header.iter().map(String::as_str).collect();
+                        format!(
+                            "{file}: no column `{n}`{}; the columns are: {}",
+                            crate::aircraft::suggest(n, &all),
+                            all.join(", ")
+                        )
+                    })
+            };
+            let (it, iu) = (lift(find(tcol))?, lift(find(ucol))?);
+            lift(HostSignal::table(cols[it].clone(), cols[iu].clone()).map_err(|m| format!("{file}: {m}")))
+        },
+    );
     let c = ctx;
     e.register_fn("out_dir", move || c.out_dir.display().to_string());
 }

@@ -71,7 +71,10 @@ fn columns<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, names: &[Stri
             }
             let mut all: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
             all.extend(ac.controls().iter().map(|c| c.name));
-            Err(format!("cannot record `{n}`{}: not an output signal, a control or an engine state", aircraft::suggest(n, &all)))
+            Err(format!(
+                "cannot record `{n}`{}: not an output signal, a control or an engine state",
+                aircraft::suggest(n, &all)
+            ))
         })
         .collect()
 }
@@ -80,11 +83,20 @@ fn columns<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, names: &[Stri
 pub fn resolved<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, sim: &SimH) -> Result<SimSpec, String> {
     let mut spec = sim.spec.clone();
     spec.record = columns(ac, &sim.record)?;
-    spec.record_every = if sim.record_dt > 0.0 { whole_steps(sim.record_dt, spec.dt, "the recording interval")?.max(1) } else { 1 };
+    spec.record_every = if sim.record_dt > 0.0 {
+        whole_steps(sim.record_dt, spec.dt, "the recording interval")?.max(1)
+    } else {
+        1
+    };
     spec.stop = vec![];
     for (name, above, value, text) in &sim.stop {
-                let col = columns(ac, std::slice::from_ref(name))?[0];
-        spec.stop.push(StopCondition { column: col, above: *above, value: *value, text: text.clone() });
+        let col = columns(ac, std::slice::from_ref(name))?[0];
+        spec.stop.push(StopCondition {
+            column: col,
+            above: *above,
+            value: *value,
+            text: text.clone(),
+        });
     }
     Ok(spec)
 }
@@ -119,11 +131,16 @@ impl ClosureController for ScriptController<'_, '_> {
             .f
             .call_within_context(self.ctx, (t, OutputsH(Arc::new(*outputs))))
             .map_err(|e| super::describe("controller closure", &e))?;
-        let m = r.read_lock::<Map>().ok_or("the controller closure must return a map of control deviations, e.g. #{ deltae: 0.01 }")?;
+        let m = r
+            .read_lock::<Map>()
+            .ok_or("the controller closure must return a map of control deviations, e.g. #{ deltae: 0.01 }")?;
         for (k, v) in m.iter() {
             let i = self.controls.iter().position(|c| c == k.as_str()).ok_or_else(|| {
                 let all: Vec<&str> = self.controls.iter().map(String::as_str).collect();
-                format!("controller returned unknown control `{k}`{}", aircraft::suggest(k, &all))
+                format!(
+                    "controller returned unknown control `{k}`{}",
+                    aircraft::suggest(k, &all)
+                )
             })?;
             dev[i] = super::convert::num(v, k).map_err(|e| e.to_string())?;
         }
@@ -168,7 +185,10 @@ fn chain(v: &Dynamic, what: &str) -> R<Vec<BlockSpec>> {
         }
         return Ok(out);
     }
-    fail(format!("{what} must be a block (gain, pid, tf, first_order, …) or an array of blocks, got {}", v.type_name()))
+    fail(format!(
+        "{what} must be a block (gain, pid, tf, first_order, …) or an array of blocks, got {}",
+        v.type_name()
+    ))
 }
 
 fn block(b: BlockSpec) -> BlockH {
@@ -187,7 +207,14 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_fn("simulation", |a: AircraftH, op: OpPoint| -> R<SimH> {
         op.check_for(&a.0)?;
         let record = default_record(&a.0);
-        Ok(SimH { spec: SimSpec::new(op.x.clone(), op.u.clone()), ac: a.0, record, record_dt: 0.0, stop: vec![], closure: None })
+        Ok(SimH {
+            spec: SimSpec::new(op.x.clone(), op.u.clone()),
+            ac: a.0,
+            record,
+            record_dt: 0.0,
+            stop: vec![],
+            closure: None,
+        })
     });
     e.register_fn("input", |s: &mut SimH, control: &str, sig: HostSignal| -> R<()> {
         let i = dispatch!(&s.ac, ac => lift(control_index(ac.controls(), control).map_err(|m| format!("input: {m}"))))?;
@@ -213,24 +240,32 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         s.spec.dt = dt;
         Ok(())
     });
-    e.register_fn("integrator", |s: &mut SimH, method: &str, dt: Dynamic, rtol: Dynamic| -> R<()> {
-        if method != "dp54" {
-            return fail("integrator: a tolerance applies to \"dp54\" only");
-        }
-        let (dt, rtol) = (finite(&dt, "integrator: output interval")?, finite(&rtol, "integrator: rtol")?);
-        if dt <= 0.0 || rtol <= 0.0 {
-            return fail("integrator: the output interval and the tolerance must be positive");
-        }
-        s.spec.method = Method::Dp54 { rtol };
-        s.spec.dt = dt;
-        Ok(())
-    });
+    e.register_fn(
+        "integrator",
+        |s: &mut SimH, method: &str, dt: Dynamic, rtol: Dynamic| -> R<()> {
+            if method != "dp54" {
+                return fail("integrator: a tolerance applies to \"dp54\" only");
+            }
+            let (dt, rtol) = (
+                finite(&dt, "integrator: output interval")?,
+                finite(&rtol, "integrator: rtol")?,
+            );
+            if dt <= 0.0 || rtol <= 0.0 {
+                return fail("integrator: the output interval and the tolerance must be positive");
+            }
+            s.spec.method = Method::Dp54 { rtol };
+            s.spec.dt = dt;
+            Ok(())
+        },
+    );
     e.register_fn("record", |s: &mut SimH, names: Dynamic| -> R<()> {
         s.record = strings(&names, "record: names")?;
+        dispatch!(&s.ac, ac => lift(columns(ac.as_ref(), &s.record)))?;
         Ok(())
     });
     e.register_fn("record", |s: &mut SimH, names: Dynamic, dt: Dynamic| -> R<()> {
         s.record = strings(&names, "record: names")?;
+        dispatch!(&s.ac, ac => lift(columns(ac.as_ref(), &s.record)))?;
         let dt = finite(&dt, "record: interval")?;
         if dt <= 0.0 {
             return fail("record: the interval must be positive");
@@ -245,11 +280,15 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             o => return fail(format!("stop_when: the comparison must be \">\" or \"<\", got \"{o}\"")),
         };
         let v = finite(&v, "stop_when: value")?;
+        dispatch!(&s.ac, ac => lift(columns(ac.as_ref(), &[name.to_string()]).map_err(|m| format!("stop_when: {m}"))))?;
         s.stop.push((name.to_string(), above, v, format!("{name} {op} {v}")));
         Ok(())
     });
     e.register_fn("wind", |s: &mut SimH, speed: Dynamic, from: Dynamic| -> R<()> {
-        s.spec.wind = Some((finite(&speed, "wind: speed (m/s)")?, finite(&from, "wind: direction it blows from (rad)")?));
+        s.spec.wind = Some((
+            finite(&speed, "wind: speed (m/s)")?,
+            finite(&from, "wind: direction it blows from (rad)")?,
+        ));
         Ok(())
     });
     e.register_fn("controller", |s: &mut SimH, c: ControllerH| {
@@ -266,9 +305,12 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         Ok(())
     });
     let c = ctx.clone();
-    e.register_fn("run", move |call: NativeCallContext, s: &mut SimH, t_end: Dynamic| -> R<ResultsH> {
-        run_sim(&c, &call, s, finite(&t_end, "run: end time")?)
-    });
+    e.register_fn(
+        "run",
+        move |call: NativeCallContext, s: &mut SimH, t_end: Dynamic| -> R<ResultsH> {
+            run_sim(&c, &call, s, finite(&t_end, "run: end time")?)
+        },
+    );
 
     // The engine-only shell.
     e.register_fn("engine_run", |a: AircraftH, op: OpPoint, inputs: Map, t_end: Dynamic, dt: Dynamic| -> R<ResultsH> {
@@ -287,36 +329,81 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
 
     // Blocks.
-    e.register_fn("gain", |k: Dynamic| -> R<BlockH> { Ok(block(BlockSpec::Gain(finite(&k, "gain")?))) });
+    e.register_fn("gain", |k: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::Gain(finite(&k, "gain")?)))
+    });
     e.register_fn("saturation", |lo: Dynamic, hi: Dynamic| -> R<BlockH> {
-        Ok(block(BlockSpec::Saturation(finite(&lo, "saturation: lo")?, finite(&hi, "saturation: hi")?)))
+        Ok(block(BlockSpec::Saturation(
+            finite(&lo, "saturation: lo")?,
+            finite(&hi, "saturation: hi")?,
+        )))
     });
-    e.register_fn("rate_limit", |r: Dynamic| -> R<BlockH> { Ok(block(BlockSpec::RateLimit(finite(&r, "rate_limit")?))) });
+    e.register_fn("rate_limit", |r: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::RateLimit(finite(&r, "rate_limit")?)))
+    });
     let pid = |kp: &Dynamic, ki: &Dynamic, kd: &Dynamic, tf: f64| -> R<BlockH> {
-        Ok(block(BlockSpec::Pid { kp: finite(kp, "pid: kp")?, ki: finite(ki, "pid: ki")?, kd: finite(kd, "pid: kd")?, tf, limits: None }))
+        Ok(block(BlockSpec::Pid {
+            kp: finite(kp, "pid: kp")?,
+            ki: finite(ki, "pid: ki")?,
+            kd: finite(kd, "pid: kd")?,
+            tf,
+            limits: None,
+        }))
     };
-    e.register_fn("pid", move |kp: Dynamic, ki: Dynamic, kd: Dynamic| pid(&kp, &ki, &kd, 0.05));
-    e.register_fn("pid", move |kp: Dynamic, ki: Dynamic, kd: Dynamic, tf: Dynamic| -> R<BlockH> {
-        pid(&kp, &ki, &kd, finite(&tf, "pid: derivative filter time constant")?)
+    e.register_fn("pid", move |kp: Dynamic, ki: Dynamic, kd: Dynamic| {
+        pid(&kp, &ki, &kd, 0.05)
     });
+    e.register_fn(
+        "pid",
+        move |kp: Dynamic, ki: Dynamic, kd: Dynamic, tf: Dynamic| -> R<BlockH> {
+            pid(&kp, &ki, &kd, finite(&tf, "pid: derivative filter time constant")?)
+        },
+    );
     e.register_fn("lead_lag", |k: Dynamic, t1: Dynamic, t2: Dynamic| -> R<BlockH> {
-        Ok(block(BlockSpec::LeadLag { k: finite(&k, "lead_lag: k")?, t1: finite(&t1, "lead_lag: t1")?, t2: finite(&t2, "lead_lag: t2")? }))
+        Ok(block(BlockSpec::LeadLag {
+            k: finite(&k, "lead_lag: k")?,
+            t1: finite(&t1, "lead_lag: t1")?,
+            t2: finite(&t2, "lead_lag: t2")?,
+        }))
     });
     e.register_fn("tf", |num: Dynamic, den: Dynamic| -> R<BlockH> {
-        Ok(block(BlockSpec::Tf { num: numbers(&num, "tf: numerator")?, den: numbers(&den, "tf: denominator")? }))
+        Ok(block(BlockSpec::Tf {
+            num: numbers(&num, "tf: numerator")?,
+            den: numbers(&den, "tf: denominator")?,
+        }))
     });
     e.register_fn("ss", |a: Dynamic, b: Dynamic, c: Dynamic, d: Dynamic| -> R<BlockH> {
         let rows = a.read_lock::<Array>().ok_or("ss: A must be an array of rows")?.clone();
-        let a = rows.iter().enumerate().map(|(i, r)| numbers(r, &format!("ss: A[{i}]"))).collect::<R<Vec<_>>>()?;
-        Ok(block(BlockSpec::StateSpace { a, b: numbers(&b, "ss: B")?, c: numbers(&c, "ss: C")?, d: finite(&d, "ss: D")? }))
+        let a = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| numbers(r, &format!("ss: A[{i}]")))
+            .collect::<R<Vec<_>>>()?;
+        Ok(block(BlockSpec::StateSpace {
+            a,
+            b: numbers(&b, "ss: B")?,
+            c: numbers(&c, "ss: C")?,
+            d: finite(&d, "ss: D")?,
+        }))
     });
     e.register_fn("first_order", |tau: Dynamic| -> R<BlockH> {
-        Ok(block(BlockSpec::FirstOrder { tau: finite(&tau, "first_order: tau")?, limits: None, rate: None }))
+        Ok(block(BlockSpec::FirstOrder {
+            tau: finite(&tau, "first_order: tau")?,
+            limits: None,
+            rate: None,
+        }))
     });
     e.register_fn("second_order", |wn: Dynamic, z: Dynamic| -> R<BlockH> {
-        Ok(block(BlockSpec::SecondOrder { wn: finite(&wn, "second_order: wn")?, zeta: finite(&z, "second_order: zeta")?, limits: None, rate: None }))
+        Ok(block(BlockSpec::SecondOrder {
+            wn: finite(&wn, "second_order: wn")?,
+            zeta: finite(&z, "second_order: zeta")?,
+            limits: None,
+            rate: None,
+        }))
     });
-    e.register_fn("delay", |s: Dynamic| -> R<BlockH> { Ok(block(BlockSpec::Delay(finite(&s, "delay (s)")?))) });
+    e.register_fn("delay", |s: Dynamic| -> R<BlockH> {
+        Ok(block(BlockSpec::Delay(finite(&s, "delay (s)")?)))
+    });
     e.register_fn("schedule", |source: &str, at: Dynamic, gains: Dynamic| -> R<BlockH> {
         Ok(block(BlockSpec::Schedule {
             source: source.into(),
@@ -328,9 +415,11 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         let (lo, hi) = (finite(&lo, "limits: lo")?, finite(&hi, "limits: hi")?);
         let mut v = b.0;
         match v.last_mut() {
-            Some(BlockSpec::Pid { limits, .. } | BlockSpec::FirstOrder { limits, .. } | BlockSpec::SecondOrder { limits, .. }) => {
-                *limits = Some((lo, hi))
-            }
+            Some(
+                BlockSpec::Pid { limits, .. }
+                | BlockSpec::FirstOrder { limits, .. }
+                | BlockSpec::SecondOrder { limits, .. },
+            ) => *limits = Some((lo, hi)),
             _ => v.push(BlockSpec::Saturation(lo, hi)),
         }
         Ok(BlockH(v))
@@ -344,8 +433,12 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         }
         Ok(BlockH(v))
     });
-    e.register_fn("then", |a: BlockH, b: BlockH| -> BlockH { BlockH(a.0.into_iter().chain(b.0).collect()) });
-    e.register_fn("chain", |v: Array| -> R<BlockH> { Ok(BlockH(chain(&Dynamic::from_array(v), "chain")?)) });
+    e.register_fn("then", |a: BlockH, b: BlockH| -> BlockH {
+        BlockH(a.0.into_iter().chain(b.0).collect())
+    });
+    e.register_fn("chain", |v: Array| -> R<BlockH> {
+        Ok(BlockH(chain(&Dynamic::from_array(v), "chain")?))
+    });
 
     // Controllers.
     e.register_fn("controller", |period: Dynamic| -> R<ControllerH> {
@@ -353,12 +446,20 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         if p <= 0.0 {
             return fail("controller: the period must be positive");
         }
-        Ok(ControllerH(ControllerSpec { period: p, ..Default::default() }))
+        Ok(ControllerH(ControllerSpec {
+            period: p,
+            ..Default::default()
+        }))
     });
-    e.register_fn("reference", |c: &mut ControllerH, name: &str, s: HostSignal| c.0.references.push((name.into(), s)));
+    e.register_fn("reference", |c: &mut ControllerH, name: &str, s: HostSignal| {
+        c.0.references.push((name.into(), s))
+    });
     e.register_fn("reference", |c: &mut ControllerH, name: &str, v: Dynamic| -> R<()> {
         let v = finite(&v, "reference: value")?;
-        c.0.references.push((name.into(), HostSignal::Basic(dasmat_core::signals::Signal::Constant { value: v })));
+        c.0.references.push((
+            name.into(),
+            HostSignal::Basic(dasmat_core::signals::Signal::Constant { value: v }),
+        ));
         Ok(())
     });
     e.register_fn("sensor", |c: &mut ControllerH, name: &str, b: Dynamic| -> R<()> {
@@ -366,20 +467,43 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         c.0.sensors.push((name.into(), chain(&b, "sensor model")?));
         Ok(())
     });
-    e.register_fn("law", |c: &mut ControllerH, name: &str, b: Dynamic, inputs: Map| -> R<()> {
-        let inputs = inputs.iter().map(|(k, v)| Ok((k.to_string(), finite(v, &format!("law {name}: gain of {k}"))?))).collect::<R<Vec<_>>>()?;
-        if inputs.is_empty() {
-            return fail(format!("law {name}: give its inputs as a map of source: gain, e.g. #{{ theta_ref: 1.0, theta: -1.0 }}"));
-        }
-        c.0.laws.push(LawSpec { name: name.into(), inputs, blocks: chain(&b, &format!("law {name}"))? });
-        Ok(())
-    });
-    e.register_fn("actuator", |c: &mut ControllerH, control: &str, source: &str, b: Dynamic| -> R<()> {
-        c.0.actuators.push(ActuatorSpec { control: control.into(), source: source.into(), blocks: chain(&b, "actuator model")? });
-        Ok(())
-    });
+    e.register_fn(
+        "law",
+        |c: &mut ControllerH, name: &str, b: Dynamic, inputs: Map| -> R<()> {
+            let inputs = inputs
+                .iter()
+                .map(|(k, v)| Ok((k.to_string(), finite(v, &format!("law {name}: gain of {k}"))?)))
+                .collect::<R<Vec<_>>>()?;
+            if inputs.is_empty() {
+                return fail(format!(
+                    "law {name}: give its inputs as a map of source: gain, e.g. #{{ theta_ref: 1.0, theta: -1.0 }}"
+                ));
+            }
+            c.0.laws.push(LawSpec {
+                name: name.into(),
+                inputs,
+                blocks: chain(&b, &format!("law {name}"))?,
+            });
+            Ok(())
+        },
+    );
+    e.register_fn(
+        "actuator",
+        |c: &mut ControllerH, control: &str, source: &str, b: Dynamic| -> R<()> {
+            c.0.actuators.push(ActuatorSpec {
+                control: control.into(),
+                source: source.into(),
+                blocks: chain(&b, "actuator model")?,
+            });
+            Ok(())
+        },
+    );
     e.register_fn("actuator", |c: &mut ControllerH, control: &str, source: &str| {
-        c.0.actuators.push(ActuatorSpec { control: control.into(), source: source.into(), blocks: vec![] });
+        c.0.actuators.push(ActuatorSpec {
+            control: control.into(),
+            source: source.into(),
+            blocks: vec![],
+        });
     });
 
     // Outputs inside a closure controller: y["theta"] and y.theta.
@@ -390,9 +514,13 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     }
 
     // Results.
-    e.register_fn("get", |r: &mut ResultsH, name: &str| -> R<Array> { Ok(array(lift(r.0.get(name))?)) });
+    e.register_fn("get", |r: &mut ResultsH, name: &str| -> R<Array> {
+        Ok(array(lift(r.0.get(name))?))
+    });
     e.register_get("time", |r: &mut ResultsH| array(&r.0.time));
-    e.register_get("names", |r: &mut ResultsH| -> Array { r.0.names.iter().map(|n| Dynamic::from(n.clone())).collect() });
+    e.register_get("names", |r: &mut ResultsH| -> Array {
+        r.0.names.iter().map(|n| Dynamic::from(n.clone())).collect()
+    });
     e.register_get("ended", |r: &mut ResultsH| r.0.ended.clone());
     e.register_get("len", |r: &mut ResultsH| r.0.len() as i64);
     let stat = |f: fn(&[f64]) -> f64| move |r: &mut ResultsH, name: &str| -> R<f64> { Ok(f(lift(r.0.get(name))?)) };
@@ -401,7 +529,10 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_fn("max", stat(|v| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)));
     e.register_fn("min", stat(|v| v.iter().cloned().fold(f64::INFINITY, f64::min)));
     e.register_fn("mean", stat(|v| v.iter().sum::<f64>() / v.len().max(1) as f64));
-    e.register_fn("rms", stat(|v| (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()));
+    e.register_fn(
+        "rms",
+        stat(|v| (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()),
+    );
     e.register_fn("at", |r: &mut ResultsH, name: &str, t: Dynamic| -> R<f64> {
         let t = finite(&t, "at: time")?;
         let col = lift(r.0.get(name))?;
@@ -412,7 +543,11 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         Ok(HostSignal::Table(ts.clone(), col.to_vec()).value(t))
     });
     let c = ctx.clone();
-    e.register_fn("write_csv", move |r: &mut ResultsH, file: &str| -> R<()> { lift(r.0.write_csv(&lift(c.output_path(file))?)) });
+    e.register_fn("write_csv", move |r: &mut ResultsH, file: &str| -> R<()> {
+        lift(r.0.write_csv(&lift(c.output_path(file))?))
+    });
     let c = ctx;
-    e.register_fn("write_json", move |r: &mut ResultsH, file: &str| -> R<()> { lift(r.0.write_json(&lift(c.output_path(file))?)) });
+    e.register_fn("write_json", move |r: &mut ResultsH, file: &str| -> R<()> {
+        lift(r.0.write_json(&lift(c.output_path(file))?))
+    });
 }

@@ -37,16 +37,27 @@ pub fn finite(v: &Dynamic, what: &str) -> R<f64> {
 
 /// An array of numbers.
 pub fn numbers(v: &Dynamic, what: &str) -> R<Vec<f64>> {
-    let a = v.read_lock::<Array>().ok_or_else(|| format!("{what} must be an array of numbers, got {}", v.type_name()))?;
-    a.iter().enumerate().map(|(i, x)| finite(x, &format!("{what}[{i}]"))).collect()
+    let a = v
+        .read_lock::<Array>()
+        .ok_or_else(|| format!("{what} must be an array of numbers, got {}", v.type_name()))?;
+    a.iter()
+        .enumerate()
+        .map(|(i, x)| finite(x, &format!("{what}[{i}]")))
+        .collect()
 }
 
 /// An array of strings.
 pub fn strings(v: &Dynamic, what: &str) -> R<Vec<String>> {
-    let a = v.read_lock::<Array>().ok_or_else(|| format!("{what} must be an array of strings, got {}", v.type_name()))?;
+    let a = v
+        .read_lock::<Array>()
+        .ok_or_else(|| format!("{what} must be an array of strings, got {}", v.type_name()))?;
     a.iter()
         .enumerate()
-        .map(|(i, x)| x.clone().into_string().map_err(|t| format!("{what}[{i}] must be a string, got {t}").into()))
+        .map(|(i, x)| {
+            x.clone()
+                .into_string()
+                .map_err(|t| format!("{what}[{i}] must be a string, got {t}").into())
+        })
         .collect()
 }
 
@@ -85,7 +96,11 @@ pub fn num_opt(m: &Map, key: &str, what: &str) -> R<Option<f64>> {
 /// A string field, if present.
 pub fn str_opt(m: &Map, key: &str, what: &str) -> R<Option<String>> {
     m.get(key)
-        .map(|v| v.clone().into_string().map_err(|t| format!("{what}.{key} must be a string, got {t}").into()))
+        .map(|v| {
+            v.clone()
+                .into_string()
+                .map_err(|t| format!("{what}.{key} must be a string, got {t}").into())
+        })
         .transpose()
 }
 

@@ -31,6 +31,8 @@ pub struct Context {
     pub shard: Option<(usize, usize)>,
     /// Show progress bars (stderr is a terminal and not quiet).
     pub progress: bool,
+    /// Operation budget of the script.
+    pub max_operations: u64,
     /// Files the script wrote, in order.
     pub written: std::sync::Mutex<Vec<PathBuf>>,
 }
@@ -65,7 +67,11 @@ impl Context {
 
 fn relative(name: &str, what: &str) -> Result<PathBuf, String> {
     let p = Path::new(name);
-    if name.is_empty() || p.is_absolute() || p.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
+    if name.is_empty()
+        || p.is_absolute()
+        || p.components()
+            .any(|c| !matches!(c, Component::Normal(_) | Component::CurDir))
+    {
         return Err(format!(
             "scripts may only {what} files by relative paths inside their folders, without `..`: `{name}` is not allowed"
         ));
@@ -75,8 +81,8 @@ fn relative(name: &str, what: &str) -> Result<PathBuf, String> {
 
 /// Resource limits of the sandbox.
 pub mod limits {
-    /// Operations per script run.
-    pub const OPERATIONS: u64 = 2_000_000_000;
+    /// Operations per script run (default budget).
+    pub const OPERATIONS: u64 = 500_000_000;
     /// Function-call depth.
     pub const CALL_LEVELS: usize = 64;
     /// Expression nesting depth (global, in functions).
@@ -92,7 +98,7 @@ pub mod limits {
 /// A sandboxed engine with the dasmat API registered.
 pub fn engine(ctx: Arc<Context>) -> Engine {
     let mut e = Engine::new();
-    e.set_max_operations(limits::OPERATIONS);
+    e.set_max_operations(ctx.max_operations.max(1));
     e.set_max_call_levels(limits::CALL_LEVELS);
     e.set_max_expr_depths(limits::EXPR_DEPTH.0, limits::EXPR_DEPTH.1);
     e.set_max_string_size(limits::STRING);
@@ -114,11 +120,32 @@ pub fn run(path: &Path, ctx: Arc<Context>, args: &[String]) -> Result<(), String
     let source = std::fs::read_to_string(path).map_err(|e| format!("cannot read script {}: {e}", path.display()))?;
     let engine = engine(ctx);
     let shown = path.display().to_string();
-    let ast = engine.compile(&source).map_err(|e| format!("{shown}:{}: {}", position(e.position()), e.err_type()))?;
+    let ast = engine
+        .compile(&source)
+        .map_err(|e| format!("{shown}:{}: {}", position(e.position()), e.err_type()))?;
     let mut scope = Scope::new();
     let argv: rhai::Array = args.iter().map(|a| Dynamic::from(a.clone())).collect();
     scope.push_constant("ARGS", argv);
-    engine.run_ast_with_scope(&mut scope, &ast).map_err(|e| describe(&shown, &e))
+    engine.run_ast_with_scope(&mut scope, &ast).map_err(|e| {
+        let mut msg = describe(&shown, &e);
+        if let EvalAltResult::ErrorFunctionNotFound(sig, _) = e.unwrap_inner() {
+            let name = sig.split([' ', '(']).next().unwrap_or("");
+            let mut names: Vec<String> = engine
+                .gen_fn_signatures(false)
+                .iter()
+                .filter_map(|s| s.split('(').next().map(|n| n.trim().to_string()))
+                .collect();
+            names.sort();
+            names.dedup();
+            let refs: Vec<&str> = names
+                .iter()
+                .map(String::as_str)
+                .filter(|n| !n.starts_with("get$") && !n.starts_with("set$"))
+                .collect();
+            msg.push_str(&crate::aircraft::suggest(name, &refs));
+        }
+        msg
+    })
 }
 
 fn position(p: Position) -> String {
@@ -144,6 +171,9 @@ pub fn describe(file: &str, e: &EvalAltResult) -> String {
     }
     let msg = match inner {
         EvalAltResult::ErrorRuntime(v, _) => v.to_string(),
+                EvalAltResult::ErrorTooManyOperations(_) => {
+            "the script ran out of its operation budget (a sandbox limit against endless loops); raise it with --max-operations if the work is real".into()
+        }
         EvalAltResult::ErrorFunctionNotFound(sig, _) => format!(
             "no function `{sig}`: check the name and the argument types (numbers may be written 1.0 or 1; strings in quotes); see docs/scripting.md"
         ),
@@ -156,6 +186,10 @@ pub fn describe(file: &str, e: &EvalAltResult) -> String {
             }
         }
     };
-    let inside = if chain.is_empty() { String::new() } else { format!(" (in {})", chain.join(" → ")) };
+    let inside = if chain.is_empty() {
+        String::new()
+    } else {
+        format!(" (in {})", chain.join(" → "))
+    };
     format!("{file}:{}: {msg}{inside}", position(pos))
 }

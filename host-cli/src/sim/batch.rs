@@ -64,7 +64,11 @@ impl Statistic {
             "rms" => Self::Rms,
             _ => {
                 let all = ["max", "min", "max_abs", "final", "mean", "rms"];
-                return Err(format!("unknown statistic `{s}`{}; use one of {}", crate::aircraft::suggest(s, &all), all.join(", ")));
+                return Err(format!(
+                    "unknown statistic `{s}`{}; use one of {}",
+                    crate::aircraft::suggest(s, &all),
+                    all.join(", ")
+                ));
             }
         })
     }
@@ -93,6 +97,18 @@ impl Statistic {
     }
 }
 
+/// A Monte Carlo set-up: number of runs, seed, and the drawn parameters (name, parameter,
+/// distribution).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MonteCarlo {
+    /// Number of runs.
+    pub runs: usize,
+    /// Seed of the generator streams.
+    pub seed: u64,
+    /// The drawn parameters.
+    pub draws: Vec<(String, Param, Draw)>,
+}
+
 /// A batch: the base run, what varies, and what is measured.
 #[derive(Clone, Debug)]
 pub struct BatchSpec {
@@ -100,8 +116,8 @@ pub struct BatchSpec {
     pub base: SimSpec,
     /// Swept parameter and its values (one job per value), if a sweep.
     pub sweep: Option<(String, Param, Vec<f64>)>,
-    /// Monte Carlo: number of runs, seed, and the drawn parameters (name, parameter, draw).
-    pub monte_carlo: Option<(usize, u64, Vec<(String, Param, Draw)>)>,
+        /// Monte Carlo, if one.
+    pub monte_carlo: Option<MonteCarlo>,
     /// Statistics: (statistic, column index in the base run's record).
     pub metrics: Vec<(Statistic, usize)>,
 }
@@ -139,7 +155,7 @@ impl BatchSpec {
     pub fn jobs(&self) -> usize {
         match (&self.sweep, &self.monte_carlo) {
             (Some((_, _, v)), _) => v.len(),
-            (None, Some((n, _, _))) => *n,
+            (None, Some(mc)) => mc.runs,
             (None, None) => 1,
         }
     }
@@ -164,9 +180,9 @@ impl BatchSpec {
         if let Some((_, p, vals)) = &self.sweep {
             apply(p, vals[j], &mut spec);
             values.push(vals[j]);
-        } else if let Some((_, seed, draws)) = &self.monte_carlo {
-            let mut rng = Rng::stream(*seed, j as u64);
-            for (_, p, d) in draws {
+        } else if let Some(mc) = &self.monte_carlo {
+            let mut rng = Rng::stream(mc.seed, j as u64);
+            for (_, p, d) in &mc.draws {
                 let v = match d {
                     Draw::Normal(m, s) => m + s * rng.normal(),
                     Draw::Uniform(lo, hi) => rng.uniform_in(*lo, *hi),
@@ -187,7 +203,9 @@ impl BatchSpec {
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> BatchResult {
         let jobs = self.jobs();
-        let mine: Vec<usize> = (0..jobs).filter(|j| shard.is_none_or(|(k, n)| j % n == k - 1)).collect();
+        let mine: Vec<usize> = (0..jobs)
+            .filter(|j| shard.is_none_or(|(k, n)| j % n == k - 1))
+            .collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
         let total = mine.len();
         let mut rows: Vec<JobResult> = mine
@@ -196,18 +214,26 @@ impl BatchSpec {
                 let (spec, params) = self.job(j);
                 let result: Result<Recording, String> = simulate(ac, &spec, None, &|_| {});
                 let (metrics, status) = match result {
-                    Ok(rec) => (self.metrics.iter().map(|(s, c)| s.of(&rec.data[*c])).collect(), "ok".to_string()),
+                    Ok(rec) => (
+                        self.metrics.iter().map(|(s, c)| s.of(&rec.data[*c])).collect(),
+                        "ok".to_string(),
+                    ),
                     Err(e) => (vec![f64::NAN; self.metrics.len()], e),
                 };
                 let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(d, total);
-                JobResult { job: j, params, metrics, status }
+                JobResult {
+                    job: j,
+                    params,
+                    metrics,
+                    status,
+                }
             })
             .collect();
         rows.sort_by_key(|r| r.job);
         let param_names = match (&self.sweep, &self.monte_carlo) {
             (Some((n, _, _)), _) => vec![n.clone()],
-            (None, Some((_, _, d))) => d.iter().map(|x| x.0.clone()).collect(),
+            (None, Some(mc)) => mc.draws.iter().map(|x| x.0.clone()).collect(),
             _ => vec![],
         };
         let metric_names = self
@@ -221,7 +247,13 @@ impl BatchSpec {
                 format!("{}:{name}", s.name())
             })
             .collect();
-        BatchResult { param_names, metric_names, rows, jobs, shard }
+        BatchResult {
+            param_names,
+            metric_names,
+            rows,
+            jobs,
+            shard,
+        }
     }
 }
 
@@ -248,7 +280,11 @@ impl BatchResult {
     pub fn metric(&self, name: &str) -> Result<Vec<f64>, String> {
         let names: Vec<&str> = self.metric_names.iter().map(String::as_str).collect();
         let i = self.metric_names.iter().position(|n| n == name).ok_or_else(|| {
-            format!("no metric `{name}`{}; the metrics are {}", crate::aircraft::suggest(name, &names), names.join(", "))
+            format!(
+                "no metric `{name}`{}; the metrics are {}",
+                crate::aircraft::suggest(name, &names),
+                names.join(", ")
+            )
         })?;
         Ok(self.rows.iter().map(|r| r.metrics[i]).collect())
     }

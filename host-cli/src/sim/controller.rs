@@ -30,21 +30,45 @@ pub enum BlockSpec {
     /// Rate limit (units/s).
     RateLimit(f64),
     /// PID with derivative filter `tf` and optional output limits.
-    Pid { kp: f64, ki: f64, kd: f64, tf: f64, limits: Option<(f64, f64)> },
+    Pid {
+        kp: f64,
+        ki: f64,
+        kd: f64,
+        tf: f64,
+        limits: Option<(f64, f64)>,
+    },
     /// k (t1 s + 1)/(t2 s + 1).
     LeadLag { k: f64, t1: f64, t2: f64 },
     /// num(s)/den(s), highest power first.
     Tf { num: Vec<f64>, den: Vec<f64> },
     /// Continuous state space, SISO.
-    StateSpace { a: Vec<Vec<f64>>, b: Vec<f64>, c: Vec<f64>, d: f64 },
+    StateSpace {
+        a: Vec<Vec<f64>>,
+        b: Vec<f64>,
+        c: Vec<f64>,
+        d: f64,
+    },
     /// First-order lag with optional limits.
-    FirstOrder { tau: f64, limits: Option<(f64, f64)>, rate: Option<f64> },
+    FirstOrder {
+        tau: f64,
+        limits: Option<(f64, f64)>,
+        rate: Option<f64>,
+    },
     /// Second-order system with optional limits.
-    SecondOrder { wn: f64, zeta: f64, limits: Option<(f64, f64)>, rate: Option<f64> },
+    SecondOrder {
+        wn: f64,
+        zeta: f64,
+        limits: Option<(f64, f64)>,
+        rate: Option<f64>,
+    },
     /// Pure delay (s), rounded to whole samples.
     Delay(f64),
     /// Gain scheduled on a source: k(σ) from a table.
-    Schedule { source: String, at: Vec<f64>, gains: Vec<f64> },
+    Schedule {
+        source: String,
+        at: Vec<f64>,
+        gains: Vec<f64>,
+    },
 }
 
 impl BlockSpec {
@@ -113,7 +137,9 @@ fn build(spec: &BlockSpec, dt: f64, resolve: &dyn Fn(&str) -> Result<Src, String
         BlockSpec::StateSpace { a, b, c, d } => {
             let n = a.len();
             if n == 0 || n > MAX_ORDER || a.iter().any(|r| r.len() != n) || b.len() != n || c.len() != n {
-                return Err(format!("ss: A must be square n×n with 1 ≤ n ≤ {MAX_ORDER}, B and C of length n"));
+                return Err(format!(
+                    "ss: A must be square n×n with 1 ≤ n ≤ {MAX_ORDER}, B and C of length n"
+                ));
             }
             let mut am = [[0.0; MAX_ORDER]; MAX_ORDER];
             let (mut bm, mut cm) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
@@ -150,7 +176,10 @@ fn build(spec: &BlockSpec, dt: f64, resolve: &dyn Fn(&str) -> Result<Src, String
             }
             let n = (s / dt).round() as usize;
             AnyBlock::Delay(Box::new(Delay::new(n).map_err(|_| {
-                format!("delay: {s} s is {n} samples at the control period {dt} s; at most {} are possible", MAX_DELAY - 1)
+                format!(
+                    "delay: {s} s is {n} samples at the control period {dt} s; at most {} are possible",
+                    MAX_DELAY - 1
+                )
             })?))
         }
         BlockSpec::Schedule { source, at, gains } => AnyBlock::Schedule(
@@ -197,6 +226,9 @@ pub struct ControllerSpec {
     pub actuators: Vec<ActuatorSpec>,
 }
 
+/// A law ready to run: weighted inputs, then blocks.
+type Law = (Vec<(Src, f64)>, Vec<AnyBlock>);
+
 /// A controller ready to run.
 #[derive(Clone, Debug)]
 pub struct Controller {
@@ -204,7 +236,7 @@ pub struct Controller {
     pub period: f64,
     references: Vec<HostSignal>,
     measured: Vec<(SignalId, Vec<AnyBlock>)>,
-    laws: Vec<(Vec<(Src, f64)>, Vec<AnyBlock>)>,
+    laws: Vec<Law>,
     actuators: Vec<(usize, Src, Vec<AnyBlock>)>,
     values_measured: Vec<f64>,
     values_laws: Vec<f64>,
@@ -270,22 +302,46 @@ impl Controller {
         let sensor_specs = spec.sensors.clone();
         let all_signals: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
         let resolve_signal = |name: &str| -> Result<SignalId, String> {
-            find(name).map(|s| s.id).ok_or_else(|| format!("unknown signal `{name}`{}", suggest(name, &all_signals)))
+            find(name)
+                .map(|s| s.id)
+                .ok_or_else(|| format!("unknown signal `{name}`{}", suggest(name, &all_signals)))
         };
-        let no_src = |n: &str| -> Result<Src, String> { Err(format!("`{n}`: a sensor model cannot depend on other signals")) };
+        let no_src =
+            |n: &str| -> Result<Src, String> { Err(format!("`{n}`: a sensor model cannot depend on other signals")) };
         for (name, blocks) in &sensor_specs {
             let id = resolve_signal(name).map_err(|m| format!("sensor: {m}"))?;
-            let chain = blocks.iter().map(|b| build(b, dt, &no_src)).collect::<Result<Vec<_>, _>>().map_err(|m| format!("sensor {name}: {m}"))?;
+            let chain = blocks
+                .iter()
+                .map(|b| build(b, dt, &no_src))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|m| format!("sensor {name}: {m}"))?;
             measured.push((id, chain));
+        }
+        // Signals that gain schedules look up are measured like any other.
+        for law in &spec.laws {
+            for b in &law.blocks {
+                if let BlockSpec::Schedule { source, .. } = b {
+                    if !ref_names.contains(&source.as_str()) {
+                        let id = resolve_signal(source).map_err(|m| format!("law `{}`: schedule: {m}", law.name))?;
+                        if !measured.iter().any(|m| m.0 == id) {
+                            measured.push((id, vec![]));
+                        }
+                    }
+                }
+            }
         }
         let mut laws = vec![];
         for law in &spec.laws {
             if ref_names.contains(&law.name.as_str()) || names.contains(&law.name) {
-                return Err(format!("law `{}`: the name is already used by a reference or another law", law.name));
+                return Err(format!(
+                    "law `{}`: the name is already used by a reference or another law",
+                    law.name
+                ));
             }
             let mut inputs = vec![];
             for (src, gain) in &law.inputs {
-                let s = resolve(src, &ref_names, &names, &mut measured, &resolve_signal).map_err(|m| format!("law `{}`: {m}", law.name))?;
+                let s = resolve(src, &ref_names, &names, &mut measured, &resolve_signal)
+                    .map_err(|m| format!("law `{}`: {m}", law.name))?;
                 if !gain.is_finite() {
                     return Err(format!("law `{}`: the gain of `{src}` must be finite", law.name));
                 }
@@ -301,9 +357,11 @@ impl Controller {
                             return Ok(Src::Reference(i));
                         }
                         let id = resolve_signal(n)?;
-                        measured.iter().position(|m| m.0 == id).map(Src::Measured).ok_or_else(|| {
-                            format!("`{n}` must also be an input of a law or have a sensor model to be scheduled on")
-                        })
+                        measured
+                            .iter()
+                            .position(|m| m.0 == id)
+                            .map(Src::Measured)
+                            .ok_or_else(|| format!("`{n}` is not measured"))
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()
@@ -314,14 +372,25 @@ impl Controller {
         let mut actuators = vec![];
         for a in &spec.actuators {
             let c = controls.iter().position(|n| *n == a.control).ok_or_else(|| {
-                format!("actuator: unknown control `{}`{}; the controls are: {}", a.control, suggest(&a.control, controls), controls.join(", "))
+                format!(
+                    "actuator: unknown control `{}`{}; the controls are: {}",
+                    a.control,
+                    suggest(&a.control, controls),
+                    controls.join(", ")
+                )
             })?;
             if actuators.iter().any(|(k, _, _)| *k == c) {
                 return Err(format!("actuator: `{}` has two actuators", a.control));
             }
-            let s = resolve(&a.source, &ref_names, &names, &mut measured, &resolve_signal).map_err(|m| format!("actuator `{}`: {m}", a.control))?;
+            let s = resolve(&a.source, &ref_names, &names, &mut measured, &resolve_signal)
+                .map_err(|m| format!("actuator `{}`: {m}", a.control))?;
             let no_sched = |n: &str| -> Result<Src, String> { Err(format!("`{n}`: actuators cannot be scheduled")) };
-            let chain = a.blocks.iter().map(|b| build(b, dt, &no_sched)).collect::<Result<Vec<_>, _>>().map_err(|m| format!("actuator `{}`: {m}", a.control))?;
+            let chain = a
+                .blocks
+                .iter()
+                .map(|b| build(b, dt, &no_sched))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|m| format!("actuator `{}`: {m}", a.control))?;
             actuators.push((c, s, chain));
         }
         let (nm, nl, nr) = (measured.len(), laws.len(), spec.references.len());
@@ -364,12 +433,20 @@ impl Controller {
             self.values_measured[i] = run_chain(chain, raw, (&[], &[], &[]));
         }
         for i in 0..self.laws.len() {
-            let vals = (self.values_refs.as_slice(), self.values_measured.as_slice(), self.values_laws.as_slice());
+            let vals = (
+                self.values_refs.as_slice(),
+                self.values_measured.as_slice(),
+                self.values_laws.as_slice(),
+            );
             let input: f64 = self.laws[i].0.iter().map(|(s, g)| g * get(*s, vals)).sum();
             let out = run_chain(&mut self.laws[i].1, input, vals);
             self.values_laws[i] = out;
         }
-        let vals = (self.values_refs.as_slice(), self.values_measured.as_slice(), self.values_laws.as_slice());
+        let vals = (
+            self.values_refs.as_slice(),
+            self.values_measured.as_slice(),
+            self.values_laws.as_slice(),
+        );
         for (c, s, chain) in self.actuators.iter_mut() {
             let cmd = u_trim[*c] + get(*s, vals) + u_open[*c];
             u[*c] = run_chain(chain, cmd, vals);

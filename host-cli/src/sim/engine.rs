@@ -68,7 +68,9 @@ pub fn engine_run<A: Model<N, M>, const N: usize, const M: usize>(
         let t = k as f64 * dt;
         let u = u_at(t);
         let mut dx = vec![0.0; ne];
-        let out = ac.engine(v, alpha, h, &u, &xe, &mut dx).map_err(|e| format!("t = {t} s: {e}"))?;
+        let out = ac
+            .engine(v, alpha, h, &u, &xe, &mut dx)
+            .map_err(|e| format!("t = {t} s: {e}"))?;
         rec.time.push(t);
         let mut col = 0;
         for ui in u.iter() {
@@ -80,7 +82,17 @@ pub fn engine_run<A: Model<N, M>, const N: usize, const M: usize>(
             col += 1;
         }
         let c = &out.coefficients;
-        for v in [out.power, out.thrust_coefficient, out.thrust, c.cx, c.cz, c.cm, out.force.x, out.force.z, out.moment.y] {
+        for v in [
+            out.power,
+            out.thrust_coefficient,
+            out.thrust,
+            c.cx,
+            c.cz,
+            c.cm,
+            out.force.x,
+            out.force.z,
+            out.moment.y,
+        ] {
             rec.data[col].push(v);
             col += 1;
         }
@@ -91,7 +103,8 @@ pub fn engine_run<A: Model<N, M>, const N: usize, const M: usize>(
         x8[..ne].copy_from_slice(&xe);
         let mut f = |ts: f64, xs: &[f64; MAXE]| -> Result<[f64; MAXE], String> {
             let mut d = vec![0.0; ne];
-            ac.engine(v, alpha, h, &u_at(ts), &xs[..ne], &mut d).map_err(|e| e.to_string())?;
+            ac.engine(v, alpha, h, &u_at(ts), &xs[..ne], &mut d)
+                .map_err(|e| e.to_string())?;
             let mut o = [0.0; MAXE];
             o[..ne].copy_from_slice(&d);
             Ok(o)

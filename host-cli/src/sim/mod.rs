@@ -1,8 +1,10 @@
 //! The operating shells: open loop (inputs → aircraft → outputs) and closed loop (references →
 //! controller → actuators → aircraft → sensors), on one native loop generic over the aircraft.
 //!
-//! Time is t_k = k·dt (computed, not accumulated). Open-loop inputs are functions of time,
-//! evaluated at each integrator stage; a controller's outputs are held between its samples.
+//! Time is t_k = k·dt (computed, not accumulated). Open-loop inputs are functions of time; the
+//! fixed-step integrators hold them over each step at their value at the step's start (zero-
+//! order hold on the step grid), the adaptive one evaluates them at every stage. A controller's
+//! outputs are held between its samples.
 //! Recording samples the state and the observation outputs every `record_every` steps.
 
 pub mod batch;
@@ -55,7 +57,7 @@ pub struct StopCondition {
     pub above: bool,
     /// The threshold.
     pub value: f64,
-        /// The condition as the script wrote it (for the recording's `ended`).
+    /// The condition as the script wrote it (for the recording's `ended`).
     pub text: String,
 }
 
@@ -130,14 +132,25 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
     mut closure: Option<&mut dyn ClosureController>,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<Recording, String> {
-    let x0: [f64; N] = spec.x0.as_slice().try_into().map_err(|_| format!("initial state needs {N} values, got {}", spec.x0.len()))?;
-    let u_trim: [f64; M] = spec.u0.as_slice().try_into().map_err(|_| format!("controls need {M} values, got {}", spec.u0.len()))?;
+    let x0: [f64; N] = spec
+        .x0
+        .as_slice()
+        .try_into()
+        .map_err(|_| format!("initial state needs {N} values, got {}", spec.x0.len()))?;
+    let u_trim: [f64; M] = spec
+        .u0
+        .as_slice()
+        .try_into()
+        .map_err(|_| format!("controls need {M} values, got {}", spec.u0.len()))?;
     let dt = spec.dt;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(format!("the step must be positive, got {dt}"));
     }
     if !(spec.t_end.is_finite() && spec.t_end >= 0.0) {
-        return Err(format!("the end time must be a non-negative number, got {}", spec.t_end));
+        return Err(format!(
+            "the end time must be a non-negative number, got {}",
+            spec.t_end
+        ));
     }
     let steps = whole_steps(spec.t_end, dt, "the run length")?;
     let record_every = spec.record_every.max(1);
@@ -159,7 +172,12 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
             Some(field) => {
                 let c_be = EulerAngles::new(x[6], x[7], x[8]).dcm_earth_to_body();
                 let sample = field.sample(Vec3::new(x[9], x[10], -x[11]), 0.0);
-                body_wind(&sample, &c_be, Vec3::new(x[3], x[4], x[5]), body_velocity(x[0], x[1], x[2]))
+                body_wind(
+                    &sample,
+                    &c_be,
+                    Vec3::new(x[3], x[4], x[5]),
+                    body_velocity(x[0], x[1], x[2]),
+                )
             }
         }
     };
@@ -178,7 +196,13 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
     let driven: [bool; M] = core::array::from_fn(|c| controller.as_ref().is_some_and(|k| k.drives(c)));
     let controls_at = |t: f64, held: &[f64; M]| -> [f64; M] {
         let open = open_at(t);
-        core::array::from_fn(|c| if driven[c] { held[c] } else { u_trim[c] + open[c] + held[c] })
+        core::array::from_fn(|c| {
+            if driven[c] {
+                held[c]
+            } else {
+                u_trim[c] + open[c] + held[c]
+            }
+        })
     };
 
     let mut rec = Recording::default();
@@ -198,7 +222,9 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         Column::EngineState(k) => x.get(*k).copied().unwrap_or(f64::NAN),
     };
     let observe = |t: f64, x: &[f64; N], u: &[f64; M]| -> Result<Outputs<f64>, String> {
-        let e = ac.evaluate(x, u, &wind_at(x)).map_err(|e| format!("t = {t:.4} s: {e}"))?;
+        let e = ac
+            .evaluate(x, u, &wind_at(x))
+            .map_err(|e| format!("t = {t:.4} s: {e}"))?;
         Ok(ac.observe(x, &e))
     };
 
@@ -217,7 +243,13 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
             if !(rtol.is_finite() && rtol > 0.0) {
                 return Err(format!("dp54: the tolerance must be positive, got {rtol}"));
             }
-            Some(DormandPrince54 { rtol, atol: rtol * 1e-3, h_min: 1e-9, h_max: dt, max_steps: 1_000_000_000 })
+            Some(DormandPrince54 {
+                rtol,
+                atol: rtol * 1e-3,
+                h_min: 1e-9,
+                h_max: dt,
+                max_steps: 1_000_000_000,
+            })
         }
         _ => None,
     };
@@ -236,7 +268,8 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
                     c.step(t, &o, &u_trim, &open_at(t), &mut held);
                 } else if let Some(cl) = closure.as_deref_mut() {
                     let mut dev = [0.0; M];
-                    cl.call(t, &o, &mut dev).map_err(|m| format!("controller at t = {t:.4} s: {m}"))?;
+                    cl.call(t, &o, &mut dev)
+                        .map_err(|m| format!("controller at t = {t:.4} s: {m}"))?;
                     held = dev;
                 }
             }
@@ -270,19 +303,32 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
             break;
         }
         let held_now = held;
+        // Fixed-step methods hold the inputs over the step (sampled at its start, so inputs that
+        // switch on the step grid cause no discontinuity inside a step); the adaptive method
+        // follows them in continuous time.
+        let u_step = controls_at(t, &held_now);
+        let mut f_held = |ts: f64, xs: &[f64; N]| -> Result<[f64; N], String> {
+            ac.evaluate(xs, &u_step, &wind_at(xs))
+                .map(|e| e.xdot)
+                .map_err(|e| format!("t = {ts:.4} s: {e}"))
+        };
         let mut f = |ts: f64, xs: &[f64; N]| -> Result<[f64; N], String> {
             let u = controls_at(ts, &held_now);
-            ac.evaluate(xs, &u, &wind_at(xs)).map(|e| e.xdot).map_err(|e| format!("t = {ts:.4} s: {e}"))
+            ac.evaluate(xs, &u, &wind_at(xs))
+                .map(|e| e.xdot)
+                .map_err(|e| format!("t = {ts:.4} s: {e}"))
         };
         x = match (spec.method, &dp) {
-            (Method::Euler, _) => euler_step(&mut f, t, &x, dt)?,
-            (Method::Rk4, _) => rk4_step(&mut f, t, &x, dt)?,
+            (Method::Euler, _) => euler_step(&mut f_held, t, &x, dt)?,
+            (Method::Rk4, _) => rk4_step(&mut f_held, t, &x, dt)?,
             (Method::Dp54 { .. }, dp) => {
                 let dp = dp.as_ref().ok_or("dp54 settings missing")?;
-                let (x1, _) = dp.integrate(&mut f, t, &x, t + dt, dt, &mut |_, _| {}).map_err(|e| match e {
-                    dasmat_core::integrators::AdaptiveError::System(m) => m,
-                    other => format!("t = {t:.4} s: dp54: {other:?}"),
-                })?;
+                let (x1, _) = dp
+                    .integrate(&mut f, t, &x, t + dt, dt, &mut |_, _| {})
+                    .map_err(|e| match e {
+                        dasmat_core::integrators::AdaptiveError::System(m) => m,
+                        other => format!("t = {t:.4} s: dp54: {other:?}"),
+                    })?;
                 x1
             }
         };

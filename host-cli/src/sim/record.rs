@@ -30,7 +30,11 @@ impl Recording {
         }
         let names: Vec<&str> = self.names.iter().map(String::as_str).collect();
         self.column(name).map(|c| self.data[c].as_slice()).ok_or_else(|| {
-            format!("`{name}` was not recorded{}; recorded: t, {}", crate::aircraft::suggest(name, &names), names.join(", "))
+            format!(
+                "`{name}` was not recorded{}; recorded: t, {}",
+                crate::aircraft::suggest(name, &names),
+                names.join(", ")
+            )
         })
     }
     /// Number of samples.

@@ -28,7 +28,11 @@ impl HostSignal {
             return Err(format!("table: value {i} is not a finite number"));
         }
         if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!("table: times must increase strictly; point {} ({}) does not", i + 1, t[i + 1]));
+            return Err(format!(
+                "table: times must increase strictly; point {} ({}) does not",
+                i + 1,
+                t[i + 1]
+            ));
         }
         Ok(Self::Table(t, u))
     }

@@ -49,8 +49,15 @@ pub type Beaver<S> =
     Aircraft<S, SelectableAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverPowerplant, ConstantMass<S>, NX, NU>;
 
 /// The Beaver with the manifold-pressure lag (13 states: the 12 and the engine's pz).
-pub type BeaverLagged<S> =
-    Aircraft<S, SelectableAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverLaggedPowerplant<S>, ConstantMass<S>, 13, NU>;
+pub type BeaverLagged<S> = Aircraft<
+    S,
+    SelectableAtmosphere,
+    PolynomialAero<S, { aero::TERMS }>,
+    BeaverLaggedPowerplant<S>,
+    ConstantMass<S>,
+    13,
+    NU,
+>;
 
 /// The Beaver with a manifold-pressure lag of time constant `tau` (s) (see
 /// [`BeaverLaggedPowerplant`]); everything else as [`beaver`]. The engine state is named

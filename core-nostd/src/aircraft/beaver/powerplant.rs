@@ -46,7 +46,12 @@ impl BeaverPowerplant {
             cm: S::c(-0.07895) * dpt,
             cn: S::c(-0.003026) * dpt * dpt * dpt,
         };
-        PropulsionOutput { coefficients, power: p * S::c(1000.0), thrust_coefficient: dpt, ..Default::default() }
+        PropulsionOutput {
+            coefficients,
+            power: p * S::c(1000.0),
+            thrust_coefficient: dpt,
+            ..Default::default()
+        }
     }
 }
 

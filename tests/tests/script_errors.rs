@@ -1,0 +1,122 @@
+//! Script errors name the file, line and column and what was wrong, suggest the nearest name,
+//! and the sandbox holds: no file access outside the API's folders, no imports, bounded work.
+
+use dasmat_tests::{run_dasmat, scratch_dir};
+
+/// Runs `source` as `name.rhai` in a fresh folder; returns (success, stderr).
+fn run_source(name: &str, source: &str, extra: &[&str]) -> (bool, String) {
+    let dir = scratch_dir(&format!("script_error_{name}"));
+    let path = dir.join(format!("{name}.rhai"));
+    std::fs::write(&path, source).unwrap();
+    let mut args = vec!["run", path.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(extra);
+    let (ok, _, err) = run_dasmat(&dir, &args);
+    (ok, err)
+}
+
+const TRIM: &str = "let ac = aircraft(\"beaver\");\nlet t = ac.trim(#{ tas: 45.0, altitude: 1828.8 });\n";
+
+#[test]
+fn errors_name_file_line_column_and_suggest() {
+    let cases: [(&str, String, &str); 9] = [
+        (
+            "unknown_signal",
+            format!("{TRIM}let s = simulation(ac, t);\ns.record([\"alpa\"]);\n"),
+            "unknown_signal.rhai:4:3: cannot record `alpa` (did you mean `alpha`?)",
+        ),
+        (
+            "unknown_aircraft",
+            "let ac = aircraft(\"bever\");\n".into(),
+            "unknown_aircraft.rhai:1:10: unknown aircraft `bever` (did you mean `beaver`?)",
+        ),
+        (
+            "unknown_key",
+            "let ac = aircraft(\"beaver\");\nac.trim(#{ tas: 45.0, altitud: 1828.8 });\n".into(),
+            "unknown_key.rhai:2:4: trim: unknown key `altitud` (did you mean `altitude`?)",
+        ),
+        (
+            "wrong_type",
+            "let s = step(1.0, \"x\");\n".into(),
+            "wrong_type.rhai:1:9: step: amplitude must be a number, got string",
+        ),
+        (
+            "unknown_function",
+            "let s = stepp(1.0, 2.0);\n".into(),
+            "(did you mean `step`?)",
+        ),
+        (
+            "unknown_control",
+            format!("{TRIM}let s = simulation(ac, t);\ns.input(\"elevator\", step(1.0, 0.1));\n"),
+            "unknown control `elevator`",
+        ),
+        (
+            "out_of_range",
+            "let s = block(1.0, -2.0, 0.1);\n".into(),
+            "out_of_range.rhai:1:9: a signal duration, width or period must be positive",
+        ),
+        ("syntax", "let x = 1 +;\n".into(), "syntax.rhai:1:12:"),
+        (
+            "bad_trim",
+            "let ac = aircraft(\"beaver\");\nac.trim(#{ tas: 20.0, altitude: 1828.8 });\n".into(),
+            "outside the aircraft's data envelope",
+        ),
+    ];
+    for (name, src, want) in cases {
+        let (ok, err) = run_source(name, &src, &[]);
+        assert!(!ok, "{name} should fail");
+        assert!(err.contains(want), "{name}: expected `{want}` in:\n{err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+}
+
+#[test]
+fn the_sandbox_holds() {
+    let cases: [(&str, &str, &str); 5] = [
+        (
+            "absolute_path",
+            "write_csv(\"/tmp/dasmat-escape.csv\", #{ a: [1.0] });\n",
+            "relative paths",
+        ),
+        (
+            "parent_path",
+            "write_csv(\"../escape.csv\", #{ a: [1.0] });\n",
+            "without `..`",
+        ),
+        (
+            "read_outside",
+            "let s = table_csv(\"/etc/passwd\", \"a\", \"b\");\n",
+            "relative paths",
+        ),
+        ("import", "import \"other\" as o;\n", "Module not found"),
+        ("endless_loop", "let x = 0;\nloop { x += 1; }\n", "operation budget"),
+    ];
+    for (name, src, want) in cases {
+        let (ok, err) = run_source(name, src, &["--max-operations", "100000"]);
+        assert!(!ok, "{name} should fail");
+        assert!(err.contains(want), "{name}: expected `{want}` in:\n{err}");
+    }
+    assert!(!std::path::Path::new("/tmp/dasmat-escape.csv").exists());
+    // Huge arrays are refused too.
+    let (ok, err) = run_source("huge", "let a = [];\na.pad(20000000, 0);\n", &[]);
+    assert!(!ok && err.contains("Size of array"), "{err}");
+}
+
+#[test]
+fn a_script_writes_where_it_is_told() {
+    let dir = scratch_dir("script_out_dir");
+    let path = dir.join("w.rhai");
+    std::fs::write(
+        &path,
+        "write_csv(\"sub/x.csv\", #{ a: [1.0, 2.0] });\nprint(out_dir());\n",
+    )
+    .unwrap();
+    let out = dir.join("custom");
+    let (ok, stdout, err) = run_dasmat(&dir, &["run", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert_eq!(std::fs::read_to_string(out.join("sub/x.csv")).unwrap(), "a\n1.0\n2.0\n");
+    assert!(stdout.contains("custom"));
+    // Default: out/<script name>/ next to the script.
+    let (ok, _, err) = run_dasmat(&dir, &["run", path.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(dir.join("out/w/sub/x.csv").is_file());
+}

@@ -1,0 +1,313 @@
+//! Every script in `scripts/` runs through the `dasmat` binary, and its outputs are checked by
+//! value. The FDC open-loop example is compared bit for bit with the same run made directly on
+//! the core.
+
+use dasmat_core::aircraft::beaver::{beaver, NX};
+use dasmat_core::integrators::rk4_step;
+use dasmat_core::signals::{InputSignal, Signal};
+use dasmat_core::trim::TrimRequest;
+use dasmat_core::wind::WindInput;
+use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
+use std::path::{Path, PathBuf};
+
+/// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
+const CHECKED: [&str; 8] = [
+    "fdc_open_loop",
+    "cruise_trim_modes",
+    "elevator_3211",
+    "trim_sweep",
+    "apilot_altitude_hold",
+    "monte_carlo",
+    "engine_only",
+    "closure_pitch_hold",
+];
+
+fn script(name: &str) -> PathBuf {
+    workspace_root().join("scripts").join(format!("{name}.rhai"))
+}
+
+/// Runs a script into a fresh folder; returns the folder and stdout.
+fn run(name: &str, extra: &[&str]) -> (PathBuf, String) {
+    let out = scratch_dir(&format!("script_{name}{}", extra.join("_").replace(['/', '-'], "_")));
+    let s = script(name);
+    let mut args = vec!["run", s.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let (ok, stdout, stderr) = run_dasmat(&out, &args);
+    assert!(ok, "{name} failed:\n{stderr}\n{stdout}");
+    (out, stdout)
+}
+
+/// A recording CSV with headers `name [unit]`: the column by name.
+fn column(csv: &Csv, name: &str) -> Vec<f64> {
+    let i = csv
+        .header
+        .iter()
+        .position(|h| h == name || h.split(" [").next() == Some(name))
+        .unwrap_or_else(|| panic!("no column {name} in {:?}", csv.header));
+    csv.rows.iter().map(|r| r[i].parse::<f64>().unwrap()).collect()
+}
+
+fn assert_png(p: &Path) {
+    let bytes = std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{} is not a PNG", p.display());
+    let (w, h) = (
+        u32::from_be_bytes(bytes[16..20].try_into().unwrap()),
+        u32::from_be_bytes(bytes[20..24].try_into().unwrap()),
+    );
+    assert!(w >= 800 && h >= 600, "{}: {w}×{h}", p.display());
+    assert!(bytes.len() > 20_000, "{} looks empty", p.display());
+}
+
+#[test]
+fn every_script_is_checked() {
+    let dir = workspace_root().join("scripts");
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "rhai") {
+            let stem = p.file_stem().unwrap().to_str().unwrap().to_string();
+            assert!(
+                CHECKED.contains(&stem.as_str()),
+                "scripts/{stem}.rhai has no check in tests/tests/scripts.rs"
+            );
+        }
+    }
+}
+
+#[test]
+fn fdc_open_loop_matches_a_direct_core_run_bit_for_bit() {
+    let (out, stdout) = run("fdc_open_loop", &[]);
+    assert!(stdout.contains("after 120 s"));
+    assert_png(&out.join("fdc_open_loop.png"));
+    let svg = std::fs::read_to_string(out.join("fdc_open_loop.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("t [s]") && svg.contains("deltae") && svg.contains("H [m]"));
+    let csv = Csv::read(&out.join("fdc_open_loop.csv"));
+    assert_eq!(csv.rows.len(), 1201, "120 s at 0.1 s, both ends");
+    assert_eq!(csv.header[1], "V [m/s]");
+
+    // The same run on the core.
+    let ac = beaver::<f64>();
+    let t = ac
+        .trim(&TrimRequest::level(
+            45.0,
+            1828.8,
+            0.0,
+            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
+        ))
+        .unwrap();
+    let blk = Signal::Block {
+        t0: 1.0,
+        width: 2.0,
+        amplitude: 3.0f64.to_radians(),
+    };
+    let u_at = |ts: f64| {
+        let mut u = t.u;
+                for uc in u.iter_mut().take(3) {
+            *uc += blk.value(ts);
+        }
+        u
+    };
+    // Inputs held over each step at their value at its start.
+    let mut x = t.x;
+    let names = [
+        "V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H",
+    ];
+    let cols: Vec<Vec<f64>> = names.iter().map(|n| column(&csv, n)).collect();
+    for k in 0..=12_000usize {
+        if k % 10 == 0 {
+            let row = k / 10;
+            for (i, n) in names.iter().enumerate() {
+                assert_eq!(
+                    cols[i][row].to_bits(),
+                    x[i].to_bits(),
+                    "{n} at t = {}: script {} core {}",
+                    k as f64 * 0.01,
+                    cols[i][row],
+                    x[i]
+                );
+            }
+        }
+        if k < 12_000 {
+            let u = u_at(k as f64 * 0.01);
+            let mut f = |_ts: f64, x: &[f64; NX]| ac.derivatives(x, &u, &WindInput::CALM);
+            x = rk4_step(&mut f, k as f64 * 0.01, &x, 0.01).unwrap();
+        }
+    }
+    // The inputs really acted: ψ swung by tens of degrees.
+    assert!(x[6].to_degrees().abs() > 20.0);
+}
+
+#[test]
+fn cruise_trim_modes_writes_trim_linear_model_and_modes() {
+    let (out, stdout) = run("cruise_trim_modes", &[]);
+    for m in ["short period", "phugoid", "Dutch roll", "roll subsidence", "spiral"] {
+        assert!(stdout.contains(m), "{m}");
+    }
+    let op: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("cruise_trim.json")).unwrap()).unwrap();
+    assert!((op["states"]["values"][1].as_f64().unwrap() - 0.14438876).abs() < 1e-5);
+    let lin: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("cruise_linear.json")).unwrap()).unwrap();
+    assert_eq!(lin["outputs"]["names"], serde_json::json!(["nz", "alpha", "Vc"]));
+    let modes = lin["modes"].as_array().unwrap();
+    let sp = modes.iter().find(|m| m["kind"] == "short period").unwrap();
+    assert!((sp["natural_frequency_rad_s"].as_f64().unwrap() - 3.24).abs() < 0.05);
+    assert!(out.join("matrices/A.csv").is_file() && out.join("cruise_modes.json").is_file());
+}
+
+#[test]
+fn elevator_3211_records_the_input_and_the_sensors() {
+    let (out, _) = run("elevator_3211", &[]);
+    assert_png(&out.join("elevator_3211.png"));
+    let csv = Csv::read(&out.join("elevator_3211.csv"));
+    assert_eq!(csv.rows.len(), 1001);
+    let de = column(&csv, "deltae");
+    let t = column(&csv, "t");
+    let trim = de[0];
+    let a = 2f64.to_radians();
+    // +a for 2.1 s, −a for 1.4 s, +a for 0.7 s, −a for 0.7 s from t = 1 s.
+    for (tq, sign) in [(2.0, 1.0), (3.5, -1.0), (4.5, 1.0), (5.5, -1.0), (7.0, 0.0)] {
+        let k = t.iter().position(|x| (*x - tq).abs() < 1e-9).unwrap();
+        assert!((de[k] - trim - sign * a).abs() < 1e-12, "t = {tq}");
+    }
+    let (alpha, vane, q) = (column(&csv, "alpha"), column(&csv, "alpha_vane"), column(&csv, "q"));
+    // A vane 2 m ahead of the c.g. sees α − q·2/V (plus the 0.3 m height's effect).
+    let k = q
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        .unwrap()
+        .0;
+    assert!((vane[k] - alpha[k]).abs() > 1e-3 && (vane[k] - alpha[k]).signum() == -q[k].signum());
+    let (az, az_s) = (column(&csv, "Az"), column(&csv, "Az_s"));
+    assert!(
+        az.iter().zip(&az_s).any(|(a, b)| (a - b).abs() > 1e-3),
+        "the IMU off the c.g. sees q̇ terms"
+    );
+}
+
+#[test]
+fn trim_sweep_is_the_elevator_trim_curve() {
+    let (out, _) = run("trim_sweep", &[]);
+    let csv = Csv::read(&out.join("elevator_trim_curve.csv"));
+    assert_eq!(csv.rows.len(), 21);
+    let de = column(&csv, "deltae");
+    assert!(de.windows(2).all(|w| w[1] > w[0]), "stable trim curve: δe rises with V");
+    // The curve goes through FDC's cruise trim at 45 m/s.
+    let v = column(&csv, "V");
+    let k = v.iter().position(|x| *x == 45.0).unwrap();
+    assert!((de[k] + 0.04252208).abs() < 1e-5);
+}
+
+#[test]
+fn altitude_hold_captures_the_altitude_step() {
+    let (out, _) = run("apilot_altitude_hold", &[]);
+    assert_png(&out.join("apilot_altitude_hold.png"));
+    let csv = Csv::read(&out.join("apilot_altitude_hold.csv"));
+    let (h, t) = (column(&csv, "H"), column(&csv, "t"));
+    let target = h[0] + 20.0;
+    // Before the step the autopilot holds the trim altitude.
+    for (k, tk) in t.iter().enumerate().filter(|(_, tk)| **tk <= 10.0) {
+        assert!((h[k] - h[0]).abs() < 0.05, "t = {tk}: H {}", h[k]);
+    }
+    // Captured within 1 m by 30 s, held there, overshoot under 3 m.
+    for (k, tk) in t.iter().enumerate().filter(|(_, tk)| **tk >= 30.0) {
+        assert!((h[k] - target).abs() < 1.0, "t = {tk}: H {} vs {target}", h[k]);
+    }
+    assert!(h.iter().cloned().fold(f64::MIN, f64::max) - target < 3.0);
+    let de = column(&csv, "deltae");
+    assert!(
+        de.iter()
+            .all(|d| (-30f64.to_radians()..=20f64.to_radians()).contains(d)),
+        "actuator limits hold"
+    );
+}
+
+#[test]
+fn monte_carlo_batch_is_deterministic_and_shards_merge_to_the_whole() {
+    let (full, stdout) = run("monte_carlo", &["--", "24"]);
+    assert!(stdout.contains("24 of 24 runs"), "{stdout}");
+    let whole = std::fs::read_to_string(full.join("monte_carlo.csv")).unwrap();
+    let csv = Csv::read(&full.join("monte_carlo.csv"));
+    assert_eq!(csv.rows.len(), 24);
+    assert!(csv.rows.iter().all(|r| r.last().unwrap() == "\"ok\""));
+    let phi = column(&csv, "max_abs:phi");
+    assert!(
+        phi.iter().all(|p| *p > 0.0) && phi.windows(2).any(|w| w[0] != w[1]),
+        "the runs differ"
+    );
+    // Again: the same bits.
+    let (again, _) = run("monte_carlo", &["--", "24", "x"]);
+    assert_eq!(std::fs::read_to_string(again.join("monte_carlo.csv")).unwrap(), whole);
+    // In three shards, merged.
+    let mut files = vec![];
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let (dir, out) = run("monte_carlo", &["--shard", &shard, "--", "24"]);
+        assert!(out.contains("8 of 24 runs"), "{out}");
+        files.push(dir.join(format!("monte_carlo.shard-{k}-of-3.csv")));
+    }
+    let merged = scratch_dir("mc_merged").join("merged.csv");
+    let mut args = vec!["merge".to_string()];
+    args.extend(files.iter().map(|f| f.display().to_string()));
+    args.extend(["--out".into(), merged.display().to_string()]);
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (ok, _, err) = run_dasmat(&full, &refs);
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&merged).unwrap(),
+        whole,
+        "merged shards equal the unsharded batch"
+    );
+    // A missing shard is an error.
+    let refs2: Vec<&str> = vec![
+        "merge",
+        files[0].to_str().unwrap(),
+        files[2].to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ];
+    let (ok, _, err) = run_dasmat(&full, &refs2);
+    assert!(!ok && err.contains("shard 2 of 3 is missing"), "{err}");
+}
+
+#[test]
+fn engine_only_shell_static_and_dynamic() {
+    let (out, _) = run("engine_only", &[]);
+    let (st, dy) = (
+        Csv::read(&out.join("engine_static.csv")),
+        Csv::read(&out.join("engine_dynamic.csv")),
+    );
+    let (ps, pd) = (column(&st, "P"), column(&dy, "P"));
+    let t = column(&st, "t");
+    let k2 = t.iter().position(|x| (*x - 2.0).abs() < 1e-9).unwrap();
+    assert!(
+        pd[k2] < ps[k2] - 1000.0,
+        "the lagged engine trails during the ramp: {} vs {}",
+        pd[k2],
+        ps[k2]
+    );
+    assert!(
+        (pd.last().unwrap() - ps.last().unwrap()).abs() < 100.0,
+        "and catches up"
+    );
+    assert!(
+        ps.last().unwrap() > &(ps[0] + 50_000.0),
+        "more manifold pressure and rpm, more power"
+    );
+        let (pz_cmd, pz_eng) = (column(&dy, "pz"), column(&dy, "pz_engine"));
+    assert!(pz_eng[k2] < pz_cmd[k2] - 0.5, "the engine's manifold pressure trails the command");
+}
+
+#[test]
+fn closure_controller_holds_pitch() {
+    let (out, stdout) = run("closure_pitch_hold", &[]);
+    assert!(stdout.contains("theta after 30 s"));
+    let csv = Csv::read(&out.join("closure_pitch_hold.csv"));
+    let th = column(&csv, "theta");
+    let target = th[0] + 3f64.to_radians();
+    assert!(
+        (th.last().unwrap() - target).abs() < 0.3f64.to_radians(),
+        "{} vs {target}",
+        th.last().unwrap()
+    );
+}
