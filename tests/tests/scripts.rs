@@ -101,7 +101,7 @@ fn fdc_open_loop_matches_a_direct_core_run_bit_for_bit() {
     };
     let u_at = |ts: f64| {
         let mut u = t.u;
-                for uc in u.iter_mut().take(3) {
+        for uc in u.iter_mut().take(3) {
             *uc += blk.value(ts);
         }
         u
@@ -294,8 +294,11 @@ fn engine_only_shell_static_and_dynamic() {
         ps.last().unwrap() > &(ps[0] + 50_000.0),
         "more manifold pressure and rpm, more power"
     );
-        let (pz_cmd, pz_eng) = (column(&dy, "pz"), column(&dy, "pz_engine"));
-    assert!(pz_eng[k2] < pz_cmd[k2] - 0.5, "the engine's manifold pressure trails the command");
+    let (pz_cmd, pz_eng) = (column(&dy, "pz"), column(&dy, "pz_engine"));
+    assert!(
+        pz_eng[k2] < pz_cmd[k2] - 0.5,
+        "the engine's manifold pressure trails the command"
+    );
 }
 
 #[test]

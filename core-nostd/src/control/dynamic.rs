@@ -132,7 +132,7 @@ impl<S: Scalar, const N: usize> TransferFunction<S, N> {
                 // poly = (1 − q)^(n−i) (1 + q)^i, coefficients in q.
                 let mut poly = [S::ZERO; 9];
                 poly[0] = S::ONE;
-                                // After multiplying by f factors the polynomial has degree f.
+                // After multiplying by f factors the polynomial has degree f.
                 for f in 0..n {
                     let sign = if f < n - i { -S::ONE } else { S::ONE };
                     for j in (1..=f + 1).rev() {

@@ -145,24 +145,25 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         "vary",
         |b: &mut BatchH, key: &str, dist: &str, p1: Dynamic, p2: Dynamic| -> R<()> {
             let (p1, p2) = (finite(&p1, "vary")?, finite(&p2, "vary")?);
-            let d =
-                match dist {
-                    "normal" => {
-                        if p2 < 0.0 {
-                            return fail("vary: the standard deviation must not be negative");
-                        }
-                        Draw::Normal(p1, p2)
+            let d = match dist {
+                "normal" => {
+                    if p2 < 0.0 {
+                        return fail("vary: the standard deviation must not be negative");
                     }
-                    "uniform" => {
-                        if p2 < p1 {
-                            return fail("vary: uniform needs lo ≤ hi");
-                        }
-                        Draw::Uniform(p1, p2)
+                    Draw::Normal(p1, p2)
+                }
+                "uniform" => {
+                    if p2 < p1 {
+                        return fail("vary: uniform needs lo ≤ hi");
                     }
-                    o => return fail(format!(
+                    Draw::Uniform(p1, p2)
+                }
+                o => {
+                    return fail(format!(
                         "vary: the distribution must be \"normal\" (mean, sigma) or \"uniform\" (lo, hi), got \"{o}\""
-                    )),
-                };
+                    ))
+                }
+            };
             b.draws.push((key.into(), d));
             Ok(())
         },

@@ -116,7 +116,7 @@ pub struct BatchSpec {
     pub base: SimSpec,
     /// Swept parameter and its values (one job per value), if a sweep.
     pub sweep: Option<(String, Param, Vec<f64>)>,
-        /// Monte Carlo, if one.
+    /// Monte Carlo, if one.
     pub monte_carlo: Option<MonteCarlo>,
     /// Statistics: (statistic, column index in the base run's record).
     pub metrics: Vec<(Statistic, usize)>,
