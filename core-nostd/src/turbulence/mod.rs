@@ -4,6 +4,11 @@
 //! caller, with white noise from a seeded generator the caller owns; between steps it holds its
 //! gust outputs, which add to the wind inputs of the equations of motion.
 
+mod dryden;
+
+pub use dryden::{AirspeedMode, Dryden, DrydenParameters, GustTrack, Intensity, Severity};
+
+use crate::random::Rng;
 use crate::wind::WindInput;
 use crate::Scalar;
 
@@ -11,9 +16,9 @@ use crate::Scalar;
 pub trait Turbulence<S: Scalar> {
     /// The gusts now: velocities and their rates along body axes, and rotary gusts.
     fn gusts(&self) -> WindInput<S>;
-    /// Advances the model by `dt` (s) at true airspeed `v` (m/s) and altitude `h` (m), drawing
-    /// its white noise from `noise` (each call returns one standard-normal sample).
-    fn advance(&mut self, dt: S, v: S, h: S, noise: &mut dyn FnMut() -> S);
+    /// Advances the model by one step at true airspeed `v` (m/s) and altitude `h` (m), drawing
+    /// its white noise from `rng`. The step `dt` (s) is the one the model was built for.
+    fn advance(&mut self, dt: S, v: S, h: S, rng: &mut Rng);
 }
 
 /// No turbulence.
@@ -24,5 +29,5 @@ impl<S: Scalar> Turbulence<S> for NoTurbulence {
     fn gusts(&self) -> WindInput<S> {
         WindInput::CALM
     }
-    fn advance(&mut self, _: S, _: S, _: S, _: &mut dyn FnMut() -> S) {}
+    fn advance(&mut self, _: S, _: S, _: S, _: &mut Rng) {}
 }

@@ -7,6 +7,12 @@
 //! inputs: Vw_b = C_be W, V̇w_b = C_be (∂W/∂t + ∇W · ṙ_e) − ω × Vw_b, where ṙ_e is the
 //! ground velocity.
 
+mod downburst;
+mod profiles;
+
+pub use downburst::Downburst;
+pub use profiles::{Profile, ProfileWind};
+
 use crate::math::{Mat3, Vec3};
 use crate::Scalar;
 
@@ -88,6 +94,35 @@ impl<S: Scalar> WindField<S> for ConstantWind<S> {
         WindSample {
             velocity: self.velocity,
             ..Default::default()
+        }
+    }
+}
+
+/// Any of the library's wind fields, chosen at run time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AnyWind<S> {
+    /// No wind.
+    Zero,
+    /// Constant wind.
+    Constant(ConstantWind<S>),
+    /// A height profile (FDC boundary layer, logarithmic, power law).
+    Profile(ProfileWind<S>),
+    /// A downburst, optionally on top of a constant wind.
+    Downburst(Downburst<S>, ConstantWind<S>),
+}
+
+impl<S: Scalar> WindField<S> for AnyWind<S> {
+    #[inline]
+    fn sample(&self, position: Vec3<S>, t: S) -> WindSample<S> {
+        match self {
+            Self::Zero => WindSample::default(),
+            Self::Constant(w) => w.sample(position, t),
+            Self::Profile(w) => w.sample(position, t),
+            Self::Downburst(d, w) => {
+                let mut s = d.sample(position, t);
+                s.velocity += w.velocity();
+                s
+            }
         }
     }
 }
