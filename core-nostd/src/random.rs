@@ -1,6 +1,6 @@
 //! A seeded, deterministic random-number generator for turbulence, noise and Monte Carlo runs:
 //! xoshiro256** (Blackman & Vigna) seeded through SplitMix64, with standard-normal samples by
-//! the Box–Muller transform. The caller owns the generator; the same seed gives the same bits
+//! Marsaglia's polar method. The caller owns the generator; the same seed gives the same bits
 //! on every platform.
 
 use crate::Scalar;
@@ -69,18 +69,22 @@ impl Rng {
         lo + (hi - lo) * self.uniform()
     }
 
-    /// A standard-normal sample (mean 0, variance 1), Box–Muller.
+    /// A standard-normal sample (mean 0, variance 1), by Marsaglia's polar form of the
+    /// Box–Muller transform (two samples per accepted point, no trigonometry).
     pub fn normal(&mut self) -> f64 {
         if let Some(z) = self.spare.take() {
             return z;
         }
-        // u1 in (0, 1] so ln u1 is finite.
-        let u1 = 1.0 - self.uniform();
-        let u2 = self.uniform();
-        let r = libm::sqrt(-2.0 * libm::log(u1));
-        let (s, c) = libm::sincos(2.0 * core::f64::consts::PI * u2);
-        self.spare = Some(r * s);
-        r * c
+        loop {
+            let x = 2.0 * self.uniform() - 1.0;
+            let y = 2.0 * self.uniform() - 1.0;
+            let s = x * x + y * y;
+            if s > 0.0 && s < 1.0 {
+                let k = libm::sqrt(-2.0 * libm::log(s) / s);
+                self.spare = Some(y * k);
+                return x * k;
+            }
+        }
     }
 
     /// A standard-normal sample in the scalar type `S`.

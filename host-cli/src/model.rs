@@ -27,6 +27,8 @@ pub trait Model<const N: usize, const M: usize>: Send + Sync {
     fn state_unit(&self, i: usize) -> &'static str;
     /// The trim controls.
     fn trim_controls(&self) -> Option<TrimControls>;
+    /// Wing span b (m).
+    fn span(&self) -> f64;
     /// One evaluation.
     fn evaluate(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<Evaluation<f64, N>, ModelError>;
     /// All observation outputs.
@@ -93,6 +95,9 @@ where
     }
     fn trim_controls(&self) -> Option<TrimControls> {
         self.trim_controls
+    }
+    fn span(&self) -> f64 {
+        self.geometry.span
     }
     fn evaluate(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<Evaluation<f64, N>, ModelError> {
         Aircraft::evaluate(self, x, u, w)

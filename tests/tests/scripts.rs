@@ -11,7 +11,9 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
 
 /// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
-const CHECKED: [&str; 8] = [
+const CHECKED: [&str; 10] = [
+    "turbulence_moderate",
+    "downburst",
     "fdc_open_loop",
     "cruise_trim_modes",
     "elevator_3211",
@@ -312,5 +314,73 @@ fn closure_controller_holds_pitch() {
         (th.last().unwrap() - target).abs() < 0.3f64.to_radians(),
         "{} vs {target}",
         th.last().unwrap()
+    );
+}
+
+#[test]
+fn moderate_turbulence_run_is_seeded_and_has_the_specified_intensity() {
+    let (out, stdout) = run("turbulence_moderate", &[]);
+    assert!(stdout.contains("rms ww"));
+    assert_png(&out.join("turbulence_moderate.png"));
+    let text = std::fs::read_to_string(out.join("turbulence_moderate.csv")).unwrap();
+    let csv = Csv::read(&out.join("turbulence_moderate.csv"));
+    // MIL-F-8785C moderate at 6000 ft: σ = 10.3 ft/s = 3.14 m/s (medium-altitude table). Over
+    // 120 s (about ten correlation times of L = 533 m) one realisation's rms lies well within
+    // a factor of 1.6 of it.
+    let sigma = 3.14;
+    for c in ["uw", "vw", "ww"] {
+        let v = column(&csv, c);
+        let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        assert!(rms > sigma / 1.6 && rms < sigma * 1.6, "{c}: rms {rms}");
+    }
+    let alpha = column(&csv, "alpha");
+    assert!(
+        alpha.iter().all(|a| (0.0..0.3).contains(a)),
+        "attitude hold keeps α in range"
+    );
+    let (again, _) = run("turbulence_moderate", &["--", "1", "x"]);
+    assert_eq!(
+        std::fs::read_to_string(again.join("turbulence_moderate.csv")).unwrap(),
+        text,
+        "same seed, same bits"
+    );
+    let (other, _) = run("turbulence_moderate", &["--", "2"]);
+    assert_ne!(
+        std::fs::read_to_string(other.join("turbulence_moderate.csv")).unwrap(),
+        text,
+        "another seed, other turbulence"
+    );
+}
+
+#[test]
+fn downburst_run_meets_headwind_downdraft_tailwind() {
+    let (out, stdout) = run("downburst", &[]);
+    assert!(stdout.contains("lowest altitude"));
+    assert_png(&out.join("downburst.png"));
+    let csv = Csv::read(&out.join("downburst.csv"));
+    let (wn, wd, h, t) = (
+        column(&csv, "Vw_n"),
+        column(&csv, "Vw_d"),
+        column(&csv, "H"),
+        column(&csv, "t"),
+    );
+    let k_head = wn.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+    let k_tail = wn.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+    let k_down = wd.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+    assert!(
+        wn[k_head] < -8.0 && wn[k_tail] > 6.0 && wd[k_down] > 6.0,
+        "{} {} {}",
+        wn[k_head],
+        wn[k_tail],
+        wd[k_down]
+    );
+    assert!(
+        t[k_head] < t[k_down] && t[k_down] < t[k_tail],
+        "headwind, then downdraft, then tailwind"
+    );
+    let lowest = h.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(
+        h[0] - lowest > 150.0,
+        "the downdraft and tailwind cost altitude: lowest {lowest}"
     );
 }

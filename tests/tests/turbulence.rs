@@ -8,7 +8,10 @@ use std::f64::consts::PI;
 
 const V: f64 = 45.0;
 const SPAN: f64 = 14.63;
-const PARAMS: DrydenParameters = DrydenParameters { sigma: [1.6, 1.6, 1.1], length: [300.0, 300.0, 150.0] };
+const PARAMS: DrydenParameters = DrydenParameters {
+    sigma: [1.6, 1.6, 1.1],
+    length: [300.0, 300.0, 150.0],
+};
 
 /// n samples of (u, v, w, p, q, r) gusts at step dt.
 fn series(dt: f64, n: usize, seed: u64) -> Vec<[f64; 6]> {
@@ -60,7 +63,9 @@ fn fft(re: &mut [f64], im: &mut [f64]) {
 
 /// Welch estimate of the one-sided PSD in ω (rad/s): returns (ω, Φ) with ∫Φ dω ≈ variance.
 fn welch(x: &[f64], dt: f64, seg: usize) -> (Vec<f64>, Vec<f64>) {
-    let w: Vec<f64> = (0..seg).map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / seg as f64).cos()).collect();
+    let w: Vec<f64> = (0..seg)
+        .map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / seg as f64).cos())
+        .collect();
     let wss: f64 = w.iter().map(|v| v * v).sum();
     let mut acc = vec![0.0; seg / 2];
     let mut count = 0;
@@ -78,7 +83,10 @@ fn welch(x: &[f64], dt: f64, seg: usize) -> (Vec<f64>, Vec<f64>) {
     }
     // One-sided density in Hz: 2 dt |X|²/Σw²; in rad/s divide by 2π.
     let om: Vec<f64> = (0..seg / 2).map(|k| 2.0 * PI * k as f64 / (seg as f64 * dt)).collect();
-    let phi: Vec<f64> = acc.iter().map(|a| 2.0 * dt * a / (wss * count as f64) / (2.0 * PI)).collect();
+    let phi: Vec<f64> = acc
+        .iter()
+        .map(|a| 2.0 * dt * a / (wss * count as f64) / (2.0 * PI))
+        .collect();
     (om, phi)
 }
 
@@ -87,7 +95,8 @@ fn theory(channel: usize, om: f64) -> f64 {
     let [su, sv, sw] = PARAMS.sigma;
     let [lu, lv, lw] = PARAMS.length;
     let omega = om / V;
-    let second = |s: f64, l: f64| s * s * l / PI * (1.0 + 3.0 * (l * omega).powi(2)) / (1.0 + (l * omega).powi(2)).powi(2);
+    let second =
+        |s: f64, l: f64| s * s * l / PI * (1.0 + 3.0 * (l * omega).powi(2)) / (1.0 + (l * omega).powi(2)).powi(2);
     let phi = match channel {
         0 => su * su * 2.0 * lu / PI / (1.0 + (lu * omega).powi(2)),
         1 => second(sv, lv),
@@ -110,8 +119,16 @@ fn check(dt: f64, seconds: f64, seg_seconds: f64) {
         // standard deviation about √(2τ/T); σ half that. Allow four of those.
         let tau = PARAMS.length[c] / V;
         let tol = 4.0 * 0.5 * (2.0 * tau / seconds).sqrt();
-        println!("dt {dt}: σ{name} = {sigma:.4} (prescribed {}, tolerance {:.1} %)", PARAMS.sigma[c], 100.0 * tol);
-        assert!((sigma / PARAMS.sigma[c] - 1.0).abs() < tol, "σ{name} {sigma} vs {}", PARAMS.sigma[c]);
+        println!(
+            "dt {dt}: σ{name} = {sigma:.4} (prescribed {}, tolerance {:.1} %)",
+            PARAMS.sigma[c],
+            100.0 * tol
+        );
+        assert!(
+            (sigma / PARAMS.sigma[c] - 1.0).abs() < tol,
+            "σ{name} {sigma} vs {}",
+            PARAMS.sigma[c]
+        );
     }
     let seg = ((seg_seconds / dt) as usize).next_power_of_two();
     // Bands from 0.1 to 5 rad/s (resolved by the segments, far below the Nyquist frequency).
@@ -128,14 +145,19 @@ fn check(dt: f64, seconds: f64, seg_seconds: f64) {
                     k += 1;
                 }
             }
-                        assert!(k >= 3, "band too narrow");
+            assert!(k >= 3, "band too narrow");
             let ratio = est / th;
             // Each Welch bin averages `segments` periodograms (50 % overlap, Hann: about 0.9
             // independent each); a band averages k bins: relative standard deviation
             // 1/√(0.9 · segments · k). Allow four, and 3 % for the spectrum's slope in a band.
             let segments = (2 * x.len() / seg - 1) as f64;
             let tol = 4.0 / (0.9 * segments * k as f64).sqrt() + 0.03;
-            assert!((ratio - 1.0).abs() < tol, "dt {dt} channel {c} band {:.2}–{:.2} rad/s: PSD/Dryden = {ratio:.3} (tolerance {tol:.3})", b[0], b[1]);
+            assert!(
+                (ratio - 1.0).abs() < tol,
+                "dt {dt} channel {c} band {:.2}–{:.2} rad/s: PSD/Dryden = {ratio:.3} (tolerance {tol:.3})",
+                b[0],
+                b[1]
+            );
         }
     }
 }
@@ -152,13 +174,21 @@ fn sigma_and_spectra_at_dt_0_05() {
 
 #[test]
 fn same_seed_same_bits_different_seed_independent() {
-    let (a, b, c) = (series(0.02, 50_000, 11), series(0.02, 50_000, 11), series(0.02, 50_000, 12));
-    assert!(a.iter().zip(&b).all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())));
+    let (a, b, c) = (
+        series(0.02, 50_000, 11),
+        series(0.02, 50_000, 11),
+        series(0.02, 50_000, 12),
+    );
+    assert!(a
+        .iter()
+        .zip(&b)
+        .all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())));
     // Cross-correlation at lag 0 of u from two seeds: |ρ| below 4/√(effective samples).
     let n = a.len() as f64;
     let (su, sv): (Vec<f64>, Vec<f64>) = (a.iter().map(|s| s[0]).collect(), c.iter().map(|s| s[0]).collect());
     let dot: f64 = su.iter().zip(&sv).map(|(x, y)| x * y).sum::<f64>() / n;
-    let rho = dot / ((su.iter().map(|x| x * x).sum::<f64>() / n).sqrt() * (sv.iter().map(|x| x * x).sum::<f64>() / n).sqrt());
+    let rho =
+        dot / ((su.iter().map(|x| x * x).sum::<f64>() / n).sqrt() * (sv.iter().map(|x| x * x).sum::<f64>() / n).sqrt());
     let effective = 1000.0 / (2.0 * PARAMS.length[0] / V);
     assert!(rho.abs() < 4.0 / effective.sqrt(), "ρ = {rho}");
     assert!(a.iter().zip(&c).any(|(x, y)| x[0] != y[0]));

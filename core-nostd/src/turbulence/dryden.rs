@@ -46,7 +46,9 @@ pub enum Severity {
 }
 
 /// Altitudes (ft) of the medium/high-altitude intensity table.
-const TABLE_H: [f64; 12] = [500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0, 75000.0, 80000.0];
+const TABLE_H: [f64; 12] = [
+    500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0, 75000.0, 80000.0,
+];
 /// σ (ft/s) at exceedance probabilities 10⁻², 10⁻³, 10⁻⁵ (MIL-F-8785C, figure 7).
 const TABLE_SIGMA: [[f64; 12]; 3] = [
     [6.6, 6.9, 7.4, 6.7, 4.6, 2.7, 0.4, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -90,7 +92,10 @@ impl DrydenParameters {
             let sw = 0.1 * w20;
             let su = sw / libm::pow(k, 0.4);
             let lu = hf / libm::pow(k, 1.2) * FT;
-            Self { sigma: [su, su, sw], length: [lu, lu, hf * FT] }
+            Self {
+                sigma: [su, su, sw],
+                length: [lu, lu, hf * FT],
+            }
         };
         let row = match severity {
             Severity::Light => 0,
@@ -99,7 +104,10 @@ impl DrydenParameters {
         };
         let high = |hf: f64| {
             let s = interp(&TABLE_H, &TABLE_SIGMA[row], hf) * FT;
-            Self { sigma: [s; 3], length: [1750.0 * FT; 3] }
+            Self {
+                sigma: [s; 3],
+                length: [1750.0 * FT; 3],
+            }
         };
         if hf <= 1000.0 {
             low(hf)
@@ -110,8 +118,16 @@ impl DrydenParameters {
             let t = (hf - 1000.0) / 1000.0;
             let mix = |x: f64, y: f64| x + t * (y - x);
             Self {
-                sigma: [mix(a.sigma[0], b.sigma[0]), mix(a.sigma[1], b.sigma[1]), mix(a.sigma[2], b.sigma[2])],
-                length: [mix(a.length[0], b.length[0]), mix(a.length[1], b.length[1]), mix(a.length[2], b.length[2])],
+                sigma: [
+                    mix(a.sigma[0], b.sigma[0]),
+                    mix(a.sigma[1], b.sigma[1]),
+                    mix(a.sigma[2], b.sigma[2]),
+                ],
+                length: [
+                    mix(a.length[0], b.length[0]),
+                    mix(a.length[1], b.length[1]),
+                    mix(a.length[2], b.length[2]),
+                ],
             }
         }
     }
@@ -162,6 +178,20 @@ fn expm(a: &[[f64; 3]; 3], t: f64) -> [[f64; 3]; 3] {
 impl Channel {
     /// A channel ẋ = A x + B n, y = C x (rows of C: up to two outputs), discretized for `dt`.
     fn new(n: usize, a: [[f64; 3]; 3], b: [f64; 3], c: [[f64; 3]; 2], dt: f64) -> Self {
+        if n == 1 {
+            // ẋ = a x + b n: Φ = e^(a dt), P = −b²/(2a), Q = P (1 − Φ²).
+            let phi = libm::exp(a[0][0] * dt);
+            let p = -b[0] * b[0] / (2.0 * a[0][0]);
+            let mut ch = Self {
+                n,
+                c,
+                ..Default::default()
+            };
+            ch.phi[0][0] = phi;
+            ch.chol[0][0] = libm::sqrt((p * (1.0 - phi * phi)).max(0.0));
+            ch.p_chol[0][0] = libm::sqrt(p.max(0.0));
+            return ch;
+        }
         // Stationary covariance: solve A P + P Aᵀ = −B Bᵀ for the symmetric P (n(n+1)/2
         // unknowns) as a linear system.
         let idx = |i: usize, j: usize| {
@@ -198,7 +228,14 @@ impl Channel {
                 q[i][j] = p[i][j] - pp[i][j];
             }
         }
-        Self { n, phi, chol: cholesky(&q, n), p_chol: cholesky(&p, n), c, x: [0.0; 3] }
+        Self {
+            n,
+            phi,
+            chol: cholesky(&q, n),
+            p_chol: cholesky(&p, n),
+            c,
+            x: [0.0; 3],
+        }
     }
 
     /// A draw from the stationary distribution.
@@ -210,7 +247,10 @@ impl Channel {
     }
 
     fn step(&mut self, rng: &mut Rng) {
-        let nu = [rng.normal(), rng.normal(), rng.normal()];
+        let mut nu = [0.0; 3];
+        for v in nu.iter_mut().take(self.n) {
+            *v = rng.normal();
+        }
         let mut next = [0.0; 3];
         for i in 0..self.n {
             let mut s = 0.0;
@@ -258,9 +298,10 @@ fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 pub enum AirspeedMode {
     /// Coefficients fixed for this airspeed (m/s), computed once.
     Fixed(f64),
-    /// Coefficients follow the actual airspeed; recomputed when it has changed by more than
-    /// 0.5 % since the last computation (the spectra move by far less than their estimation
-    /// error in between).
+    /// Coefficients follow the actual airspeed: the aircraft's airspeed low-pass filtered with
+    /// a 1 s time constant (the gusts' own jitter is not a change of flight condition),
+    /// recomputed when that has changed by more than 1 % since the last computation (the
+    /// spectra then shift by at most 1 % in frequency, less than a run's statistical scatter).
     Actual,
 }
 
@@ -290,12 +331,23 @@ pub struct Dryden {
     channels: [Channel; 4],
     built_for: (f64, f64),
     started: bool,
+    v_filtered: f64,
 }
 
 impl Dryden {
     /// A model for a given span (m), step (s), airspeed mode and intensity.
     pub fn new(span: f64, dt: f64, airspeed: AirspeedMode, intensity: Intensity, ground_altitude: f64) -> Self {
-        Self { span, airspeed, intensity, ground_altitude, dt, channels: [Channel::default(); 4], built_for: (f64::NAN, f64::NAN), started: false }
+        Self {
+            span,
+            airspeed,
+            intensity,
+            ground_altitude,
+            dt,
+            channels: [Channel::default(); 4],
+            built_for: (f64::NAN, f64::NAN),
+            started: false,
+            v_filtered: f64::NAN,
+        }
     }
 
     /// The σ and L in force at height `h` above ground (m).
@@ -317,7 +369,13 @@ impl Dryden {
         // u: ẋ = −(V/L) x + σ √(2V/L) n ... written as ẋ = −x/τ + (k/τ) n, y = x, k = σ√(2L/V).
         let tu = lu / v;
         let ku = su * libm::sqrt(2.0 * lu / v);
-        let u = Channel::new(1, [[-1.0 / tu, 0.0, 0.0], [0.0; 3], [0.0; 3]], [ku / tu, 0.0, 0.0], [[1.0, 0.0, 0.0], [0.0; 3]], dt);
+        let u = Channel::new(
+            1,
+            [[-1.0 / tu, 0.0, 0.0], [0.0; 3], [0.0; 3]],
+            [ku / tu, 0.0, 0.0],
+            [[1.0, 0.0, 0.0], [0.0; 3]],
+            dt,
+        );
         // v, w: H = k (1 + √3 τ s)/(1 + τ s)², k = σ √(L/V); controllable canonical form with
         // states (z, ż): z̈ = (n − 2τ ż − z)/τ², y = k (z + √3 τ ż). Rotary gust appended:
         // g = ±(s/V)/(1 + τr s) y: ġ = (±ẏ/V − g)/τr with ẏ = k (ż + √3 τ z̈).
@@ -342,7 +400,13 @@ impl Dryden {
         let wq = second(sw, lw, 4.0 * b / (pi * v), 1.0);
         let tp = 4.0 * b / (pi * v);
         let kp = sw * libm::sqrt(0.8 * pi / (lw * v)) * libm::pow(pi * lw / (4.0 * b), 1.0 / 6.0);
-        let p = Channel::new(1, [[-1.0 / tp, 0.0, 0.0], [0.0; 3], [0.0; 3]], [kp / tp, 0.0, 0.0], [[1.0, 0.0, 0.0], [0.0; 3]], dt);
+        let p = Channel::new(
+            1,
+            [[-1.0 / tp, 0.0, 0.0], [0.0; 3], [0.0; 3]],
+            [kp / tp, 0.0, 0.0],
+            [[1.0, 0.0, 0.0], [0.0; 3]],
+            dt,
+        );
         let old = self.channels;
         self.channels = [u, vr, wq, p];
         // Keep the filter states across a rebuild (the process continues).
@@ -359,8 +423,9 @@ impl Dryden {
         if !bv.is_finite() {
             return true;
         }
-        let v_changed = matches!(self.airspeed, AirspeedMode::Actual) && (v - bv).abs() > 0.005 * bv;
-        let h_changed = matches!(self.intensity, Intensity::Severity(_) | Intensity::Wind20(_)) && (h - bh).abs() > 0.05 * bh.abs().max(10.0);
+        let v_changed = matches!(self.airspeed, AirspeedMode::Actual) && (v - bv).abs() > 0.01 * bv;
+        let h_changed = matches!(self.intensity, Intensity::Severity(_) | Intensity::Wind20(_))
+            && (h - bh).abs() > 0.05 * bh.abs().max(10.0);
         v_changed || h_changed
     }
 
@@ -368,7 +433,10 @@ impl Dryden {
     /// [`GustTrack`] for the interpolated input the equations of motion take).
     pub fn gusts_now(&self) -> (Vec3<f64>, Vec3<f64>) {
         let [u, vr, wq, p] = &self.channels;
-        (Vec3::new(u.output(0), vr.output(0), wq.output(0)), Vec3::new(p.output(0), wq.output(1), vr.output(1)))
+        (
+            Vec3::new(u.output(0), vr.output(0), wq.output(0)),
+            Vec3::new(p.output(0), wq.output(1), vr.output(1)),
+        )
     }
 
     /// Builds the filters and draws the initial state from the stationary distribution, so
@@ -385,13 +453,24 @@ impl Dryden {
 impl<S: Scalar> Turbulence<S> for Dryden {
     fn gusts(&self) -> WindInput<S> {
         let (v, r) = self.gusts_now();
-        WindInput { velocity: Vec3::new(S::c(v.x), S::c(v.y), S::c(v.z)), rate: Vec3::ZERO, rotary: Vec3::new(S::c(r.x), S::c(r.y), S::c(r.z)) }
+        WindInput {
+            velocity: Vec3::new(S::c(v.x), S::c(v.y), S::c(v.z)),
+            rate: Vec3::ZERO,
+            rotary: Vec3::new(S::c(r.x), S::c(r.y), S::c(r.z)),
+        }
     }
     fn advance(&mut self, _dt: S, v: S, h: S, rng: &mut Rng) {
         let (v, h) = (v.to_f64(), h.to_f64() - self.ground_altitude);
+        self.v_filtered = if self.v_filtered.is_finite() {
+            // First-order lag with τ = 1 s; for steps ≪ τ, e^(−dt/τ) ≈ 1 − dt/τ.
+            let a = 1.0 - self.dt.min(1.0);
+            a * self.v_filtered + (1.0 - a) * v
+        } else {
+            v
+        };
         let v_eff = match self.airspeed {
             AirspeedMode::Fixed(v0) => v0,
-            AirspeedMode::Actual => v,
+            AirspeedMode::Actual => self.v_filtered,
         };
         if !self.started {
             self.start(v_eff, h, rng);

@@ -39,7 +39,15 @@ impl<S: Scalar> Downburst<S> {
     /// A downburst whose largest radial outflow (at r ≈ 1.12 R and the height of the outflow
     /// maximum, h = z* ε ln(z*/ε)/(z* − ε)) is `u_max` (m/s).
     pub fn with_max_outflow(x_c: S, y_c: S, ground_altitude: S, radius: S, z_star: S, epsilon: S, u_max: S) -> Self {
-        let mut d = Self { x_c, y_c, ground_altitude, radius, z_star, epsilon, lambda: S::ONE };
+        let mut d = Self {
+            x_c,
+            y_c,
+            ground_altitude,
+            radius,
+            z_star,
+            epsilon,
+            lambda: S::ONE,
+        };
         // max over r of (R²/2r)(1 − e^(−r²/R²)) is 0.3190863 R at r = 1.12091 R.
         let radial = S::c(0.319_086_34) * radius;
         let h = z_star * epsilon * (z_star / epsilon).ln() / (z_star - epsilon);
@@ -68,7 +76,16 @@ impl<S: Scalar> Downburst<S> {
         let big_f = zs * (S::ONE - ez) - ep * (S::ONE - ee);
         let u = lam * g * f;
         let w = -lam * e * big_f;
-        (u, w, [lam * dg * f, lam * g * df, lam * S::c(2.0) * r / (rr * rr) * e * big_f, -lam * e * f])
+        (
+            u,
+            w,
+            [
+                lam * dg * f,
+                lam * g * df,
+                lam * S::c(2.0) * r / (rr * rr) * e * big_f,
+                -lam * e * f,
+            ],
+        )
     }
 }
 
@@ -79,7 +96,11 @@ impl<S: Scalar> WindField<S> for Downburst<S> {
         let r = (dx * dx + dy * dy).sqrt();
         let (u, w, [du_dr, du_dh, dw_dr, dw_dh]) = self.flow(r, h);
         // Unit radial vector (cos, sin); at the axis the outflow vanishes and u/r → λ f/2.
-        let (cx, cy, u_over_r) = if r > S::c(1e-6) { (dx / r, dy / r, u / r) } else { (S::ONE, S::ZERO, du_dr) };
+        let (cx, cy, u_over_r) = if r > S::c(1e-6) {
+            (dx / r, dy / r, u / r)
+        } else {
+            (S::ONE, S::ZERO, du_dr)
+        };
         let velocity = Vec3::new(u * cx, u * cy, -w);
         // ∂(u cᵢ)/∂xⱼ = du/dr cᵢ cⱼ + (u/r)(δᵢⱼ − cᵢ cⱼ); ∂/∂z_down = −∂/∂h.
         let c = [cx, cy];
@@ -93,6 +114,10 @@ impl<S: Scalar> WindField<S> for Downburst<S> {
             gradient.m[2][i] = -dw_dr * c[i];
         }
         gradient.m[2][2] = dw_dh;
-        WindSample { velocity, time_rate: Vec3::ZERO, gradient }
+        WindSample {
+            velocity,
+            time_rate: Vec3::ZERO,
+            gradient,
+        }
     }
 }

@@ -91,6 +91,10 @@ impl<S: Scalar> WindField<S> for ProfileWind<S> {
         // ∂W/∂z_down = −∂W/∂h = dVw/dh (cos χ, sin χ, 0).
         gradient.m[0][2] = dv * c;
         gradient.m[1][2] = dv * s;
-        WindSample { velocity: Vec3::new(-v * c, -v * s, S::ZERO), time_rate: Vec3::ZERO, gradient }
+        WindSample {
+            velocity: Vec3::new(-v * c, -v * s, S::ZERO),
+            time_rate: Vec3::ZERO,
+            gradient,
+        }
     }
 }

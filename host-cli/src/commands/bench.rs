@@ -177,6 +177,48 @@ fn script_steps_per_s(seconds: f64, closure: bool) -> Result<f64, String> {
     Ok(best)
 }
 
+/// Steps per second of the native simulation loop (Beaver cruise, RK4 0.01 s, 30 s runs,
+/// recording once a second), with or without moderate Dryden turbulence following the
+/// airspeed.
+fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<f64, String> {
+    // 30 s runs: unflown, the Beaver's lightly damped phugoid grows in moderate turbulence.
+    use crate::sim::{simulate, Column, SimSpec, TurbulenceSpec};
+    use dasmat_core::turbulence::{AirspeedMode, Intensity, Severity};
+    let ac = beaver::<f64>();
+    let t = ac
+        .trim(&TrimRequest::level(
+            45.0,
+            1828.8,
+            0.0,
+            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
+        ))
+        .map_err(|e| e.to_string())?;
+    let mut spec = SimSpec::new(t.x.to_vec(), t.u.to_vec());
+    spec.t_end = 30.0;
+    spec.record = vec![Column::Output(dasmat_core::outputs::SignalId::H)];
+    spec.record_every = 100;
+    if turbulence {
+        spec.turbulence = Some(TurbulenceSpec {
+            intensity: Intensity::Severity(Severity::Moderate),
+            airspeed: if std::env::var("DASMAT_BENCH_FIXED").is_ok() {
+                AirspeedMode::Fixed(45.0)
+            } else {
+                AirspeedMode::Actual
+            },
+            seed: 1,
+            ground_altitude: 0.0,
+        });
+    }
+    let deadline = Instant::now() + Duration::from_secs_f64(seconds);
+    let mut best = 0.0f64;
+    while Instant::now() < deadline || best == 0.0 {
+        let t0 = Instant::now();
+        black_box(simulate(&ac, black_box(&spec), None, &|_| {})?);
+        best = best.max(3_000.0 / t0.elapsed().as_secs_f64());
+    }
+    Ok(best)
+}
+
 /// Runs the benchmark and prints its figures.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
@@ -256,6 +298,28 @@ pub fn run(a: &Args) -> Result<(), String> {
             target: None,
         },
     ];
+    let (calm, turb) = (sim_steps_per_s(s, false)?, sim_steps_per_s(s, true)?);
+    figures.push(Figure {
+        key: "sim_steps_per_s",
+        label: "Simulation loop, calm air",
+        value: calm,
+        unit: "1/s",
+        target: None,
+    });
+    figures.push(Figure {
+        key: "sim_turbulence_steps_per_s",
+        label: "Simulation loop, moderate Dryden turbulence",
+        value: turb,
+        unit: "1/s",
+        target: None,
+    });
+    figures.push(Figure {
+        key: "turbulence_extra_cost",
+        label: "Extra cost of turbulence per step",
+        value: calm / turb - 1.0,
+        unit: "-",
+        target: Some(Target::AtMost(0.25)),
+    });
     let value = |k: &str| figures.iter().find(|f| f.key == k).map(|f| f.value).unwrap_or(f64::NAN);
     let ratio = value("script_open_loop_steps_per_s") / value("rk4_steps_per_s_f64");
     figures.push(Figure {

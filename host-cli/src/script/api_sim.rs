@@ -2,7 +2,7 @@
 //! script closure, the engine-only shell, and results.
 
 use super::api_aircraft::{signal_id, AircraftH, OpPoint};
-use super::convert::{array, fail, finite, lift, numbers, strings, R};
+use super::convert::{array, fail, finite, lift, num_opt, numbers, only_keys, str_opt, strings, R};
 use super::Context;
 use crate::aircraft;
 use crate::dispatch;
@@ -10,8 +10,10 @@ use crate::model::{control_index, AnyAircraft, Model};
 use crate::sim::controller::{ActuatorSpec, BlockSpec, ControllerSpec, LawSpec};
 use crate::sim::record::Recording;
 use crate::sim::signal::HostSignal;
-use crate::sim::{simulate, whole_steps, ClosureController, Column, Method, SimSpec, StopCondition};
+use crate::sim::{simulate, whole_steps, ClosureController, Column, Method, SimSpec, StopCondition, TurbulenceSpec};
 use dasmat_core::outputs::{Outputs, SignalId, SIGNALS};
+use dasmat_core::turbulence::{AirspeedMode, DrydenParameters, Intensity, Severity};
+use dasmat_core::wind::{AnyWind, ConstantWind, Downburst, Profile, ProfileWind};
 use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
 use std::sync::Arc;
 
@@ -195,6 +197,150 @@ fn block(b: BlockSpec) -> BlockH {
     BlockH(vec![b])
 }
 
+fn wind_field(m: &Map) -> R<AnyWind<f64>> {
+    let w = "wind_field";
+    let kind = str_opt(m, "kind", w)?
+        .ok_or("wind_field: give the kind: \"constant\", \"boundary_layer\", \"log\", \"power\" or \"downburst\"")?;
+    let from = num_opt(m, "from", w)?.unwrap_or(0.0);
+    let ground = num_opt(m, "ground", w)?.unwrap_or(0.0);
+    let need =
+        |k: &str| -> R<f64> { num_opt(m, k, w)?.ok_or_else(|| format!("wind_field \"{kind}\": give `{k}`").into()) };
+    let profile = |p: Profile<f64>| {
+        AnyWind::Profile(ProfileWind {
+            profile: p,
+            from_direction: from,
+            ground_altitude: ground,
+        })
+    };
+    Ok(match kind.as_str() {
+        "none" => {
+            only_keys(m, &["kind"], w)?;
+            AnyWind::Zero
+        }
+        "constant" => {
+            only_keys(m, &["kind", "speed", "from"], w)?;
+            AnyWind::Constant(ConstantWind::from_direction(need("speed")?, from))
+        }
+        "boundary_layer" => {
+            only_keys(m, &["kind", "from", "ground"], w)?;
+            profile(Profile::FdcBoundaryLayer)
+        }
+        "log" => {
+            only_keys(m, &["kind", "speed", "height", "z0", "from", "ground"], w)?;
+            let (z0, h) = (need("z0")?, need("height")?);
+            if !(z0 > 0.0 && h > z0) {
+                return fail("wind_field \"log\": need 0 < z0 < height");
+            }
+            profile(Profile::Logarithmic {
+                v_ref: need("speed")?,
+                h_ref: h,
+                z0,
+            })
+        }
+        "power" => {
+            only_keys(m, &["kind", "speed", "height", "exponent", "from", "ground"], w)?;
+            let h = need("height")?;
+            if h <= 0.0 {
+                return fail("wind_field \"power\": the reference height must be positive");
+            }
+            profile(Profile::Power {
+                v_ref: need("speed")?,
+                h_ref: h,
+                exponent: need("exponent")?,
+            })
+        }
+        "downburst" => {
+            only_keys(
+                m,
+                &[
+                    "kind",
+                    "x",
+                    "y",
+                    "radius",
+                    "z_star",
+                    "epsilon",
+                    "max_outflow",
+                    "ground",
+                    "speed",
+                    "from",
+                ],
+                w,
+            )?;
+            let (r, zs, ep, um) = (need("radius")?, need("z_star")?, need("epsilon")?, need("max_outflow")?);
+            if !(r > 0.0 && ep > 0.0 && zs > ep) {
+                return fail("wind_field \"downburst\": need radius > 0 and z_star > epsilon > 0");
+            }
+            let d = Downburst::with_max_outflow(need("x")?, need("y")?, ground, r, zs, ep, um);
+            AnyWind::Downburst(
+                d,
+                ConstantWind::from_direction(num_opt(m, "speed", w)?.unwrap_or(0.0), from),
+            )
+        }
+        o => {
+            let all = ["none", "constant", "boundary_layer", "log", "power", "downburst"];
+            return fail(format!(
+                "wind_field: unknown kind `{o}`{}; use one of {}",
+                aircraft::suggest(o, &all),
+                all.join(", ")
+            ));
+        }
+    })
+}
+
+fn turbulence(m: &Map) -> R<TurbulenceSpec> {
+    let w = "turbulence";
+    only_keys(
+        m,
+        &["severity", "wind20", "sigma", "scale", "airspeed", "seed", "ground"],
+        w,
+    )?;
+    let intensity = match (
+        str_opt(m, "severity", w)?,
+        num_opt(m, "wind20", w)?,
+        m.get("sigma"),
+        m.get("scale"),
+    ) {
+        (Some(s), None, None, None) => Intensity::Severity(match s.as_str() {
+            "light" => Severity::Light,
+            "moderate" => Severity::Moderate,
+            "severe" => Severity::Severe,
+            o => {
+                return fail(format!(
+                    "turbulence: severity must be \"light\", \"moderate\" or \"severe\", got \"{o}\""
+                ))
+            }
+        }),
+        (None, Some(w20), None, None) => Intensity::Wind20(w20),
+        (None, None, Some(s), Some(l)) => {
+            let (s, l) = (numbers(s, "turbulence.sigma")?, numbers(l, "turbulence.scale")?);
+            let (Ok(sigma), Ok(length)) = (<[f64; 3]>::try_from(s.as_slice()), <[f64; 3]>::try_from(l.as_slice()))
+            else {
+                return fail("turbulence: sigma and scale are [u, v, w] triples (m/s, m)");
+            };
+            if sigma.iter().any(|x| *x < 0.0) || length.iter().any(|x| *x <= 0.0) {
+                return fail("turbulence: sigma must not be negative, scale lengths must be positive");
+            }
+            Intensity::Given(DrydenParameters { sigma, length })
+        }
+        _ => return fail("turbulence: give severity, or wind20 (m/s), or both sigma and scale"),
+    };
+    let airspeed = match m.get("airspeed") {
+        None => AirspeedMode::Actual,
+        Some(v) if v.clone().into_string().is_ok_and(|s| s == "actual") => AirspeedMode::Actual,
+        Some(v) => AirspeedMode::Fixed(finite(v, "turbulence.airspeed (m/s or \"actual\")")?),
+    };
+    let seed = match m.get("seed") {
+        None => 1,
+        Some(v) => v.as_int().map_err(|_| "turbulence: seed must be an integer")? as u64,
+    };
+    Ok(TurbulenceSpec {
+        intensity,
+        airspeed,
+        seed,
+        ground_altitude: num_opt(m, "ground", w)?.unwrap_or(0.0),
+    })
+}
+
 /// Registers the simulation API.
 pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_type_with_name::<SimH>("Simulation");
@@ -285,10 +431,18 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         Ok(())
     });
     e.register_fn("wind", |s: &mut SimH, speed: Dynamic, from: Dynamic| -> R<()> {
-        s.spec.wind = Some((
+        s.spec.wind = AnyWind::Constant(ConstantWind::from_direction(
             finite(&speed, "wind: speed (m/s)")?,
             finite(&from, "wind: direction it blows from (rad)")?,
         ));
+        Ok(())
+    });
+    e.register_fn("wind_field", |s: &mut SimH, m: Map| -> R<()> {
+        s.spec.wind = wind_field(&m)?;
+        Ok(())
+    });
+    e.register_fn("turbulence", |s: &mut SimH, m: Map| -> R<()> {
+        s.spec.turbulence = Some(turbulence(&m)?);
         Ok(())
     });
     e.register_fn("controller", |s: &mut SimH, c: ControllerH| {

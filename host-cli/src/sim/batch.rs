@@ -9,6 +9,7 @@ use super::record::Recording;
 use super::{simulate, Column, SimSpec};
 use crate::model::Model;
 use dasmat_core::random::Rng;
+use dasmat_core::wind::{AnyWind, ConstantWind};
 use rayon::prelude::*;
 
 /// A parameter a batch varies.
@@ -167,8 +168,17 @@ impl BatchSpec {
         let apply = |p: &Param, v: f64, spec: &mut SimSpec| match p {
             Param::InitialState(i) => spec.x0[*i] += v,
             Param::Control(c) => spec.u0[*c] += v,
-            Param::WindSpeed => spec.wind = Some((v, spec.wind.map(|w| w.1).unwrap_or(0.0))),
-            Param::WindFrom => spec.wind = Some((spec.wind.map(|w| w.0).unwrap_or(0.0), v)),
+            Param::WindSpeed | Param::WindFrom => {
+                let (speed, from) = match spec.wind {
+                    AnyWind::Constant(w) => {
+                        let e = w.velocity();
+                        ((e.x * e.x + e.y * e.y).sqrt(), (-e.y).atan2(-e.x))
+                    }
+                    _ => (0.0, 0.0),
+                };
+                let (speed, from) = if *p == Param::WindSpeed { (v, from) } else { (speed, v) };
+                spec.wind = AnyWind::Constant(ConstantWind::from_direction(speed, from));
+            }
             Param::InputScale(c) => {
                 for (k, s) in spec.inputs.iter_mut() {
                     if k == c {
@@ -182,6 +192,10 @@ impl BatchSpec {
             values.push(vals[j]);
         } else if let Some(mc) = &self.monte_carlo {
             let mut rng = Rng::stream(mc.seed, j as u64);
+            // Each run flies through its own turbulence.
+            if let Some(t) = spec.turbulence.as_mut() {
+                t.seed = rng.next_u64();
+            }
             for (_, p, d) in &mc.draws {
                 let v = match d {
                     Draw::Normal(m, s) => m + s * rng.normal(),

@@ -19,7 +19,9 @@ use dasmat_core::frames::{body_velocity, EulerAngles};
 use dasmat_core::integrators::{euler_step, rk4_step, DormandPrince54};
 use dasmat_core::math::Vec3;
 use dasmat_core::outputs::{Outputs, SignalId};
-use dasmat_core::wind::{body_wind, ConstantWind, WindField, WindInput};
+use dasmat_core::random::Rng;
+use dasmat_core::turbulence::{AirspeedMode, Dryden, GustTrack, Intensity, Turbulence};
+use dasmat_core::wind::{body_wind, AnyWind, WindField, WindInput};
 use record::Recording;
 use signal::HostSignal;
 
@@ -91,8 +93,10 @@ pub struct SimSpec {
     pub record_every: usize,
     /// Stop conditions.
     pub stop: Vec<StopCondition>,
-    /// Constant wind: (speed m/s, direction it blows from, rad).
-    pub wind: Option<(f64, f64)>,
+    /// The wind field.
+    pub wind: AnyWind<f64>,
+    /// Turbulence, if any.
+    pub turbulence: Option<TurbulenceSpec>,
     /// A native controller.
     pub controller: Option<ControllerSpec>,
 }
@@ -110,10 +114,24 @@ impl SimSpec {
             record: vec![],
             record_every: 1,
             stop: vec![],
-            wind: None,
+            wind: AnyWind::Zero,
+            turbulence: None,
             controller: None,
         }
     }
+}
+
+/// Dryden turbulence for a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TurbulenceSpec {
+    /// Intensities and scale lengths.
+    pub intensity: Intensity,
+    /// Fixed or actual airspeed for the filter coefficients.
+    pub airspeed: AirspeedMode,
+    /// Seed of the white noise.
+    pub seed: u64,
+    /// Ground altitude (m) for the height above ground.
+    pub ground_altitude: f64,
 }
 
 /// Steps in `span` seconds at `dt`, when `span` is a whole multiple of `dt`.
@@ -165,22 +183,41 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         (None, Some(c)) => Some(whole_steps(c.period(), dt, "the control period")?.max(1)),
         (None, None) => None,
     };
-    let wind_field = spec.wind.map(|(speed, from)| ConstantWind::from_direction(speed, from));
-    let wind_at = |x: &[f64; N]| -> WindInput<f64> {
-        match &wind_field {
-            None => WindInput::CALM,
-            Some(field) => {
-                let c_be = EulerAngles::new(x[6], x[7], x[8]).dcm_earth_to_body();
-                let sample = field.sample(Vec3::new(x[9], x[10], -x[11]), 0.0);
-                body_wind(
-                    &sample,
-                    &c_be,
-                    Vec3::new(x[3], x[4], x[5]),
-                    body_velocity(x[0], x[1], x[2]),
-                )
-            }
-        }
+    let calm = matches!(spec.wind, AnyWind::Zero);
+    // The wind inputs at state x and time t: the field's wind in body axes plus the gusts.
+    let wind_at = |x: &[f64; N], t: f64, gust: &WindInput<f64>| -> WindInput<f64> {
+        let mut w = if calm {
+            WindInput::CALM
+        } else {
+            let c_be = EulerAngles::new(x[6], x[7], x[8]).dcm_earth_to_body();
+            let sample = spec.wind.sample(Vec3::new(x[9], x[10], -x[11]), t);
+            body_wind(
+                &sample,
+                &c_be,
+                Vec3::new(x[3], x[4], x[5]),
+                body_velocity(x[0], x[1], x[2]),
+            )
+        };
+        w.velocity += gust.velocity;
+        w.rate += gust.rate;
+        w.rotary += gust.rotary;
+        w
     };
+    let mut turbulence = spec.turbulence.map(|t| {
+        (
+            Dryden::new(ac.span(), dt, t.airspeed, t.intensity, t.ground_altitude),
+            Rng::new(t.seed),
+        )
+    });
+    let mut track = GustTrack {
+        dt,
+        ..Default::default()
+    };
+    if let Some((d, rng)) = turbulence.as_mut() {
+        Turbulence::<f64>::advance(d, dt, x0[0], x0[11], rng);
+        track.from = d.gusts_now();
+        track.to = track.from;
+    }
     // Controls now: trim + open-loop inputs (controls without an actuator) + held controller
     // outputs.
     let open_at = |t: f64| -> [f64; M] {
@@ -221,16 +258,16 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         Column::Control(c) => u[*c],
         Column::EngineState(k) => x.get(*k).copied().unwrap_or(f64::NAN),
     };
-    let observe = |t: f64, x: &[f64; N], u: &[f64; M]| -> Result<Outputs<f64>, String> {
+    let observe = |t: f64, x: &[f64; N], u: &[f64; M], gust: &WindInput<f64>| -> Result<Outputs<f64>, String> {
         let e = ac
-            .evaluate(x, u, &wind_at(x))
+            .evaluate(x, u, &wind_at(x, t, gust))
             .map_err(|e| format!("t = {t:.4} s: {e}"))?;
         Ok(ac.observe(x, &e))
     };
 
     let mut x = x0;
     if let Some(c) = controller.as_mut() {
-        let o = observe(0.0, &x, &u_trim)?;
+        let o = observe(0.0, &x, &u_trim, &track.at(0.0))?;
         c.reset(&o, &u_trim);
         for (k, h) in held.iter_mut().enumerate() {
             if driven[k] {
@@ -262,7 +299,7 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         let need_stop = !spec.stop.is_empty();
         if need_ctl || need_rec || need_stop {
             let u_now = controls_at(t, &held);
-            let o = observe(t, &x, &u_now)?;
+            let o = observe(t, &x, &u_now, &track.at(0.0))?;
             if need_ctl {
                 if let Some(c) = controller.as_mut() {
                     c.step(t, &o, &u_trim, &open_at(t), &mut held);
@@ -303,18 +340,26 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
             break;
         }
         let held_now = held;
+        // The gusts over this step: from the sample at its start to the next one.
+        if let Some((d, rng)) = turbulence.as_mut() {
+            Turbulence::<f64>::advance(d, dt, x[0], x[11], rng);
+            track.to = d.gusts_now();
+        }
+        let tr = track;
         // Fixed-step methods hold the inputs over the step (sampled at its start, so inputs that
         // switch on the step grid cause no discontinuity inside a step); the adaptive method
         // follows them in continuous time.
         let u_step = controls_at(t, &held_now);
         let mut f_held = |ts: f64, xs: &[f64; N]| -> Result<[f64; N], String> {
-            ac.evaluate(xs, &u_step, &wind_at(xs))
+            let w = wind_at(xs, ts, &tr.at((ts - t) / dt));
+            ac.evaluate(xs, &u_step, &w)
                 .map(|e| e.xdot)
                 .map_err(|e| format!("t = {ts:.4} s: {e}"))
         };
         let mut f = |ts: f64, xs: &[f64; N]| -> Result<[f64; N], String> {
             let u = controls_at(ts, &held_now);
-            ac.evaluate(xs, &u, &wind_at(xs))
+            let w = wind_at(xs, ts, &tr.at((ts - t) / dt));
+            ac.evaluate(xs, &u, &w)
                 .map(|e| e.xdot)
                 .map_err(|e| format!("t = {ts:.4} s: {e}"))
         };
@@ -332,6 +377,7 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
                 x1
             }
         };
+        track.from = track.to;
         if k % report_every == 0 {
             progress(k as f64 / steps as f64);
         }
