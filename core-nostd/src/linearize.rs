@@ -61,6 +61,7 @@ fn wind_from<S: Scalar>(w: &[S; WIND_INPUTS]) -> WindInput<S> {
         velocity: Vec3::new(w[0], w[1], w[2]),
         rate: Vec3::new(w[3], w[4], w[5]),
         rotary: Vec3::ZERO,
+        gust: Vec3::ZERO,
     }
 }
 

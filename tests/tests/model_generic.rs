@@ -435,3 +435,38 @@ fn impossible_mass_properties_are_rejected() {
         Err(MassError::SingularInertia)
     );
 }
+
+#[test]
+fn gust_coefficients_see_the_turbulence_part_of_the_wind() {
+    use dasmat_core::aero::{AeroVar, Monomial, PolynomialAero};
+    // A pure gust-angle-of-attack lift term CZ = −5 αg, and an asymmetric-gust roll term.
+    let rows = [
+        (Monomial::var(AeroVar::AlphaGust), [0.0, 0.0, -5.0, 0.0, 0.0, 0.0]),
+        (Monomial::var(AeroVar::AlphaGustAsym), [0.0, 0.0, 0.0, -0.3, 0.0, 0.0]),
+    ];
+    let aero: PolynomialAero<f64, 2> =
+        PolynomialAero::from_table(CoefficientAxes::Body, Vec3::ZERO, &rows, [0.0; 6], [0.0; 6]);
+    let ac = Aircraft::new("gusty", GEO, Isa1976::new(), aero, NoPropulsion, mass(), ELEVATOR);
+    let x = x_test();
+    let mean = WindInput {
+        velocity: Vec3::new(0.0, 0.0, 2.0),
+        ..WindInput::CALM
+    };
+    let gusty = WindInput {
+        gust: Vec3::new(0.0, 0.0, 2.0),
+        rotary: Vec3::new(0.1, 0.0, 0.0),
+        ..mean
+    };
+    let (a, b) = (
+        ac.evaluate(&x, &[0.0], &mean).unwrap(),
+        ac.evaluate(&x, &[0.0], &gusty).unwrap(),
+    );
+    // The same total wind; only the gust part acts on the gust coefficients.
+    assert_eq!(a.aero_coefficients.cz, 0.0);
+    assert!(
+        (b.aero_coefficients.cz + 5.0 * 2.0 / x[0]).abs() < 1e-12,
+        "CZ {}",
+        b.aero_coefficients.cz
+    );
+    assert!((b.aero_coefficients.cl + 0.3 * 0.1 * GEO.span / (2.0 * x[0])).abs() < 1e-12);
+}

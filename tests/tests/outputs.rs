@@ -52,6 +52,7 @@ fn every_signal_is_computed_at_a_flight_condition() {
         velocity: Vec3::new(2.0, -1.0, 0.5),
         rate: Vec3::new(0.01, -0.02, 0.005),
         rotary: Vec3::ZERO,
+        gust: Vec3::ZERO,
     };
     let e = ac.evaluate(&x, &u, &wind).unwrap();
     let o = ac.observe(&x, &e);

@@ -167,3 +167,33 @@ fn bad_controller_wiring_is_reported() {
         assert!(err.contains("w.rhai:"), "{err}");
     }
 }
+
+#[test]
+fn wind_and_turbulence_chosen_on_the_command_line() {
+    let dir = scratch_dir("cli_wind");
+    let path = dir.join("w.rhai");
+    std::fs::write(
+        &path,
+        format!("{HEAD}let s = simulation(ac, t);\ns.record([\"ye\", \"uw\", \"ww\"], 0.5);\nlet r = s.run(10.0);\nprint(`ye=${{r.last(\"ye\")}}`);\nprint(`uw=${{r.rms(\"uw\")}}`);\n"),
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", path.to_str().unwrap(), "--quiet"];
+        args.extend_from_slice(extra);
+        let (ok, out, err) = run_dasmat(&dir, &args);
+        assert!(ok, "{err}");
+        out
+    };
+    let calm = run(&[]);
+    assert_eq!(printed(&calm, "uw"), 0.0);
+    let windy = run(&["--wind", "10@90"]);
+    assert!(
+        (printed(&windy, "ye") - printed(&calm, "ye") + 100.0).abs() < 0.5,
+        "10 s of 10 m/s from the east"
+    );
+    let turbulent = run(&["--turbulence", "moderate:5"]);
+    assert!(printed(&turbulent, "uw") > 0.3);
+    let dir2 = scratch_dir("cli_wind_bad");
+    let (ok, _, err) = run_dasmat(&dir2, &["run", path.to_str().unwrap(), "--turbulence", "strong"]);
+    assert!(!ok && err.contains("not light, moderate or severe"), "{err}");
+}

@@ -327,7 +327,13 @@ fn moderate_turbulence_run_is_seeded_and_has_the_specified_intensity() {
     // MIL-F-8785C moderate at 6000 ft: σ = 10.3 ft/s = 3.14 m/s (medium-altitude table). Over
     // 120 s (about ten correlation times of L = 533 m) one realisation's rms lies well within
     // a factor of 1.6 of it.
-    let sigma = 3.14;
+    let sigma = dasmat_core::turbulence::DrydenParameters::at_altitude(
+        1828.8,
+        dasmat_core::turbulence::Severity::Moderate,
+        None,
+    )
+    .sigma[2];
+    assert!((sigma - 10.3 * 0.3048).abs() < 0.01);
     for c in ["uw", "vw", "ww"] {
         let v = column(&csv, c);
         let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();

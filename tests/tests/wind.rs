@@ -18,12 +18,11 @@ fn check_gradient(w: &impl WindField<f64>, p: Vec3<f64>, tol: f64) {
         let d = Vec3::new(dp[0], dp[1], dp[2]);
         let (a, b) = (w.sample(p + d, 0.0).velocity, w.sample(p - d, 0.0).velocity);
         let fd = (a - b).scale(0.5 / h).to_array();
-        for i in 0..3 {
+        for (i, f) in fd.iter().enumerate() {
             let g = s.gradient.m[i][j];
             assert!(
-                (g - fd[i]).abs() < tol * (1.0 + fd[i].abs()),
-                "∂W{i}/∂x{j} at {p:?}: {g} vs {}",
-                fd[i]
+                (g - f).abs() < tol * (1.0 + f.abs()),
+                "∂W{i}/∂x{j} at {p:?}: {g} vs {f}"
             );
         }
     }

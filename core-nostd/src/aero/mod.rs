@@ -141,6 +141,18 @@ pub struct AeroInput<S> {
     pub mach: S,
     /// The propulsion system's thrust coefficient (for slipstream effects; 0 without).
     pub thrust_coefficient: S,
+    /// Longitudinal gust ug/V (-), for gust coefficients.
+    pub u_gust: S,
+    /// Gust angle of attack αg = wg/V (rad).
+    pub alpha_gust: S,
+    /// Gust sideslip βg = vg/V (rad).
+    pub beta_gust: S,
+    /// DASMAT's asymmetric longitudinal gust ug,asym = rg b/(2V) (-): the spanwise difference
+    /// of the longitudinal gust that the yaw gust rg stands for.
+    pub u_gust_asym: S,
+    /// DASMAT's asymmetric gust angle of attack αg,asym = pg b/(2V) (rad): the antisymmetric
+    /// vertical gust across the span that the roll gust pg stands for.
+    pub alpha_gust_asym: S,
 }
 
 /// The output of an aerodynamic model: base coefficients and the α̇ and β̇ parts.

@@ -23,6 +23,16 @@ pub enum AeroVar {
     ThrustCoefficient,
     /// Mach number.
     Mach,
+    /// ug/V.
+    UGust,
+    /// αg = wg/V.
+    AlphaGust,
+    /// βg = vg/V.
+    BetaGust,
+    /// ug,asym = rg b/(2V).
+    UGustAsym,
+    /// αg,asym = pg b/(2V).
+    AlphaGustAsym,
 }
 
 impl AeroVar {
@@ -38,6 +48,11 @@ impl AeroVar {
             Self::Input(k) => u.get(k).copied().unwrap_or(S::ZERO),
             Self::ThrustCoefficient => x.thrust_coefficient,
             Self::Mach => x.mach,
+            Self::UGust => x.u_gust,
+            Self::AlphaGust => x.alpha_gust,
+            Self::BetaGust => x.beta_gust,
+            Self::UGustAsym => x.u_gust_asym,
+            Self::AlphaGustAsym => x.alpha_gust_asym,
         }
     }
 }

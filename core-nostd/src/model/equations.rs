@@ -176,6 +176,11 @@ where
             density: atmosphere.density,
             mach: v / atmosphere.speed_of_sound,
             thrust_coefficient: propulsion.thrust_coefficient,
+            u_gust: wind.gust.x / v,
+            alpha_gust: wind.gust.z / v,
+            beta_gust: wind.gust.y / v,
+            u_gust_asym: wind.rotary.z * half_b_v,
+            alpha_gust_asym: wind.rotary.x * half_b_v,
         };
         let AeroCoefficients {
             base,

@@ -453,10 +453,12 @@ impl Dryden {
 impl<S: Scalar> Turbulence<S> for Dryden {
     fn gusts(&self) -> WindInput<S> {
         let (v, r) = self.gusts_now();
+        let g = Vec3::new(S::c(v.x), S::c(v.y), S::c(v.z));
         WindInput {
-            velocity: Vec3::new(S::c(v.x), S::c(v.y), S::c(v.z)),
+            velocity: g,
             rate: Vec3::ZERO,
             rotary: Vec3::new(S::c(r.x), S::c(r.y), S::c(r.z)),
+            gust: g,
         }
     }
     fn advance(&mut self, _dt: S, v: S, h: S, rng: &mut Rng) {
@@ -501,10 +503,12 @@ impl GustTrack {
     /// The wind input at fraction `s` ∈ [0, 1] of the step.
     pub fn at(&self, s: f64) -> WindInput<f64> {
         let lerp = |a: Vec3<f64>, b: Vec3<f64>| a + (b - a).scale(s);
+        let v = lerp(self.from.0, self.to.0);
         WindInput {
-            velocity: lerp(self.from.0, self.to.0),
+            velocity: v,
             rate: (self.to.0 - self.from.0).scale(1.0 / self.dt),
             rotary: lerp(self.from.1, self.to.1),
+            gust: v,
         }
     }
 }

@@ -25,11 +25,15 @@ pub struct WindInput<S> {
     pub rate: Vec3<S>,
     /// Rotary gusts (pg, qg, rg) (rad/s): the aerodynamics see p − pg, q − qg, r − rg.
     pub rotary: Vec3<S>,
+    /// The turbulence part of `velocity` (ug, vg, wg) (m/s), already included there; aircraft
+    /// models with gust coefficients read it through [`crate::aero::AeroInput`].
+    pub gust: Vec3<S>,
 }
 
 impl<S: Scalar> WindInput<S> {
     /// No wind.
     pub const CALM: Self = Self {
+        gust: Vec3::ZERO,
         velocity: Vec3::ZERO,
         rate: Vec3::ZERO,
         rotary: Vec3::ZERO,
@@ -37,7 +41,7 @@ impl<S: Scalar> WindInput<S> {
 
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
-        self.velocity.is_finite() && self.rate.is_finite() && self.rotary.is_finite()
+        self.velocity.is_finite() && self.rate.is_finite() && self.rotary.is_finite() && self.gust.is_finite()
     }
 }
 
@@ -143,5 +147,6 @@ pub fn body_wind<S: Scalar>(sample: &WindSample<S>, c_be: &Mat3<S>, omega: Vec3<
         velocity: vw_b,
         rate: c_be.mul_vec(dw_e) - omega.cross(vw_b),
         rotary: Vec3::ZERO,
+        gust: Vec3::ZERO,
     }
 }

@@ -1,6 +1,9 @@
 //! `dasmat run SCRIPT.rhai [-- ARGS]`: runs a script with the dasmat API.
 
 use crate::script::{self, Context};
+use crate::sim::TurbulenceSpec;
+use dasmat_core::turbulence::{AirspeedMode, Intensity, Severity};
+use dasmat_core::wind::{AnyWind, ConstantWind};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -25,6 +28,14 @@ pub struct Args {
     /// simulation steps do not count).
     #[arg(long, value_name = "N", default_value_t = script::limits::OPERATIONS)]
     max_operations: u64,
+    /// Wind for every simulation the script builds (it may still set its own): SPEED@FROM,
+    /// speed in m/s, direction it blows from in degrees, e.g. --wind 8@270.
+    #[arg(long, value_name = "SPEED@FROM_DEG")]
+    wind: Option<String>,
+    /// Dryden turbulence for every simulation the script builds: light, moderate or severe,
+    /// optionally with a seed, e.g. --turbulence moderate:7.
+    #[arg(long, value_name = "SEVERITY[:SEED]")]
+    turbulence: Option<String>,
     /// Arguments for the script, available as the array ARGS.
     #[arg(last = true)]
     args: Vec<String>,
@@ -42,6 +53,45 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
         return Err(bad());
     }
     Ok((k, n))
+}
+
+/// Parses SPEED@FROM_DEG.
+pub fn parse_wind(s: &str) -> Result<AnyWind<f64>, String> {
+    let bad = || format!("--wind {s}: expected SPEED@FROM_DEG (m/s, degrees the wind blows from), e.g. --wind 8@270");
+    let (v, d) = s.split_once('@').ok_or_else(bad)?;
+    let (v, d): (f64, f64) = (
+        v.trim().parse().map_err(|_| bad())?,
+        d.trim().parse().map_err(|_| bad())?,
+    );
+    if !(v.is_finite() && d.is_finite() && v >= 0.0) {
+        return Err(bad());
+    }
+    Ok(AnyWind::Constant(ConstantWind::from_direction(v, d.to_radians())))
+}
+
+/// Parses SEVERITY[:SEED].
+pub fn parse_turbulence(s: &str) -> Result<TurbulenceSpec, String> {
+    let (sev, seed) = match s.split_once(':') {
+        Some((a, b)) => (
+            a,
+            b.trim()
+                .parse::<u64>()
+                .map_err(|_| format!("--turbulence {s}: the seed must be a whole number"))?,
+        ),
+        None => (s, 1),
+    };
+    let severity = match sev.trim() {
+        "light" => Severity::Light,
+        "moderate" => Severity::Moderate,
+        "severe" => Severity::Severe,
+        o => return Err(format!("--turbulence {s}: `{o}` is not light, moderate or severe")),
+    };
+    Ok(TurbulenceSpec {
+        intensity: Intensity::Severity(severity),
+        airspeed: AirspeedMode::Actual,
+        seed,
+        ground_altitude: 0.0,
+    })
 }
 
 /// Runs the script.
@@ -71,6 +121,8 @@ pub fn run(a: &Args) -> Result<(), String> {
         shard,
         progress: !a.quiet && std::io::stderr().is_terminal(),
         max_operations: a.max_operations,
+        default_wind: a.wind.as_deref().map(parse_wind).transpose()?.unwrap_or(AnyWind::Zero),
+        default_turbulence: a.turbulence.as_deref().map(parse_turbulence).transpose()?,
         written: Mutex::new(vec![]),
     });
     script::run(&a.script, ctx.clone(), &a.args)?;

@@ -350,11 +350,15 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_type_with_name::<OutputsH>("Outputs");
 
     // Simulations.
-    e.register_fn("simulation", |a: AircraftH, op: OpPoint| -> R<SimH> {
+    let c = ctx.clone();
+    e.register_fn("simulation", move |a: AircraftH, op: OpPoint| -> R<SimH> {
         op.check_for(&a.0)?;
         let record = default_record(&a.0);
+        let mut spec = SimSpec::new(op.x.clone(), op.u.clone());
+        spec.wind = c.default_wind;
+        spec.turbulence = c.default_turbulence;
         Ok(SimH {
-            spec: SimSpec::new(op.x.clone(), op.u.clone()),
+            spec,
             ac: a.0,
             record,
             record_dt: 0.0,

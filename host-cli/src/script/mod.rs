@@ -33,6 +33,10 @@ pub struct Context {
     pub progress: bool,
     /// Operation budget of the script.
     pub max_operations: u64,
+    /// Wind every new simulation starts with (`dasmat run --wind`).
+    pub default_wind: dasmat_core::wind::AnyWind<f64>,
+    /// Turbulence every new simulation starts with (`dasmat run --turbulence`).
+    pub default_turbulence: Option<crate::sim::TurbulenceSpec>,
     /// Files the script wrote, in order.
     pub written: std::sync::Mutex<Vec<PathBuf>>,
 }

@@ -201,6 +201,7 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         w.velocity += gust.velocity;
         w.rate += gust.rate;
         w.rotary += gust.rotary;
+        w.gust += gust.gust;
         w
     };
     let mut turbulence = spec.turbulence.map(|t| {
