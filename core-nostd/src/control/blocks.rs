@@ -1,6 +1,6 @@
 //! Static and memory blocks: gain, limits, delay, gain schedule.
 
-use super::{finite, Block, BlockError};
+use super::{checked_limits, finite, Block, BlockError};
 use crate::aero::Table1;
 use crate::Scalar;
 
@@ -28,10 +28,7 @@ pub struct Saturation<S> {
 impl<S: Scalar> Saturation<S> {
     /// Limits [lo, hi].
     pub fn new(lo: S, hi: S) -> Result<Self, BlockError> {
-        finite(&[lo, hi])?;
-        if lo > hi {
-            return Err(BlockError::BadLimits);
-        }
+        let (lo, hi) = checked_limits(lo, hi)?;
         Ok(Self { lo, hi })
     }
 }

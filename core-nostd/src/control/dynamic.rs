@@ -1,7 +1,7 @@
 //! Dynamic blocks: PID, lead-lag, transfer functions, state space, first- and second-order
 //! systems.
 
-use super::{finite, positive, Block, BlockError};
+use super::{checked_limits, checked_rate, finite, positive, Block, BlockError};
 use crate::math::dense::solve_in_place;
 use crate::Scalar;
 
@@ -49,12 +49,7 @@ impl<S: Scalar> Pid<S> {
     }
     /// With output limits [lo, hi].
     pub fn with_limits(mut self, lo: S, hi: S) -> Result<Self, BlockError> {
-        finite(&[lo, hi])?;
-        if lo > hi {
-            return Err(BlockError::BadLimits);
-        }
-        self.lo = lo;
-        self.hi = hi;
+        (self.lo, self.hi) = checked_limits(lo, hi)?;
         Ok(self)
     }
     /// The integrator's state (its contribution to the output is ki · this).
@@ -249,18 +244,12 @@ impl<S: Scalar> FirstOrder<S> {
     }
     /// Limits the output to [lo, hi] (position limit).
     pub fn with_limits(mut self, lo: S, hi: S) -> Result<Self, BlockError> {
-        finite(&[lo, hi])?;
-        if lo > hi {
-            return Err(BlockError::BadLimits);
-        }
-        self.limits = Some((lo, hi));
+        self.limits = Some(checked_limits(lo, hi)?);
         Ok(self)
     }
     /// Limits the output's rate of change to `rate` (units/s).
     pub fn with_rate_limit(mut self, rate: S) -> Result<Self, BlockError> {
-        finite(&[rate])?;
-        positive(&[rate])?;
-        self.rate = Some(rate);
+        self.rate = Some(checked_rate(rate)?);
         Ok(self)
     }
 }
@@ -320,18 +309,12 @@ impl<S: Scalar> SecondOrder<S> {
     }
     /// Limits the output to [lo, hi].
     pub fn with_limits(mut self, lo: S, hi: S) -> Result<Self, BlockError> {
-        finite(&[lo, hi])?;
-        if lo > hi {
-            return Err(BlockError::BadLimits);
-        }
-        self.limits = Some((lo, hi));
+        self.limits = Some(checked_limits(lo, hi)?);
         Ok(self)
     }
     /// Limits |ẏ| to `rate` (units/s).
     pub fn with_rate_limit(mut self, rate: S) -> Result<Self, BlockError> {
-        finite(&[rate])?;
-        positive(&[rate])?;
-        self.rate = Some(rate);
+        self.rate = Some(checked_rate(rate)?);
         Ok(self)
     }
 }

@@ -75,3 +75,19 @@ fn positive<S: Scalar>(v: &[S]) -> Result<(), BlockError> {
         Err(BlockError::NotPositive)
     }
 }
+
+/// Checked position limits: finite, lo ≤ hi.
+fn checked_limits<S: Scalar>(lo: S, hi: S) -> Result<(S, S), BlockError> {
+    finite(&[lo, hi])?;
+    if lo > hi {
+        return Err(BlockError::BadLimits);
+    }
+    Ok((lo, hi))
+}
+
+/// A checked rate limit: finite and positive.
+fn checked_rate<S: Scalar>(rate: S) -> Result<S, BlockError> {
+    finite(&[rate])?;
+    positive(&[rate])?;
+    Ok(rate)
+}
