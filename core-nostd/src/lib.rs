@@ -20,6 +20,7 @@
 //! | [`trim`] | steady flight: wings level, turns, pull-up, roll |
 //! | [`linearize`] | A, B, C, D (and wind-input matrices) by central differences |
 //! | [`modes`] | eigenvalues, eigenvectors and the classic modes |
+//! | [`link`] | the flight-computer link protocol: COBS frames with CRC-32C, messages, decoder |
 //!
 //! Units are SI with angles in radians throughout, except where an aircraft's own inputs say
 //! otherwise (the Beaver's engine speed in RPM and manifold pressure in inches of mercury).
@@ -39,6 +40,7 @@ pub mod control;
 pub mod frames;
 pub mod integrators;
 pub mod linearize;
+pub mod link;
 pub mod mass;
 pub mod math;
 pub mod model;
