@@ -20,6 +20,7 @@
 //! | [`trim`] | steady flight: wings level, turns, pull-up, roll |
 //! | [`linearize`] | A, B, C, D (and wind-input matrices) by central differences |
 //! | [`modes`] | eigenvalues, eigenvectors and the classic modes |
+//! | [`fc`] | the flight computer's portable logic: an APILOT1-style autopilot in f32 |
 //! | [`link`] | the flight-computer link protocol: COBS frames with CRC-32C, messages, decoder |
 //!
 //! Units are SI with angles in radians throughout, except where an aircraft's own inputs say
@@ -37,6 +38,7 @@ pub mod aircraft;
 pub mod airdata;
 pub mod atmosphere;
 pub mod control;
+pub mod fc;
 pub mod frames;
 pub mod integrators;
 pub mod linearize;

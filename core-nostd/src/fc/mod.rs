@@ -1,0 +1,289 @@
+//! The flight computer's portable logic: an autopilot after FDC's APILOT1 in f32, built from the
+//! core's control blocks. It takes sensor frames and gives actuator commands; the hardware edge
+//! (UART, timers) stays in the firmware, so the same logic runs on the Cortex-M4F and as a host
+//! process (software in the loop).
+//!
+//! Modes (APILOT1's basic modes):
+//! - longitudinal: pitch-attitude hold, altitude hold, altitude select (the altitude reference
+//!   moves toward the selected altitude at a limited climb rate and is then held);
+//! - lateral: roll-attitude hold, heading hold, heading select (the heading reference turns
+//!   toward the selected heading at a limited rate).
+//!
+//! Control laws (angles in rad; positive δe pitches down, positive δa rolls left, positive δr
+//! yaws left, as the Beaver's data define them):
+//! - θ_cmd = θ_trim + PID_h(h_ref − h) (limited), in altitude modes; θ_ref in pitch hold;
+//! - δe = δe_trim + PI_θ(θ − θ_cmd) + K_q q;
+//! - φ_cmd = K_ψ wrap(ψ_ref − ψ) (limited) in heading modes; φ_ref in roll hold;
+//! - δa = δa_trim + PI_φ(φ − φ_cmd) + K_p p;
+//! - δr = δr_trim + K_r r + K_ari (δa − δa_trim) (yaw damper and aileron-rudder interconnect);
+//! - autothrottle: power = power_trim + PI_V(V_ref − V), V_ref the airspeed at engagement,
+//!   limited to the power control's range (so climbs and descents keep their speed);
+//! - the configuration controls hold their trim values.
+
+use crate::control::{Block, Pid, RateLimit};
+use crate::link::{ActuatorFrame, SensorFrame, MAX_ACTUATORS};
+
+/// Longitudinal mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PitchMode {
+    /// Hold this pitch attitude (rad).
+    PitchHold(f32),
+    /// Hold the altitude the mode was engaged at.
+    AltitudeHold,
+    /// Climb or descend to this altitude (m), then hold it.
+    AltitudeSelect(f32),
+}
+
+/// Lateral mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RollMode {
+    /// Hold this roll attitude (rad).
+    RollHold(f32),
+    /// Hold the heading the mode was engaged at.
+    HeadingHold,
+    /// Turn to this heading (rad), then hold it.
+    HeadingSelect(f32),
+}
+
+/// Gains and limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains {
+    /// Altitude loop PID (rad/m, rad/(m s), rad s/m).
+    pub h: (f32, f32, f32),
+    /// Pitch loop PI (rad of δe per rad, per rad·s).
+    pub theta: (f32, f32),
+    /// Pitch-rate damping (rad of δe per rad/s).
+    pub q: f32,
+    /// Heading gain (rad of φ per rad of heading error).
+    pub psi: f32,
+    /// Roll loop PI.
+    pub phi: (f32, f32),
+    /// Roll-rate damping.
+    pub p: f32,
+    /// Yaw damper.
+    pub r: f32,
+    /// Aileron-to-rudder interconnect (rad of δr per rad of δa from trim), against adverse yaw.
+    pub ari: f32,
+    /// Largest pitch-attitude command relative to trim (rad).
+    pub theta_limit: f32,
+    /// Largest bank command (rad).
+    pub phi_limit: f32,
+    /// Climb rate of altitude select (m/s).
+    pub climb_rate: f32,
+    /// Turn rate of heading select (rad/s).
+    pub turn_rate: f32,
+    /// Autothrottle PI (power units per m/s, per m).
+    pub v: (f32, f32),
+    /// The power channel, its lower and upper limit; `None`: no autothrottle.
+    pub power: Option<(usize, f32, f32)>,
+}
+
+impl Default for Gains {
+    /// Gains for the Beaver at 35–55 m/s.
+    fn default() -> Self {
+        Self {
+            h: (0.008, 0.0008, 0.004),
+            theta: (1.6, 0.25),
+            q: 0.48,
+            psi: 1.0,
+            phi: (0.6, 0.05),
+            p: 0.06,
+            r: 0.5,
+            ari: 0.5,
+            theta_limit: 0.17,
+            phi_limit: 0.35,
+            climb_rate: 1.0,
+            turn_rate: 0.05,
+            v: (1.0, 0.1),
+            power: Some((5, 10.0, 30.0)),
+        }
+    }
+}
+
+/// Wraps an angle to (−π, π].
+fn wrap(a: f32) -> f32 {
+    let two_pi = 2.0 * core::f32::consts::PI;
+    let mut x = libm::fmodf(a, two_pi);
+    if x > core::f32::consts::PI {
+        x -= two_pi;
+    } else if x <= -core::f32::consts::PI {
+        x += two_pi;
+    }
+    x
+}
+
+/// The autopilot. Control indices follow the Beaver: δe, δa, δr, δf, n, pz.
+#[derive(Clone, Copy, Debug)]
+pub struct Autopilot {
+    /// Trim commands (all channels).
+    pub trim: [f32; MAX_ACTUATORS],
+    /// Number of channels.
+    pub channels: u8,
+    /// Trim pitch attitude (rad).
+    pub theta_trim: f32,
+    /// Longitudinal mode.
+    pub pitch_mode: PitchMode,
+    /// Lateral mode.
+    pub roll_mode: RollMode,
+    gains: Gains,
+    dt: f32,
+    h_pid: Pid<f32>,
+    theta_pi: Pid<f32>,
+    phi_pi: Pid<f32>,
+    v_pi: Pid<f32>,
+    v_hold: f32,
+    h_ref: Option<RateLimit<f32>>,
+    psi_ref: f32,
+    h_hold: f32,
+    psi_hold: f32,
+    engaged: bool,
+}
+
+impl Autopilot {
+    /// An autopilot running every `dt` seconds, around trim commands `trim` (first `channels`
+    /// used) and trim pitch attitude `theta_trim`; starts in altitude hold and heading hold.
+    pub fn new(dt: f32, trim: &[f32], theta_trim: f32, gains: Gains) -> Option<Self> {
+        let n = trim.len().min(MAX_ACTUATORS);
+        let mut t = [0.0; MAX_ACTUATORS];
+        t[..n].copy_from_slice(&trim[..n]);
+        let (kp, ki, kd) = gains.h;
+        let h_pid = Pid::new(kp, ki, kd, 0.5, dt)
+            .ok()?
+            .with_limits(-gains.theta_limit, gains.theta_limit)
+            .ok()?;
+        let theta_pi = Pid::new(gains.theta.0, gains.theta.1, 0.0, 0.05, dt).ok()?;
+        let phi_pi = Pid::new(gains.phi.0, gains.phi.1, 0.0, 0.05, dt).ok()?;
+        let v_pi = match gains.power {
+            Some((c, lo, hi)) => {
+                let base = t.get(c).copied().unwrap_or(0.0);
+                Pid::new(gains.v.0, gains.v.1, 0.0, 0.05, dt)
+                    .ok()?
+                    .with_limits(lo - base, hi - base)
+                    .ok()?
+            }
+            None => Pid::new(0.0, 0.0, 0.0, 0.05, dt).ok()?,
+        };
+        Some(Self {
+            trim: t,
+            channels: n as u8,
+            theta_trim,
+            pitch_mode: PitchMode::AltitudeHold,
+            roll_mode: RollMode::HeadingHold,
+            gains,
+            dt,
+            h_pid,
+            theta_pi,
+            phi_pi,
+            v_pi,
+            v_hold: 0.0,
+            h_ref: None,
+            psi_ref: 0.0,
+            h_hold: 0.0,
+            psi_hold: 0.0,
+            engaged: false,
+        })
+    }
+
+    /// Selects a longitudinal mode; altitude hold holds the altitude of the next sample.
+    pub fn set_pitch_mode(&mut self, m: PitchMode) {
+        if matches!(m, PitchMode::AltitudeHold) {
+            self.engaged = false;
+        }
+        self.pitch_mode = m;
+    }
+
+    /// Selects a lateral mode; heading hold holds the heading of the next sample.
+    pub fn set_roll_mode(&mut self, m: RollMode) {
+        if matches!(m, RollMode::HeadingHold) {
+            self.engaged = false;
+        }
+        self.roll_mode = m;
+    }
+
+    /// One sample: the commands for sensor frame `s` answering simulation step `step`.
+    pub fn step(&mut self, s: &SensorFrame, step: u64) -> ActuatorFrame {
+        let g = self.gains;
+        let (h, psi) = (s.baro_altitude, s.attitude[2]);
+        let [phi, theta, _] = s.attitude;
+        let [p, q, r] = s.rates;
+        if !self.engaged {
+            self.h_hold = h;
+            self.psi_hold = psi;
+            if self.v_hold == 0.0 {
+                self.v_hold = s.tas;
+            }
+            self.engaged = true;
+            let mut rl = RateLimit::new(g.climb_rate, self.dt).ok();
+            if let Some(rl) = rl.as_mut() {
+                rl.reset(h);
+            }
+            self.h_ref = rl;
+            self.psi_ref = psi;
+        }
+        // Longitudinal.
+        let theta_cmd = match self.pitch_mode {
+            PitchMode::PitchHold(t) => t,
+            PitchMode::AltitudeHold | PitchMode::AltitudeSelect(_) => {
+                let target = match self.pitch_mode {
+                    PitchMode::AltitudeSelect(t) => t,
+                    _ => self.h_hold,
+                };
+                let href = match self.h_ref.as_mut() {
+                    Some(rl) => rl.step(target),
+                    None => target,
+                };
+                self.theta_trim + self.h_pid.step(href - h)
+            }
+        };
+        let de = self.trim[0] + self.theta_pi.step(theta - theta_cmd) + g.q * q;
+        // Lateral.
+        let phi_cmd = match self.roll_mode {
+            RollMode::RollHold(f) => f,
+            RollMode::HeadingHold | RollMode::HeadingSelect(_) => {
+                let target = match self.roll_mode {
+                    RollMode::HeadingSelect(t) => t,
+                    _ => self.psi_hold,
+                };
+                let step_max = g.turn_rate * self.dt;
+                self.psi_ref = wrap(self.psi_ref + wrap(target - self.psi_ref).clamp(-step_max, step_max));
+                (g.psi * wrap(self.psi_ref - psi)).clamp(-g.phi_limit, g.phi_limit)
+            }
+        };
+        let da = self.trim[1] + self.phi_pi.step(phi - phi_cmd) + g.p * p;
+        let dr = self.trim[2] + g.r * r + g.ari * (da - self.trim[1]);
+        let mut commands = self.trim;
+        commands[0] = de;
+        commands[1] = da;
+        commands[2] = dr;
+        if let Some((c, _, _)) = g.power {
+            if let Some(slot) = commands.get_mut(c) {
+                *slot = self.trim[c.min(MAX_ACTUATORS - 1)] + self.v_pi.step(self.v_hold - s.tas);
+            }
+        }
+        ActuatorFrame {
+            echo_step: step,
+            count: self.channels,
+            commands,
+        }
+    }
+}
+
+/// A sensor frame from the simulator's observation outputs.
+pub fn sensor_frame<S: crate::Scalar>(o: &crate::outputs::Outputs<S>) -> SensorFrame {
+    use crate::outputs::SignalId as Id;
+    let g = |id: Id| o.get(id).to_f64() as f32;
+    SensorFrame {
+        specific_force: [g(Id::FxS), g(Id::FyS), g(Id::FzS)],
+        rates: [g(Id::P), g(Id::Q), g(Id::R)],
+        static_pressure: g(Id::StaticPressure),
+        impact_pressure: g(Id::Qc),
+        baro_altitude: g(Id::HSensor),
+        ias: g(Id::Vias),
+        tas: g(Id::V),
+        alpha: g(Id::AlphaVane),
+        beta: g(Id::BetaVane),
+        attitude: [g(Id::Phi), g(Id::Theta), g(Id::Psi)],
+        position: [g(Id::Xe), g(Id::Ye), g(Id::H)],
+        velocity: [g(Id::XeDot), g(Id::YeDot), -g(Id::HDot)],
+    }
+}
