@@ -5,6 +5,7 @@
 mod aircraft;
 mod commands;
 mod files;
+mod hil;
 mod model;
 mod plot;
 mod script;
@@ -29,6 +30,11 @@ struct Cli {
 enum Command {
     /// Run a Rhai script with the dasmat API (simulations, analyses, plots, batches).
     Run(commands::run::Args),
+    /// Run the flight computer's logic (autopilot and link session) as a UDP process: software
+    /// in the loop, and the stand-in flight computer for tests and benchmarks.
+    FcSil(commands::fc_sil::Args),
+    /// Re-run a recorded flight-computer-in-the-loop session against its recorded commands.
+    Replay(commands::replay::Args),
     /// Merge the tables of a sharded batch run (NAME.shard-K-of-N.csv) into one.
     Merge(commands::merge::Args),
     /// Measure the speed of the core: derivative evaluations and RK4 steps per second, f64 and
@@ -60,6 +66,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(a) => commands::run::run(&a),
         Command::Merge(a) => commands::merge::run(&a),
+        Command::FcSil(a) => commands::fc_sil::run(&a),
+        Command::Replay(a) => commands::replay::run(&a),
         Command::Bench(a) => commands::bench::run(&a),
         Command::Signals(a) => commands::signals::run(&a),
         Command::Trim(a) => commands::trim::run(&a),

@@ -20,6 +20,10 @@
 //!   limited to the power control's range (so climbs and descents keep their speed);
 //! - the configuration controls hold their trim values.
 
+pub mod session;
+
+pub use session::{FcSession, Reply};
+
 use crate::control::{Block, Pid, RateLimit};
 use crate::link::{ActuatorFrame, SensorFrame, MAX_ACTUATORS};
 

@@ -82,6 +82,21 @@ pub struct TimeSync {
     pub echo: f64,
 }
 
+/// A scenario command from the simulator to the flight computer.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Command {
+    /// What: 1 trim (values: commands, value: pitch attitude), 2 altitude select (m),
+    /// 3 heading select (rad), 4 altitude hold, 5 heading hold, 6 pitch hold (rad), 7 roll hold
+    /// (rad).
+    pub kind: u8,
+    /// The command's value.
+    pub value: f32,
+    /// Number of values used.
+    pub count: u8,
+    /// Values (trim commands).
+    pub values: [f32; MAX_ACTUATORS],
+}
+
 /// A message.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Message {
@@ -95,6 +110,8 @@ pub enum Message {
     Status(Counters),
     /// Time sync.
     TimeSync(TimeSync),
+    /// Scenario command.
+    Command(Command),
 }
 
 impl Message {
@@ -106,6 +123,7 @@ impl Message {
             Self::Actuator(_) => 3,
             Self::Status(_) => 4,
             Self::TimeSync(_) => 5,
+            Self::Command(_) => 6,
         }
     }
 }
@@ -240,6 +258,13 @@ pub(crate) fn write_payload(w: &mut Writer, m: &Message) {
             w.f64(t.sent);
             w.f64(t.echo);
         }
+        Message::Command(c) => {
+            w.u8(c.kind);
+            w.f32(c.value);
+            let n = (c.count as usize).min(MAX_ACTUATORS);
+            w.u8(n as u8);
+            w.f32s(&c.values[..n]);
+        }
     }
 }
 
@@ -307,6 +332,17 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
             sent: r.f64(),
             echo: r.f64(),
         }),
+        6 => {
+            let (kind, value, count) = (r.u8(), r.f32(), r.u8());
+            if count as usize > MAX_ACTUATORS {
+                return None;
+            }
+            let mut values = [0.0; MAX_ACTUATORS];
+            for v in values.iter_mut().take(count as usize) {
+                *v = r.f32();
+            }
+            Message::Command(Command { kind, value, count, values })
+        }
         _ => return None,
     };
     (r.ok && r.at == payload.len()).then_some(m)

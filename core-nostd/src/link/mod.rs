@@ -6,7 +6,7 @@
 //! | bytes | field |
 //! |---|---|
 //! | 1 | protocol version ([`PROTOCOL_VERSION`]) |
-//! | 1 | message type (1 handshake, 2 sensor, 3 actuator, 4 status, 5 time sync) |
+//! | 1 | message type (1 handshake, 2 sensor, 3 actuator, 4 status, 5 time sync, 6 command) |
 //! | 4 | session id (changes when either side restarts) |
 //! | 4 | sequence number |
 //! | 8 | simulation step index |
@@ -23,7 +23,7 @@ pub mod messages;
 
 pub use cobs::{decode as cobs_decode, encode as cobs_encode, max_encoded_len, CobsError};
 pub use crc32c::crc32c;
-pub use messages::{ActuatorFrame, Counters, Handshake, Message, SensorFrame, TimeSync, MAX_ACTUATORS};
+pub use messages::{ActuatorFrame, Command, Counters, Handshake, Message, SensorFrame, TimeSync, MAX_ACTUATORS};
 
 use messages::{read_payload, write_payload, Writer};
 
@@ -40,7 +40,7 @@ pub const MAX_WIRE: usize = max_encoded_len(MAX_FRAME) + 1;
 
 /// The schema the message layouts follow; its CRC-32C is exchanged in the handshake so two
 /// sides built from different layouts refuse each other.
-pub const SCHEMA: &str = "v1 hdr:u8,u8,u32,u32,u64,f64 crc32c|1:u8,u32,u8|2:f32x3,f32x3,f32x7,f32x3,f32x3,f32x3|3:u64,u8,f32xN<=8|4:u32x7|5:f64,f64";
+pub const SCHEMA: &str = "v1 hdr:u8,u8,u32,u32,u64,f64 crc32c|1:u8,u32,u8|2:f32x3,f32x3,f32x7,f32x3,f32x3,f32x3|3:u64,u8,f32xN<=8|4:u32x7|5:f64,f64|6:u8,f32,u8,f32xN<=8";
 
 /// CRC-32C of [`SCHEMA`].
 pub fn schema_hash() -> u32 {

@@ -1,9 +1,11 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod fc_sil;
 pub mod linearize;
 pub mod merge;
 pub mod modes;
+pub mod replay;
 pub mod run;
 pub mod signals;
 pub mod trim;

@@ -14,6 +14,8 @@ mod api_batch;
 mod api_files;
 mod api_signals;
 mod api_sim;
+
+pub use api_sim::columns as api_sim_columns;
 mod convert;
 
 use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope};

@@ -1,0 +1,125 @@
+//! The flight computer's side of the link: answers the handshake, takes scenario commands,
+//! and answers each sensor frame with the autopilot's actuator frame. Portable: the firmware
+//! feeds it UART bytes, the software-in-the-loop process UDP datagrams.
+
+use super::{Autopilot, Gains, PitchMode, RollMode};
+use crate::link::{encode, schema_hash, Decoder, Handshake, Header, Message, TimeSync, MAX_WIRE, PROTOCOL_VERSION};
+
+/// Command kinds.
+pub mod command {
+    /// Trim commands and pitch attitude: (re)starts the autopilot in altitude and heading hold.
+    pub const TRIM: u8 = 1;
+    /// Altitude select (m).
+    pub const ALTITUDE_SELECT: u8 = 2;
+    /// Heading select (rad).
+    pub const HEADING_SELECT: u8 = 3;
+    /// Altitude hold.
+    pub const ALTITUDE_HOLD: u8 = 4;
+    /// Heading hold.
+    pub const HEADING_HOLD: u8 = 5;
+    /// Pitch-attitude hold (rad).
+    pub const PITCH_HOLD: u8 = 6;
+    /// Roll-attitude hold (rad).
+    pub const ROLL_HOLD: u8 = 7;
+    /// End of the session: the flight computer acknowledges and stops.
+    pub const SHUTDOWN: u8 = 8;
+}
+
+/// What the session wants done after a message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reply {
+    /// Nothing to send.
+    None,
+    /// Send the first `n` bytes of the output buffer.
+    Send(usize),
+    /// Send them, then stop (shutdown acknowledged).
+    SendAndStop(usize),
+}
+
+/// The flight computer's session state.
+#[derive(Clone, Debug)]
+pub struct FcSession {
+    /// This side's session id (set at start; a restart draws a new one).
+    pub session: u32,
+    seq: u32,
+    dt: f32,
+    gains: Gains,
+    autopilot: Option<Autopilot>,
+    /// The stream decoder (for byte transports).
+    pub decoder: Decoder,
+    /// Sensor frames answered.
+    pub answered: u32,
+}
+
+impl FcSession {
+    /// A session with id `session`, the autopilot running every `dt` seconds.
+    pub fn new(session: u32, dt: f32, gains: Gains) -> Self {
+        Self { session, seq: 0, dt, gains, autopilot: None, decoder: Decoder::new(), answered: 0 }
+    }
+
+    fn send(&mut self, step: u64, time: f64, m: &Message, out: &mut [u8; MAX_WIRE]) -> usize {
+        self.seq = self.seq.wrapping_add(1);
+        let h = Header { session: self.session, seq: self.seq, step, time };
+        encode(&h, m, out).unwrap_or(0)
+    }
+
+    /// Handles one received message; the reply goes into `out`.
+    pub fn on_message(&mut self, h: &Header, m: &Message, out: &mut [u8; MAX_WIRE]) -> Reply {
+        let n = match m {
+            Message::Handshake(_) => {
+                let reply = Message::Handshake(Handshake { version: PROTOCOL_VERSION, schema: schema_hash(), role: 1 });
+                self.send(h.step, h.time, &reply, out)
+            }
+            Message::Command(c) => {
+                match c.kind {
+                    command::TRIM => {
+                        let n = (c.count as usize).min(c.values.len());
+                        self.autopilot = Autopilot::new(self.dt, &c.values[..n], c.value, self.gains);
+                    }
+                    command::SHUTDOWN => {
+                        let n = self.send(h.step, h.time, m, out);
+                        return Reply::SendAndStop(n);
+                    }
+                    kind => {
+                        if let Some(ap) = self.autopilot.as_mut() {
+                            match kind {
+                                command::ALTITUDE_SELECT => ap.set_pitch_mode(PitchMode::AltitudeSelect(c.value)),
+                                command::HEADING_SELECT => ap.set_roll_mode(RollMode::HeadingSelect(c.value)),
+                                command::ALTITUDE_HOLD => ap.set_pitch_mode(PitchMode::AltitudeHold),
+                                command::HEADING_HOLD => ap.set_roll_mode(RollMode::HeadingHold),
+                                command::PITCH_HOLD => ap.set_pitch_mode(PitchMode::PitchHold(c.value)),
+                                command::ROLL_HOLD => ap.set_roll_mode(RollMode::RollHold(c.value)),
+                                _ => {}
+                            }
+                        }
+                    }
+                }
+                // Acknowledge every command by echoing it.
+                self.send(h.step, h.time, m, out)
+            }
+                        Message::Sensor(s) => match self.autopilot.as_mut() {
+                Some(ap) => {
+                    let a = ap.step(s, h.step);
+                    self.answered = self.answered.wrapping_add(1);
+                    self.send(h.step, h.time, &Message::Actuator(a), out)
+                }
+                // Not set up (just started or restarted): announce this session instead, so the
+                // simulator notices and sends the trim again.
+                None => {
+                    let reply = Message::Handshake(Handshake { version: PROTOCOL_VERSION, schema: schema_hash(), role: 1 });
+                    self.send(h.step, h.time, &reply, out)
+                }
+            },
+            Message::TimeSync(t) => {
+                let reply = Message::TimeSync(TimeSync { sent: h.time, echo: t.sent });
+                self.send(h.step, h.time, &reply, out)
+            }
+            Message::Status(_) | Message::Actuator(_) => 0,
+        };
+        if n == 0 {
+            Reply::None
+        } else {
+            Reply::Send(n)
+        }
+    }
+}

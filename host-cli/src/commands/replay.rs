@@ -1,0 +1,65 @@
+//! `dasmat replay FILE`: re-runs a recorded flight-computer-in-the-loop session against its
+//! recorded commands; the trajectory is the original's, bit for bit.
+
+use crate::aircraft;
+use crate::dispatch;
+use crate::hil::record::read;
+use crate::script::api_sim_columns;
+use crate::sim::{simulate, ClosureController, SimSpec};
+use dasmat_core::outputs::Outputs;
+use dasmat_core::wind::{AnyWind, ConstantWind};
+use std::path::PathBuf;
+
+/// Flags of `dasmat replay`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// A recording written by a run with `record` in its link settings.
+    file: PathBuf,
+    /// CSV file for the replayed trajectory.
+    #[arg(long, short, value_name = "FILE")]
+    out: PathBuf,
+}
+
+struct Replay {
+    period: f64,
+    applied: Vec<Vec<f64>>,
+    next: usize,
+}
+
+impl ClosureController for Replay {
+    fn period(&self) -> f64 {
+        self.period
+    }
+    fn call(&mut self, t: f64, _: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
+        let a = self.applied.get(self.next).ok_or(format!("the recording ends before t = {t} s"))?;
+        for (d, v) in dev.iter_mut().zip(a) {
+            *d = *v;
+        }
+        self.next += 1;
+        Ok(())
+    }
+}
+
+/// Replays the recording.
+pub fn run(a: &Args) -> Result<(), String> {
+    let rec = read(&a.file)?;
+    let run = &rec.run;
+    let any = aircraft::lookup(&run.aircraft)?;
+    let n = rec.applied.len();
+    let result = dispatch!(&any, ac => {
+        let ac = ac.as_ref();
+        let mut spec = SimSpec::new(run.x0.clone(), run.u0.clone());
+        spec.dt = run.dt;
+        spec.t_end = n as f64 * run.period;
+        if let Some((v, from)) = run.wind {
+            spec.wind = AnyWind::Constant(ConstantWind::from_direction(v, from));
+        }
+        spec.record = api_sim_columns(ac, &run.record)?;
+        spec.record_every = crate::sim::whole_steps(run.record_dt, run.dt, "the recording interval")?.max(1);
+        let mut r = Replay { period: run.period, applied: rec.applied.clone(), next: 0 };
+        simulate(ac, &spec, Some(&mut r), &|_| {})
+    })?;
+    result.write_csv(&a.out)?;
+    println!("replayed {} control samples ({} frames sent, {} received) from {} into {}", n, rec.frames.0, rec.frames.1, a.file.display(), a.out.display());
+    Ok(())
+}
