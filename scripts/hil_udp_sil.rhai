@@ -2,12 +2,13 @@
 // runs in the flight computer on the other end of the link. Start it first, e.g. the software-
 // in-the-loop stand-in:  dasmat fc-sil --bind 127.0.0.1:9001
 //
-//   dasmat run scripts/hil_udp_sil.rhai [-- PEER]
+//   dasmat run scripts/hil_udp_sil.rhai [-- PEER [TIMEOUT_S]]
 //
 // The flight computer holds altitude and heading, then captures +50 m and a 30° heading change
 // commanded at t = 40 s. Every frame is recorded; `dasmat replay` re-runs the session.
 
 let peer = if ARGS.len() > 0 { ARGS[0] } else { "127.0.0.1:9001" };
+let timeout = if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 0.2 };
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 
@@ -16,7 +17,7 @@ sim.record(["H", "psi", "theta", "phi", "V", "deltae", "deltaa", "deltar", "pz"]
 sim.link(#{
     peer: peer,
     period: 0.02,
-    timeout: 0.2,
+    timeout: timeout,
     on_timeout: "hold",
     on_restart: "resync",
     record: "hil_udp.hil",

@@ -11,7 +11,9 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
 
 /// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
-const CHECKED: [&str; 10] = [
+const CHECKED: [&str; 11] = [
+    // Checked in tests/tests/hil_udp.rs, with the stand-in flight computer running.
+    "hil_udp_sil",
     "turbulence_moderate",
     "downburst",
     "fdc_open_loop",

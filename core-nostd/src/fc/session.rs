@@ -54,12 +54,25 @@ pub struct FcSession {
 impl FcSession {
     /// A session with id `session`, the autopilot running every `dt` seconds.
     pub fn new(session: u32, dt: f32, gains: Gains) -> Self {
-        Self { session, seq: 0, dt, gains, autopilot: None, decoder: Decoder::new(), answered: 0 }
+        Self {
+            session,
+            seq: 0,
+            dt,
+            gains,
+            autopilot: None,
+            decoder: Decoder::new(),
+            answered: 0,
+        }
     }
 
     fn send(&mut self, step: u64, time: f64, m: &Message, out: &mut [u8; MAX_WIRE]) -> usize {
         self.seq = self.seq.wrapping_add(1);
-        let h = Header { session: self.session, seq: self.seq, step, time };
+        let h = Header {
+            session: self.session,
+            seq: self.seq,
+            step,
+            time,
+        };
         encode(&h, m, out).unwrap_or(0)
     }
 
@@ -67,7 +80,11 @@ impl FcSession {
     pub fn on_message(&mut self, h: &Header, m: &Message, out: &mut [u8; MAX_WIRE]) -> Reply {
         let n = match m {
             Message::Handshake(_) => {
-                let reply = Message::Handshake(Handshake { version: PROTOCOL_VERSION, schema: schema_hash(), role: 1 });
+                let reply = Message::Handshake(Handshake {
+                    version: PROTOCOL_VERSION,
+                    schema: schema_hash(),
+                    role: 1,
+                });
                 self.send(h.step, h.time, &reply, out)
             }
             Message::Command(c) => {
@@ -97,7 +114,7 @@ impl FcSession {
                 // Acknowledge every command by echoing it.
                 self.send(h.step, h.time, m, out)
             }
-                        Message::Sensor(s) => match self.autopilot.as_mut() {
+            Message::Sensor(s) => match self.autopilot.as_mut() {
                 Some(ap) => {
                     let a = ap.step(s, h.step);
                     self.answered = self.answered.wrapping_add(1);
@@ -106,12 +123,19 @@ impl FcSession {
                 // Not set up (just started or restarted): announce this session instead, so the
                 // simulator notices and sends the trim again.
                 None => {
-                    let reply = Message::Handshake(Handshake { version: PROTOCOL_VERSION, schema: schema_hash(), role: 1 });
+                    let reply = Message::Handshake(Handshake {
+                        version: PROTOCOL_VERSION,
+                        schema: schema_hash(),
+                        role: 1,
+                    });
                     self.send(h.step, h.time, &reply, out)
                 }
             },
             Message::TimeSync(t) => {
-                let reply = Message::TimeSync(TimeSync { sent: h.time, echo: t.sent });
+                let reply = Message::TimeSync(TimeSync {
+                    sent: h.time,
+                    echo: t.sent,
+                });
                 self.send(h.step, h.time, &reply, out)
             }
             Message::Status(_) | Message::Actuator(_) => 0,

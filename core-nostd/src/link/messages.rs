@@ -341,7 +341,12 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
             for v in values.iter_mut().take(count as usize) {
                 *v = r.f32();
             }
-            Message::Command(Command { kind, value, count, values })
+            Message::Command(Command {
+                kind,
+                value,
+                count,
+                values,
+            })
         }
         _ => return None,
     };

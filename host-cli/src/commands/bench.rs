@@ -221,6 +221,66 @@ fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<f64, String> {
     Ok(best)
 }
 
+/// Lockstep round trips per second over UDP loopback with the stand-in flight computer (in a
+/// thread of this process), one sensor/actuator exchange every simulation step.
+fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
+    use crate::hil::transport::Udp;
+    use crate::hil::{LinkController, RestartPolicy, TimeoutPolicy};
+    use crate::sim::{simulate, SimSpec};
+    let sock = std::net::UdpSocket::bind("127.0.0.1:0").map_err(|e| e.to_string())?;
+    let addr = sock.local_addr().map_err(|e| e.to_string())?.to_string();
+    let args = crate::commands::fc_sil::Args {
+        bind: addr.clone(),
+        period: 0.01,
+        drop_every: 0,
+        corrupt_every: 0,
+        restart_after: 0,
+        announce: false,
+    };
+    let server = std::thread::spawn(move || crate::commands::fc_sil::serve(&sock, &args));
+    let ac = beaver::<f64>();
+    let t = ac
+        .trim(&TrimRequest::level(
+            45.0,
+            1828.8,
+            0.0,
+            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
+        ))
+        .map_err(|e| e.to_string())?;
+    let udp = Udp::new("127.0.0.1:0", &addr)?;
+    let mut lc = LinkController::new(
+        udp,
+        0.01,
+        Duration::from_millis(200),
+        TimeoutPolicy::Abort,
+        RestartPolicy::Stop,
+        t.u.to_vec(),
+        t.x[7],
+        vec![],
+        None,
+    );
+    lc.connect(Duration::from_secs(5))?;
+    let mut spec = SimSpec::new(t.x.to_vec(), t.u.to_vec());
+    spec.t_end = 20.0;
+    let deadline = Instant::now() + Duration::from_secs_f64(seconds);
+    let (mut best, mut p50) = (0.0f64, f64::NAN);
+    while Instant::now() < deadline || best == 0.0 {
+        lc.stats = crate::hil::LinkStats::default();
+        let t0 = Instant::now();
+        simulate(&ac, &spec, Some(&mut lc), &|_| {})?;
+        let rate = 2000.0 / t0.elapsed().as_secs_f64();
+        if rate > best {
+            best = rate;
+            p50 = lc.stats.latency(0.5);
+        }
+    }
+    lc.shutdown()?;
+    server
+        .join()
+        .map_err(|_| "the stand-in flight computer thread failed".to_string())??;
+    Ok((best, p50))
+}
+
 /// Runs the benchmark and prints its figures.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
@@ -321,6 +381,42 @@ pub fn run(a: &Args) -> Result<(), String> {
         value: calm / turb - 1.0,
         unit: "-",
         target: Some(Target::AtMost(0.25)),
+    });
+    let (rt, p50) = hil_round_trips_per_s(s)?;
+    figures.push(Figure {
+        key: "hil_udp_round_trips_per_s",
+        label: "Lockstep round trips/s, UDP loopback, stand-in FC",
+        value: rt,
+        unit: "1/s",
+        target: Some(Target::AtLeast(20_000.0)),
+    });
+    figures.push(Figure {
+        key: "hil_udp_latency_p50_us",
+        label: "  round trip p50",
+        value: p50 * 1e6,
+        unit: "us",
+        target: None,
+    });
+    let mut frame = [0u8; dasmat_core::link::MAX_WIRE];
+    let bytes = dasmat_core::link::encode(
+        &dasmat_core::link::Header::default(),
+        &dasmat_core::link::Message::Sensor(Default::default()),
+        &mut frame,
+    )
+    .map_err(|e| e.to_string())? as f64;
+    figures.push(Figure {
+        key: "sensor_frame_bytes",
+        label: "Sensor frame on the wire",
+        value: bytes,
+        unit: "bytes",
+        target: None,
+    });
+    figures.push(Figure {
+        key: "sensor_rate_921600_hz",
+        label: "Highest sensor rate at 921600 baud (8N1)",
+        value: 921_600.0 / 10.0 / bytes,
+        unit: "Hz",
+        target: None,
     });
     let value = |k: &str| figures.iter().find(|f| f.key == k).map(|f| f.value).unwrap_or(f64::NAN);
     let ratio = value("script_open_loop_steps_per_s") / value("rk4_steps_per_s_f64");

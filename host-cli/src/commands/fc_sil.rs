@@ -31,7 +31,10 @@ pub struct Args {
 }
 
 fn session_id(salt: u32) -> u32 {
-    let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.subsec_nanos()).unwrap_or(7);
+    let t = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.subsec_nanos())
+        .unwrap_or(7);
     (t ^ std::process::id().rotate_left(16) ^ salt.wrapping_mul(0x9E37_79B9)) | 1
 }
 
@@ -42,14 +45,26 @@ pub fn run(a: &Args) -> Result<(), String> {
     }
     let sock = UdpSocket::bind(&a.bind).map_err(|e| format!("--bind {}: {e}", a.bind))?;
     if a.announce {
-        println!("fc-sil listening on {}", sock.local_addr().map(|x| x.to_string()).unwrap_or_default());
+        println!(
+            "fc-sil listening on {}",
+            sock.local_addr().map(|x| x.to_string()).unwrap_or_default()
+        );
     }
+    serve(&sock, a)
+}
+
+/// Serves on a bound socket until the simulator ends the session.
+pub fn serve(sock: &UdpSocket, a: &Args) -> Result<(), String> {
     let mut fc = FcSession::new(session_id(0), a.period as f32, Gains::default());
     let mut restarted = false;
     let (mut sensors, mut replies) = (0u64, 0u64);
     let mut buf = [0u8; 4096];
+    let mut mode = 1;
     loop {
-        let (n, from) = sock.recv_from(&mut buf).map_err(|e| format!("fc-sil: receive failed: {e}"))?;
+        // Poll briefly, then block (a second at a time) until a datagram comes.
+        let got = crate::hil::transport::recv_hybrid(sock, &mut buf, std::time::Duration::from_secs(1), &mut mode)
+            .map_err(|e| format!("fc-sil: receive failed: {e}"))?;
+        let Some((n, from)) = got else { continue };
         let mut frames = vec![];
         fc.decoder.feed(&buf[..n], |h, m| frames.push((h, m)));
         for (h, m) in frames {
@@ -70,7 +85,8 @@ pub fn run(a: &Args) -> Result<(), String> {
             if a.corrupt_every > 0 && replies % a.corrupt_every == 0 && len > 4 {
                 out[len / 2] ^= 0x5A;
             }
-            sock.send_to(&out[..len], from).map_err(|e| format!("fc-sil: send failed: {e}"))?;
+            sock.send_to(&out[..len], from)
+                .map_err(|e| format!("fc-sil: send failed: {e}"))?;
             if stop {
                 return Ok(());
             }

@@ -31,7 +31,10 @@ impl ClosureController for Replay {
         self.period
     }
     fn call(&mut self, t: f64, _: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
-        let a = self.applied.get(self.next).ok_or(format!("the recording ends before t = {t} s"))?;
+        let a = self
+            .applied
+            .get(self.next)
+            .ok_or(format!("the recording ends before t = {t} s"))?;
         for (d, v) in dev.iter_mut().zip(a) {
             *d = *v;
         }
@@ -60,6 +63,13 @@ pub fn run(a: &Args) -> Result<(), String> {
         simulate(ac, &spec, Some(&mut r), &|_| {})
     })?;
     result.write_csv(&a.out)?;
-    println!("replayed {} control samples ({} frames sent, {} received) from {} into {}", n, rec.frames.0, rec.frames.1, a.file.display(), a.out.display());
+    println!(
+        "replayed {} control samples ({} frames sent, {} received) from {} into {}",
+        n,
+        rec.frames.0,
+        rec.frames.1,
+        a.file.display(),
+        a.out.display()
+    );
     Ok(())
 }

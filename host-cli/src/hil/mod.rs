@@ -13,9 +13,12 @@ pub mod record;
 pub mod transport;
 
 use crate::sim::ClosureController;
-use dasmat_core::fc::session::command;
 use dasmat_core::fc::sensor_frame;
-use dasmat_core::link::{encode, schema_hash, Command, Counters, Decoder, Handshake, Header, Message, MAX_ACTUATORS, MAX_WIRE, PROTOCOL_VERSION};
+use dasmat_core::fc::session::command;
+use dasmat_core::link::{
+    encode, schema_hash, Command, Counters, Decoder, Handshake, Header, Message, MAX_ACTUATORS, MAX_WIRE,
+    PROTOCOL_VERSION,
+};
 use dasmat_core::outputs::Outputs;
 use record::Recorder;
 use std::time::{Duration, Instant};
@@ -136,7 +139,12 @@ impl<T: Transport> LinkController<T> {
         schedule: Vec<Scheduled>,
         recorder: Option<Recorder>,
     ) -> Self {
-        let session = (std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.subsec_nanos()).unwrap_or(1) ^ std::process::id()) | 1;
+        let session = (std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.subsec_nanos())
+            .unwrap_or(1)
+            ^ std::process::id())
+            | 1;
         let n = trim.len();
         Self {
             transport,
@@ -160,17 +168,29 @@ impl<T: Transport> LinkController<T> {
 
     fn send(&mut self, step: u64, time: f64, m: &Message) -> Result<(), String> {
         self.seq = self.seq.wrapping_add(1);
-        let h = Header { session: self.session, seq: self.seq, step, time };
+        let h = Header {
+            session: self.session,
+            seq: self.seq,
+            step,
+            time,
+        };
         let mut buf = [0u8; MAX_WIRE];
         let n = encode(&h, m, &mut buf).map_err(|e| format!("link: cannot encode a frame: {e}"))?;
         if let Some(r) = self.recorder.as_mut() {
             r.frame(0, time, &buf[..n])?;
         }
-        self.transport.send(&buf[..n]).map_err(|e| format!("link: send failed: {e}"))
+        self.transport
+            .send(&buf[..n])
+            .map_err(|e| format!("link: send failed: {e}"))
     }
 
     /// Receives until `want` accepts a frame or `timeout` passes; returns that frame.
-    fn wait(&mut self, timeout: Duration, time: f64, mut want: impl FnMut(&Header, &Message, &mut LinkStats) -> bool) -> Result<Option<(Header, Message)>, String> {
+    fn wait(
+        &mut self,
+        timeout: Duration,
+        time: f64,
+        mut want: impl FnMut(&Header, &Message, &mut LinkStats) -> bool,
+    ) -> Result<Option<(Header, Message)>, String> {
         let deadline = Instant::now() + timeout;
         let mut buf = [0u8; 2048];
         loop {
@@ -178,7 +198,11 @@ impl<T: Transport> LinkController<T> {
             if now >= deadline {
                 return Ok(None);
             }
-            let Some(n) = self.transport.recv(&mut buf, deadline - now).map_err(|e| format!("link: receive failed: {e}"))? else {
+            let Some(n) = self
+                .transport
+                .recv(&mut buf, deadline - now)
+                .map_err(|e| format!("link: receive failed: {e}"))?
+            else {
                 return Ok(None);
             };
             if let Some(r) = self.recorder.as_mut() {
@@ -215,8 +239,18 @@ impl<T: Transport> LinkController<T> {
                     patience.as_secs_f64()
                 ));
             }
-            self.send(0, 0.0, &Message::Handshake(Handshake { version: PROTOCOL_VERSION, schema: schema_hash(), role: 0 }))?;
-            let got = self.wait(Duration::from_millis(300), 0.0, |_, m, _| matches!(m, Message::Handshake(_)))?;
+            self.send(
+                0,
+                0.0,
+                &Message::Handshake(Handshake {
+                    version: PROTOCOL_VERSION,
+                    schema: schema_hash(),
+                    role: 0,
+                }),
+            )?;
+            let got = self.wait(Duration::from_millis(300), 0.0, |_, m, _| {
+                matches!(m, Message::Handshake(_))
+            })?;
             if let Some((h, Message::Handshake(hs))) = got {
                 if hs.version != PROTOCOL_VERSION || hs.schema != schema_hash() {
                     return Err(format!(
@@ -235,7 +269,12 @@ impl<T: Transport> LinkController<T> {
         for (v, t) in values.iter_mut().zip(&self.trim) {
             *v = *t as f32;
         }
-        let trim = Command { kind: command::TRIM, value: self.theta_trim, count: self.trim.len().min(MAX_ACTUATORS) as u8, values };
+        let trim = Command {
+            kind: command::TRIM,
+            value: self.theta_trim,
+            count: self.trim.len().min(MAX_ACTUATORS) as u8,
+            values,
+        };
         self.command(&trim, 0.0)
     }
 
@@ -244,16 +283,29 @@ impl<T: Transport> LinkController<T> {
         for _ in 0..10 {
             self.send(0, time, &Message::Command(*c))?;
             let kind = c.kind;
-            if self.wait(Duration::from_millis(300), time, |_, m, _| matches!(m, Message::Command(a) if a.kind == kind))?.is_some() {
+            if self
+                .wait(
+                    Duration::from_millis(300),
+                    time,
+                    |_, m, _| matches!(m, Message::Command(a) if a.kind == kind),
+                )?
+                .is_some()
+            {
                 return Ok(());
             }
         }
-        Err(format!("link: the flight computer did not acknowledge command {}", c.kind))
+        Err(format!(
+            "link: the flight computer did not acknowledge command {}",
+            c.kind
+        ))
     }
 
     /// Ends the session: asks the flight computer to stop and waits for its acknowledgement.
     pub fn shutdown(&mut self) -> Result<(), String> {
-        let c = Command { kind: command::SHUTDOWN, ..Default::default() };
+        let c = Command {
+            kind: command::SHUTDOWN,
+            ..Default::default()
+        };
         self.command(&c, 0.0)?;
         if let Some(r) = self.recorder.as_mut() {
             r.finish()?;
@@ -318,9 +370,18 @@ impl<T: Transport> ClosureController for LinkController<T> {
             Err(e) if e.starts_with("restart:") => {
                 self.stats.restarts += 1;
                 match self.restart {
-                    RestartPolicy::Stop => Err(format!("link: the flight computer restarted (new session {}); stopping as asked", &e[8..])),
+                    RestartPolicy::Stop => Err(format!(
+                        "link: the flight computer restarted (new session {}); stopping as asked",
+                        &e[8..]
+                    )),
                     RestartPolicy::Resync => {
+                        // A restarted flight computer knows nothing: trim, then the scenario's
+                        // commands so far, in order.
                         self.connect(Duration::from_secs(10))?;
+                        for i in 0..self.next {
+                            let c = self.schedule[i].command;
+                            self.command(&c, t)?;
+                        }
                         self.sample(t, outputs, dev)
                     }
                 }

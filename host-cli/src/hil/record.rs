@@ -39,17 +39,27 @@ pub struct Recorder {
 impl Recorder {
     /// Creates the file and writes the header.
     pub fn create(path: &Path, run: &RunHeader) -> Result<Self, String> {
-        let f = std::fs::File::create(path).map_err(|e| format!("cannot create the recording {}: {e}", path.display()))?;
+        let f =
+            std::fs::File::create(path).map_err(|e| format!("cannot create the recording {}: {e}", path.display()))?;
         let mut out = BufWriter::new(f);
         let head = serde_json::to_string(run).map_err(|e| e.to_string())?;
         writeln!(out, "dasmat-hil-recording 1\n{head}").map_err(|e| e.to_string())?;
-        Ok(Self { out, path: path.display().to_string() })
+        Ok(Self {
+            out,
+            path: path.display().to_string(),
+        })
     }
     fn put(&mut self, kind: u8, time: f64, bytes: &[u8]) -> Result<(), String> {
         let e = |e: std::io::Error| format!("writing the recording {}: {e}", self.path);
-        self.out.write_all(&[kind]).and_then(|_| self.out.write_all(&time.to_le_bytes())).map_err(e)?;
+        self.out
+            .write_all(&[kind])
+            .and_then(|_| self.out.write_all(&time.to_le_bytes()))
+            .map_err(e)?;
         let len = u16::try_from(bytes.len()).map_err(|_| "a record is too long".to_string())?;
-        self.out.write_all(&len.to_le_bytes()).and_then(|_| self.out.write_all(bytes)).map_err(|e| format!("writing the recording: {e}"))
+        self.out
+            .write_all(&len.to_le_bytes())
+            .and_then(|_| self.out.write_all(bytes))
+            .map_err(|e| format!("writing the recording: {e}"))
     }
     /// A frame sent (0) or bytes received (1).
     pub fn frame(&mut self, dir: u8, time: f64, bytes: &[u8]) -> Result<(), String> {
@@ -63,7 +73,9 @@ impl Recorder {
     /// Ends and flushes the file.
     pub fn finish(&mut self) -> Result<(), String> {
         self.put(3, 0.0, &[])?;
-        self.out.flush().map_err(|e| format!("writing the recording {}: {e}", self.path))
+        self.out
+            .flush()
+            .map_err(|e| format!("writing the recording {}: {e}", self.path))
     }
 }
 
@@ -81,15 +93,30 @@ pub struct Recording {
 pub fn read(path: &Path) -> Result<Recording, String> {
     let p = path.display();
     let mut data = vec![];
-    std::fs::File::open(path).and_then(|mut f| f.read_to_end(&mut data)).map_err(|e| format!("cannot read {p}: {e}"))?;
-    let first = data.iter().position(|b| *b == b'\n').ok_or(format!("{p}: not a dasmat recording"))?;
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_to_end(&mut data))
+        .map_err(|e| format!("cannot read {p}: {e}"))?;
+    let first = data
+        .iter()
+        .position(|b| *b == b'\n')
+        .ok_or(format!("{p}: not a dasmat recording"))?;
     if &data[..first] != b"dasmat-hil-recording 1" {
         return Err(format!("{p}: not a dasmat recording (version 1)"));
     }
-    let second = first + 1 + data[first + 1..].iter().position(|b| *b == b'\n').ok_or(format!("{p}: no run header"))?;
-    let run: RunHeader = serde_json::from_slice(&data[first + 1..second]).map_err(|e| format!("{p}: run header: {e}"))?;
+    let second = first
+        + 1
+        + data[first + 1..]
+            .iter()
+            .position(|b| *b == b'\n')
+            .ok_or(format!("{p}: no run header"))?;
+    let run: RunHeader =
+        serde_json::from_slice(&data[first + 1..second]).map_err(|e| format!("{p}: run header: {e}"))?;
     let mut at = second + 1;
-    let mut rec = Recording { run, applied: vec![], frames: (0, 0) };
+    let mut rec = Recording {
+        run,
+        applied: vec![],
+        frames: (0, 0),
+    };
     let mut ended = false;
     while at < data.len() {
         if at + 11 > data.len() {
@@ -97,11 +124,17 @@ pub fn read(path: &Path) -> Result<Recording, String> {
         }
         let kind = data[at];
         let len = u16::from_le_bytes([data[at + 9], data[at + 10]]) as usize;
-        let body = data.get(at + 11..at + 11 + len).ok_or(format!("{p}: truncated record at byte {at}"))?;
+        let body = data
+            .get(at + 11..at + 11 + len)
+            .ok_or(format!("{p}: truncated record at byte {at}"))?;
         match kind {
             0 => rec.frames.0 += 1,
             1 => rec.frames.1 += 1,
-            2 => rec.applied.push(body.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect()),
+            2 => rec.applied.push(
+                body.chunks_exact(8)
+                    .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+                    .collect(),
+            ),
             3 => ended = true,
             k => return Err(format!("{p}: unknown record kind {k} at byte {at}")),
         }

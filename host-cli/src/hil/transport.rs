@@ -15,14 +15,21 @@ pub trait Transport: Send {
 /// UDP: bound locally, talking to one peer.
 pub struct Udp {
     sock: UdpSocket,
+    /// The socket's mode for [`recv_hybrid`].
+    timeout_ms: u64,
 }
 
 impl Udp {
     /// Binds `bind` and connects to `peer` (both `host:port`).
     pub fn new(bind: &str, peer: &str) -> Result<Self, String> {
         let sock = UdpSocket::bind(bind).map_err(|e| format!("udp: cannot bind {bind}: {e}"))?;
-        sock.connect(peer).map_err(|e| format!("udp: cannot set the peer {peer}: {e}"))?;
-        Ok(Self { sock })
+        sock.connect(peer)
+            .map_err(|e| format!("udp: cannot set the peer {peer}: {e}"))?;
+        // Blocking without a timeout, as created: not mode 0, so the first receive sets it.
+        Ok(Self {
+            sock,
+            timeout_ms: u64::MAX,
+        })
     }
 }
 
@@ -36,11 +43,54 @@ impl Transport for Udp {
         }
     }
     fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>> {
-        self.sock.set_read_timeout(Some(timeout.max(Duration::from_micros(1))))?;
-        match self.sock.recv(buf) {
-            Ok(n) => Ok(Some(n)),
-            Err(e) if matches!(e.kind(), io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut | io::ErrorKind::ConnectionRefused) => Ok(None),
-            Err(e) => Err(e),
+        Ok(recv_hybrid(&self.sock, buf, timeout, &mut self.timeout_ms)?.map(|(n, _)| n))
+    }
+}
+
+/// How long a receive polls before it sleeps in the kernel: a lockstep answer usually comes
+/// within tens of microseconds, and waking a sleeping thread costs about as much again.
+const SPIN: Duration = Duration::from_micros(150);
+
+/// Receives a datagram: polls without blocking for [`SPIN`], then waits in the kernel for the
+/// rest of `timeout`. `mode` remembers the socket's state to save system calls: 0 non-blocking,
+/// otherwise blocking with that read timeout in milliseconds.
+pub fn recv_hybrid(
+    sock: &UdpSocket,
+    buf: &mut [u8],
+    timeout: Duration,
+    mode: &mut u64,
+) -> io::Result<Option<(usize, std::net::SocketAddr)>> {
+    let quiet = |e: &io::Error| matches!(e.kind(), io::ErrorKind::TimedOut | io::ErrorKind::ConnectionRefused);
+    let start = std::time::Instant::now();
+    if *mode != 0 {
+        sock.set_nonblocking(true)?;
+        *mode = 0;
+    }
+    let spin = SPIN.min(timeout);
+    loop {
+        match sock.recv_from(buf) {
+            Ok(r) => return Ok(Some(r)),
+            Err(e) if e.kind() == io::ErrorKind::WouldBlock => {
+                if start.elapsed() >= spin {
+                    break;
+                }
+                std::hint::spin_loop();
+            }
+            Err(e) if quiet(&e) => return Ok(None),
+            Err(e) => return Err(e),
         }
+    }
+    let left = timeout.saturating_sub(start.elapsed());
+    if left.is_zero() {
+        return Ok(None);
+    }
+    let ms = (left.as_micros() as u64).div_ceil(1000).max(1);
+    sock.set_nonblocking(false)?;
+    sock.set_read_timeout(Some(Duration::from_millis(ms)))?;
+    *mode = ms;
+    match sock.recv_from(buf) {
+        Ok(r) => Ok(Some(r)),
+        Err(e) if quiet(&e) || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
+        Err(e) => Err(e),
     }
 }

@@ -55,6 +55,8 @@ pub struct LinkSpec {
     pub record: Option<String>,
     /// Scenario commands.
     pub commands: Vec<crate::hil::Scheduled>,
+    /// How long to try the handshake (s).
+    pub handshake_timeout: f64,
 }
 
 /// A chain of blocks.
@@ -81,7 +83,10 @@ pub fn default_record(ac: &AnyAircraft) -> Vec<String> {
 }
 
 /// Resolves recorded names to columns.
-pub fn columns<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, names: &[String]) -> Result<Vec<Column>, String> {
+pub fn columns<A: Model<N, M>, const N: usize, const M: usize>(
+    ac: &A,
+    names: &[String],
+) -> Result<Vec<Column>, String> {
     names
         .iter()
         .map(|n| {
@@ -219,7 +224,9 @@ fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
     use crate::hil::transport::Udp;
     use crate::hil::LinkController;
     if spec.controller.is_some() || !spec.inputs.is_empty() {
-        return Err("link: with a flight computer in the loop the run has no other controller and no open-loop inputs".into());
+        return Err(
+            "link: with a flight computer in the loop the run has no other controller and no open-loop inputs".into(),
+        );
     }
     let wind = match spec.wind {
         dasmat_core::wind::AnyWind::Zero => None,
@@ -227,7 +234,11 @@ fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
             let v = w.velocity();
             Some(((v.x * v.x + v.y * v.y).sqrt(), (-v.y).atan2(-v.x)))
         }
-        _ => return Err("link: runs with a flight computer support calm air and constant wind (for exact replay)".into()),
+        _ => {
+            return Err(
+                "link: runs with a flight computer support calm air and constant wind (for exact replay)".into(),
+            )
+        }
     };
     if spec.turbulence.is_some() {
         return Err("link: runs with a flight computer do not take turbulence yet".into());
@@ -261,7 +272,7 @@ fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
         link.commands.clone(),
         recorder,
     );
-    lc.connect(std::time::Duration::from_secs(10))?;
+    lc.connect(std::time::Duration::from_secs_f64(link.handshake_timeout))?;
     let rec = simulate(ac, spec, Some(&mut lc), progress)?;
     lc.shutdown()?;
     Ok((rec, lc.stats.clone()))
@@ -272,12 +283,28 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
     use dasmat_core::fc::session::command;
     use dasmat_core::link::Command;
     let w = "link";
-    only_keys(m, &["transport", "bind", "peer", "period", "timeout", "on_timeout", "on_restart", "record", "commands"], w)?;
+    only_keys(
+        m,
+        &[
+            "transport",
+            "bind",
+            "peer",
+            "period",
+            "timeout",
+            "on_timeout",
+            "on_restart",
+            "record",
+            "commands",
+            "handshake_timeout",
+        ],
+        w,
+    )?;
     match str_opt(m, "transport", w)?.as_deref() {
         None | Some("udp") => {}
         Some(o) => return fail(format!("link: transport `{o}` is not available yet; use \"udp\"")),
     }
-    let peer = str_opt(m, "peer", w)?.ok_or("link: give the flight computer's address, e.g. peer: \"127.0.0.1:9001\"")?;
+    let peer =
+        str_opt(m, "peer", w)?.ok_or("link: give the flight computer's address, e.g. peer: \"127.0.0.1:9001\"")?;
     let period = num_opt(m, "period", w)?.unwrap_or(0.02);
     let timeout = num_opt(m, "timeout", w)?.unwrap_or(0.2);
     if !(period > 0.0 && timeout > 0.0) {
@@ -295,9 +322,15 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
     };
     let mut commands = vec![];
     if let Some(c) = m.get("commands") {
-        let arr = c.read_lock::<Array>().ok_or("link: commands must be an array of #{ t, kind, value } maps")?.clone();
+        let arr = c
+            .read_lock::<Array>()
+            .ok_or("link: commands must be an array of #{ t, kind, value } maps")?
+            .clone();
         for (i, e) in arr.iter().enumerate() {
-            let cm = e.read_lock::<Map>().ok_or(format!("link: commands[{i}] must be a map"))?.clone();
+            let cm = e
+                .read_lock::<Map>()
+                .ok_or(format!("link: commands[{i}] must be a map"))?
+                .clone();
             only_keys(&cm, &["t", "kind", "value"], "link command")?;
             let t = num_opt(&cm, "t", w)?.ok_or(format!("link: commands[{i}] needs t"))?;
             let kind = match str_opt(&cm, "kind", w)?.as_deref() {
@@ -307,10 +340,21 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
                 Some("heading_hold") => command::HEADING_HOLD,
                 Some("pitch") => command::PITCH_HOLD,
                 Some("roll") => command::ROLL_HOLD,
-                o => return fail(format!("link: commands[{i}].kind {o:?}: use altitude, heading, altitude_hold, heading_hold, pitch or roll")),
+                o => {
+                    return fail(format!(
+                    "link: commands[{i}].kind {o:?}: use altitude, heading, altitude_hold, heading_hold, pitch or roll"
+                ))
+                }
             };
             let value = num_opt(&cm, "value", w)?.unwrap_or(0.0) as f32;
-            commands.push(Scheduled { t, command: Command { kind, value, ..Default::default() } });
+            commands.push(Scheduled {
+                t,
+                command: Command {
+                    kind,
+                    value,
+                    ..Default::default()
+                },
+            });
         }
     }
     commands.sort_by(|a, b| a.t.total_cmp(&b.t));
@@ -323,6 +367,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
         on_restart,
         record: str_opt(m, "record", w)?,
         commands,
+        handshake_timeout: num_opt(m, "handshake_timeout", w)?.unwrap_or(10.0).max(0.1),
     })
 }
 
@@ -604,9 +649,13 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         s.link = Some(link_spec(&m)?);
         Ok(())
     });
-    e.register_fn("link_report", |r: &mut ResultsH| -> String { r.1.as_ref().map(|s| s.report()).unwrap_or_else(|| "no link".into()) });
+    e.register_fn("link_report", |r: &mut ResultsH| -> String {
+        r.1.as_ref().map(|s| s.report()).unwrap_or_else(|| "no link".into())
+    });
     e.register_fn("link_stat", |r: &mut ResultsH, name: &str| -> R<f64> {
-        let s = r.1.as_ref().ok_or("link_stat: this run had no flight computer on a link")?;
+        let s =
+            r.1.as_ref()
+                .ok_or("link_stat: this run had no flight computer on a link")?;
         Ok(match name {
             "sent" => s.sent as f64,
             "received" => s.received as f64,
@@ -618,7 +667,11 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             "p50" => s.latency(0.5),
             "p99" => s.latency(0.99),
             "max" => s.latency(1.0),
-            o => return fail(format!("link_stat: unknown `{o}`; use sent, received, lost, late, corrupt, resyncs, restarts, p50, p99, max")),
+            o => {
+                return fail(format!(
+                "link_stat: unknown `{o}`; use sent, received, lost, late, corrupt, resyncs, restarts, p50, p99, max"
+            ))
+            }
         })
     });
     e.register_fn("controller", |s: &mut SimH, c: ControllerH| {
