@@ -31,6 +31,17 @@ struct Figure {
     target: Option<Target>,
 }
 
+/// A figure: machine key, label, value, unit, target.
+fn fig(key: &'static str, label: &'static str, value: f64, unit: &'static str, target: Option<Target>) -> Figure {
+    Figure {
+        key,
+        label,
+        value,
+        unit,
+        target,
+    }
+}
+
 /// A target a figure should meet.
 #[derive(Clone, Copy)]
 enum Target {
@@ -289,114 +300,102 @@ pub fn run(a: &Args) -> Result<(), String> {
     let s = a.seconds;
     let (b64, b32) = (beaver::<f64>(), beaver::<f32>());
     let mut figures = vec![
-        Figure {
-            key: "derivatives_per_s_f64",
-            label: "Beaver derivative evaluations, f64",
-            value: derivative_rate(&b64, s),
-            unit: "1/s",
-            target: Some(Target::AtLeast(2e6)),
-        },
-        Figure {
-            key: "derivatives_per_s_f32",
-            label: "Beaver derivative evaluations, f32",
-            value: derivative_rate(&b32, s),
-            unit: "1/s",
-            target: None,
-        },
-        Figure {
-            key: "rk4_steps_per_s_f64",
-            label: "Beaver RK4 steps, f64",
-            value: rk4_rate(&b64, s),
-            unit: "1/s",
-            target: Some(Target::AtLeast(5e5)),
-        },
-        Figure {
-            key: "rk4_steps_per_s_f32",
-            label: "Beaver RK4 steps, f32",
-            value: rk4_rate(&b32, s),
-            unit: "1/s",
-            target: None,
-        },
-        Figure {
-            key: "script_open_loop_steps_per_s",
-            label: "Script open-loop run (native signals), RK4",
-            value: script_steps_per_s(s, false)?,
-            unit: "1/s",
-            target: None,
-        },
-        Figure {
-            key: "script_closure_steps_per_s",
-            label: "Script run, closure controller every step",
-            value: script_steps_per_s(s, true)?,
-            unit: "1/s",
-            target: None,
-        },
-        Figure {
-            key: "trim_us_f64",
-            label: "Beaver cruise trim, f64",
-            value: trim_us(&b64, s),
-            unit: "us",
-            target: Some(Target::AtMost(100.0)),
-        },
-        Figure {
-            key: "linearize_us_f64",
-            label: "Beaver linearization 12x6 (+ wind), f64",
-            value: linearize_us(&b64, s),
-            unit: "us",
-            target: Some(Target::AtMost(100.0)),
-        },
-        Figure {
-            key: "beaver_model_bytes_f64",
-            label: "Beaver model size, f64",
-            value: std::mem::size_of::<Beaver<f64>>() as f64,
-            unit: "bytes",
-            target: None,
-        },
-        Figure {
-            key: "beaver_model_bytes_f32",
-            label: "Beaver model size, f32",
-            value: std::mem::size_of::<Beaver<f32>>() as f64,
-            unit: "bytes",
-            target: None,
-        },
+        fig(
+            "derivatives_per_s_f64",
+            "Beaver derivative evaluations, f64",
+            derivative_rate(&b64, s),
+            "1/s",
+            Some(Target::AtLeast(2e6)),
+        ),
+        fig(
+            "derivatives_per_s_f32",
+            "Beaver derivative evaluations, f32",
+            derivative_rate(&b32, s),
+            "1/s",
+            None,
+        ),
+        fig(
+            "rk4_steps_per_s_f64",
+            "Beaver RK4 steps, f64",
+            rk4_rate(&b64, s),
+            "1/s",
+            Some(Target::AtLeast(5e5)),
+        ),
+        fig(
+            "rk4_steps_per_s_f32",
+            "Beaver RK4 steps, f32",
+            rk4_rate(&b32, s),
+            "1/s",
+            None,
+        ),
+        fig(
+            "script_open_loop_steps_per_s",
+            "Script open-loop run (native signals), RK4",
+            script_steps_per_s(s, false)?,
+            "1/s",
+            None,
+        ),
+        fig(
+            "script_closure_steps_per_s",
+            "Script run, closure controller every step",
+            script_steps_per_s(s, true)?,
+            "1/s",
+            None,
+        ),
+        fig(
+            "trim_us_f64",
+            "Beaver cruise trim, f64",
+            trim_us(&b64, s),
+            "us",
+            Some(Target::AtMost(100.0)),
+        ),
+        fig(
+            "linearize_us_f64",
+            "Beaver linearization 12x6 (+ wind), f64",
+            linearize_us(&b64, s),
+            "us",
+            Some(Target::AtMost(100.0)),
+        ),
+        fig(
+            "beaver_model_bytes_f64",
+            "Beaver model size, f64",
+            std::mem::size_of::<Beaver<f64>>() as f64,
+            "bytes",
+            None,
+        ),
+        fig(
+            "beaver_model_bytes_f32",
+            "Beaver model size, f32",
+            std::mem::size_of::<Beaver<f32>>() as f64,
+            "bytes",
+            None,
+        ),
     ];
     let (calm, turb) = (sim_steps_per_s(s, false)?, sim_steps_per_s(s, true)?);
-    figures.push(Figure {
-        key: "sim_steps_per_s",
-        label: "Simulation loop, calm air",
-        value: calm,
-        unit: "1/s",
-        target: None,
-    });
-    figures.push(Figure {
-        key: "sim_turbulence_steps_per_s",
-        label: "Simulation loop, moderate Dryden turbulence",
-        value: turb,
-        unit: "1/s",
-        target: None,
-    });
-    figures.push(Figure {
-        key: "turbulence_extra_cost",
-        label: "Extra cost of turbulence per step",
-        value: calm / turb - 1.0,
-        unit: "-",
-        target: Some(Target::AtMost(0.25)),
-    });
+    figures.push(fig("sim_steps_per_s", "Simulation loop, calm air", calm, "1/s", None));
+    figures.push(fig(
+        "sim_turbulence_steps_per_s",
+        "Simulation loop, moderate Dryden turbulence",
+        turb,
+        "1/s",
+        None,
+    ));
+    figures.push(fig(
+        "turbulence_extra_cost",
+        "Extra cost of turbulence per step",
+        calm / turb - 1.0,
+        "-",
+        Some(Target::AtMost(0.25)),
+    ));
     let (rt, p50) = hil_round_trips_per_s(s)?;
-    figures.push(Figure {
-        key: "hil_udp_round_trips_per_s",
-        label: "Lockstep round trips/s, UDP loopback, stand-in FC",
-        value: rt,
-        unit: "1/s",
-        target: Some(Target::AtLeast(20_000.0)),
-    });
-    figures.push(Figure {
-        key: "hil_udp_latency_p50_us",
-        label: "  round trip p50",
-        value: p50 * 1e6,
-        unit: "us",
-        target: None,
-    });
+    figures.push(fig(
+        "hil_udp_round_trips_per_s",
+        "Lockstep round trips/s, UDP loopback, stand-in FC",
+        rt,
+        "1/s",
+        Some(Target::AtLeast(20_000.0)),
+    ));
+    figures.push(fig("hil_udp_latency_p50_us", "  round trip p50", p50 * 1e6, "us", None));
     let mut frame = [0u8; dasmat_core::link::MAX_WIRE];
     let bytes = dasmat_core::link::encode(
         &dasmat_core::link::Header::default(),
@@ -404,29 +403,29 @@ pub fn run(a: &Args) -> Result<(), String> {
         &mut frame,
     )
     .map_err(|e| e.to_string())? as f64;
-    figures.push(Figure {
-        key: "sensor_frame_bytes",
-        label: "Sensor frame on the wire",
-        value: bytes,
-        unit: "bytes",
-        target: None,
-    });
-    figures.push(Figure {
-        key: "sensor_rate_921600_hz",
-        label: "Highest sensor rate at 921600 baud (8N1)",
-        value: 921_600.0 / 10.0 / bytes,
-        unit: "Hz",
-        target: None,
-    });
+    figures.push(fig(
+        "sensor_frame_bytes",
+        "Sensor frame on the wire",
+        bytes,
+        "bytes",
+        None,
+    ));
+    figures.push(fig(
+        "sensor_rate_921600_hz",
+        "Highest sensor rate at 921600 baud (8N1)",
+        921_600.0 / 10.0 / bytes,
+        "Hz",
+        None,
+    ));
     let value = |k: &str| figures.iter().find(|f| f.key == k).map(|f| f.value).unwrap_or(f64::NAN);
     let ratio = value("script_open_loop_steps_per_s") / value("rk4_steps_per_s_f64");
-    figures.push(Figure {
-        key: "script_vs_core_rk4",
-        label: "Script open-loop steps / core RK4 steps",
-        value: ratio,
-        unit: "-",
-        target: Some(Target::AtLeast(0.8)),
-    });
+    figures.push(fig(
+        "script_vs_core_rk4",
+        "Script open-loop steps / core RK4 steps",
+        ratio,
+        "-",
+        Some(Target::AtLeast(0.8)),
+    ));
     if a.json {
         let mut obj = serde_json::Map::new();
         for f in &figures {
