@@ -166,3 +166,40 @@ fn timeout_abort_restart_stop_and_unreachable_peer() {
     let (ok, _, err) = run("nobody", src("on_timeout: \"hold\"", "127.0.0.1:9"));
     assert!(!ok && err.contains("no handshake answer"), "{err}");
 }
+
+#[test]
+fn lockstep_over_a_serial_pseudo_terminal() {
+    // The stand-in flight computer on a new pty (as QEMU's -serial pty), the simulator opening
+    // its /dev/pts/N through the serialport crate.
+    let (mut sil, device) = start_sil(&["--serial-pty"]);
+    assert!(device.starts_with("/dev/"), "{device}");
+    let dir = scratch_dir("hil_serial");
+    let script = std::fs::read_to_string(workspace_root().join("scripts/hil_udp_sil.rhai"))
+        .unwrap()
+        .replace(
+            "sim.link(#{",
+            &format!("sim.link(#{{ transport: \"serial\", device: \"{device}\", baud: 921600,"),
+        )
+        .replace("    peer: peer,\n", "");
+    let path = dir.join("serial.rhai");
+    std::fs::write(&path, script).unwrap();
+    let (ok, out, err) = run_dasmat(
+        &dir,
+        &["run", path.to_str().unwrap(), "--quiet", "--out", dir.to_str().unwrap()],
+    );
+    let _ = sil.wait();
+    assert!(ok, "{err}");
+    assert_eq!(
+        (stat(&out, "sent"), stat(&out, "lost"), stat(&out, "corrupt")),
+        (7000, 0, 0),
+        "{out}"
+    );
+    let csv = Csv::read(&dir.join("hil_udp.csv"));
+    let h = column(&csv, "H");
+    assert!((h[h.len() - 1] - 1878.8).abs() < 2.0);
+    // An absent device is a clear error, not a hang.
+    let bad = dir.join("bad.rhai");
+    std::fs::write(&bad, "let ac = aircraft(\"beaver\");\nlet t = ac.trim(#{ tas: 45.0, altitude: 1828.8 });\nlet s = simulation(ac, t);\ns.link(#{ transport: \"serial\", device: \"/dev/dasmat-no-such-port\" });\ns.run(1.0);\n").unwrap();
+    let (ok, _, err) = run_dasmat(&dir, &["run", bad.to_str().unwrap(), "--quiet"]);
+    assert!(!ok && err.contains("cannot open /dev/dasmat-no-such-port"), "{err}");
+}

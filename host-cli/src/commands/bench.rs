@@ -247,6 +247,7 @@ fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
         corrupt_every: 0,
         restart_after: 0,
         announce: false,
+        serial_pty: false,
     };
     let server = std::thread::spawn(move || crate::commands::fc_sil::serve(&sock, &args));
     let ac = beaver::<f64>();

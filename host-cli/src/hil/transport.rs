@@ -1,6 +1,7 @@
-//! Byte transports for the link: UDP datagrams (one frame each) and serial ports.
+//! Byte transports for the link: UDP datagrams (one frame each) and serial ports (a byte
+//! stream; the decoder finds the frames).
 
-use std::io;
+use std::io::{self, Read, Write};
 use std::net::UdpSocket;
 use std::time::Duration;
 
@@ -92,5 +93,54 @@ pub fn recv_hybrid(
         Ok(r) => Ok(Some(r)),
         Err(e) if quiet(&e) || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
         Err(e) => Err(e),
+    }
+}
+
+/// A serial port (a real device, or a pseudo-terminal such as QEMU's `-serial pty`).
+pub struct Serial {
+    port: Box<dyn serialport::SerialPort>,
+    device: String,
+}
+
+impl Serial {
+    /// Opens `device` at `baud` (8N1, no flow control).
+    pub fn new(device: &str, baud: u32) -> Result<Self, String> {
+        let port = serialport::new(device, baud)
+            .timeout(Duration::from_millis(10))
+            .open()
+            .map_err(|e| format!("serial: cannot open {device}: {e} (is the device there and free?)"))?;
+        Ok(Self {
+            port,
+            device: device.to_string(),
+        })
+    }
+}
+
+impl Transport for Serial {
+    fn send(&mut self, bytes: &[u8]) -> io::Result<()> {
+        self.port
+            .write_all(bytes)
+            .map_err(|e| io::Error::new(e.kind(), format!("{}: {e}", self.device)))
+    }
+    fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>> {
+        self.port.set_timeout(timeout.max(Duration::from_micros(100)))?;
+        match self.port.read(buf) {
+            Ok(0) => Err(io::Error::new(
+                io::ErrorKind::BrokenPipe,
+                format!("{}: the device closed (unplugged?)", self.device),
+            )),
+            Ok(n) => Ok(Some(n)),
+            Err(e) if e.kind() == io::ErrorKind::TimedOut || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
+            Err(e) => Err(io::Error::new(e.kind(), format!("{}: {e} (unplugged?)", self.device))),
+        }
+    }
+}
+
+impl Transport for Box<dyn Transport> {
+    fn send(&mut self, bytes: &[u8]) -> io::Result<()> {
+        (**self).send(bytes)
+    }
+    fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>> {
+        (**self).recv(buf, timeout)
     }
 }

@@ -39,10 +39,12 @@ pub struct SimH {
 /// How to reach a flight computer.
 #[derive(Clone, Debug)]
 pub struct LinkSpec {
-    /// Local address (host:port).
+    /// Local address (host:port), for UDP.
     pub bind: String,
-    /// The flight computer's address.
+    /// The flight computer's address (UDP host:port), or its serial device.
     pub peer: String,
+    /// A serial port at this baud rate instead of UDP.
+    pub serial_baud: Option<u32>,
     /// Control period (s).
     pub period: f64,
     /// Wait for each answer (s).
@@ -259,7 +261,10 @@ fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
         )?),
         None => None,
     };
-    let udp = Udp::new(&link.bind, &link.peer)?;
+    let udp: Box<dyn crate::hil::transport::Transport> = match link.serial_baud {
+        Some(baud) => Box::new(crate::hil::transport::Serial::new(&link.peer, baud)?),
+        None => Box::new(Udp::new(&link.bind, &link.peer)?),
+    };
     let theta = spec.x0.get(7).copied().unwrap_or(0.0);
     let mut lc = LinkController::new(
         udp,
@@ -289,6 +294,8 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
             "transport",
             "bind",
             "peer",
+            "device",
+            "baud",
             "period",
             "timeout",
             "on_timeout",
@@ -299,12 +306,23 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
         ],
         w,
     )?;
-    match str_opt(m, "transport", w)?.as_deref() {
-        None | Some("udp") => {}
-        Some(o) => return fail(format!("link: transport `{o}` is not available yet; use \"udp\"")),
-    }
-    let peer =
-        str_opt(m, "peer", w)?.ok_or("link: give the flight computer's address, e.g. peer: \"127.0.0.1:9001\"")?;
+    let (peer, serial_baud) = match str_opt(m, "transport", w)?.as_deref() {
+        None | Some("udp") => (
+            str_opt(m, "peer", w)?.ok_or("link: give the flight computer's address, e.g. peer: \"127.0.0.1:9001\"")?,
+            None,
+        ),
+        Some("serial") => {
+            let baud = num_opt(m, "baud", w)?.unwrap_or(921_600.0);
+            if !(1.0..=20_000_000.0).contains(&baud) {
+                return fail("link: baud must be between 1 and 20000000");
+            }
+            (
+                str_opt(m, "device", w)?.ok_or("link: give the serial device, e.g. device: \"/dev/ttyUSB0\"")?,
+                Some(baud as u32),
+            )
+        }
+        Some(o) => return fail(format!("link: transport must be \"udp\" or \"serial\", got \"{o}\"")),
+    };
     let period = num_opt(m, "period", w)?.unwrap_or(0.02);
     let timeout = num_opt(m, "timeout", w)?.unwrap_or(0.2);
     if !(period > 0.0 && timeout > 0.0) {
@@ -361,6 +379,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
     Ok(LinkSpec {
         bind: str_opt(m, "bind", w)?.unwrap_or_else(|| "127.0.0.1:0".into()),
         peer,
+        serial_baud,
         period,
         timeout,
         on_timeout,
