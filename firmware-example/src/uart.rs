@@ -40,3 +40,30 @@ impl core::fmt::Write for Uart {
         Ok(())
     }
 }
+
+impl Uart {
+    /// Enables the receiver too.
+    pub fn enable_rx(&mut self) {
+        // SAFETY: UART0's CTRL register: bit 0 TX enable, bit 1 RX enable.
+        unsafe { write_volatile((self.base + 0x08) as *mut u32, 0b11) };
+    }
+
+    /// A received byte, if one is waiting (STATE bit 1: RX buffer full).
+    pub fn read_byte(&mut self) -> Option<u8> {
+        // SAFETY: polling STATE and reading DATA is the UART's receive protocol.
+        unsafe {
+            if read_volatile((self.base + 0x04) as *const u32) & 2 != 0 {
+                Some(read_volatile(self.base as *const u32) as u8)
+            } else {
+                None
+            }
+        }
+    }
+
+    /// Sends bytes.
+    pub fn write_all(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_byte(b);
+        }
+    }
+}

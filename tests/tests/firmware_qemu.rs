@@ -22,14 +22,16 @@ fn target_installed() -> bool {
     sysroot.is_some_and(|s| PathBuf::from(s).join("lib/rustlib").join(TARGET).is_dir())
 }
 
-/// Builds the firmware (release) with extra cargo arguments; returns the build's output.
-fn cargo_build_firmware(extra: &[&str]) -> std::process::Output {
+/// Builds the firmware (release) into `firmware-example/<target_dir>` with extra cargo
+/// arguments; returns the build's output. Builds with different features use different target
+/// folders, so that tests running side by side never overwrite each other's ELF files.
+fn cargo_build_firmware(target_dir: &str, extra: &[&str]) -> std::process::Output {
     let dir = workspace_root().join("firmware-example");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     Command::new(cargo)
         .current_dir(&dir)
         .args(["build", "--release", "--target", TARGET, "--target-dir"])
-        .arg(dir.join("target"))
+        .arg(dir.join(target_dir))
         .args(extra)
         .env_remove("CARGO_TARGET_DIR")
         .output()
@@ -38,7 +40,7 @@ fn cargo_build_firmware(extra: &[&str]) -> std::process::Output {
 
 /// Builds the firmware (release) and returns the ELF path.
 fn build_firmware() -> PathBuf {
-    let out = cargo_build_firmware(&[]);
+    let out = cargo_build_firmware("target", &[]);
     assert!(
         out.status.success(),
         "firmware build failed:\n{}",
@@ -47,7 +49,7 @@ fn build_firmware() -> PathBuf {
     workspace_root()
         .join("firmware-example/target")
         .join(TARGET)
-        .join("release/dasmat-firmware-example")
+        .join("release/step_check")
 }
 
 /// Boots `elf` in QEMU and returns what UART0 printed; ends QEMU after `limit`.
@@ -164,13 +166,155 @@ fn no_panic_path_is_reachable_from_the_firmware() {
             "Rust target {TARGET} not installed (rustup target add {TARGET})"
         ));
     }
-    // With `prove-no-panic` the panic handler references an undefined symbol: the link
-    // succeeds only if the optimiser proved every panic in the model, the integrator and the
+    // With `prove-no-panic` the panic handler references an undefined symbol: the link of both
+    // firmware binaries succeeds only if the optimiser proved every panic in the model, the
+    // integrator, the link decoder, the flight-computer session and autopilot, and the
     // firmware unreachable.
-    let out = cargo_build_firmware(&["--no-default-features", "--features", "prove-no-panic"]);
+    let out = cargo_build_firmware(
+        "target/prove-no-panic",
+        &["--no-default-features", "--features", "prove-no-panic"],
+    );
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         out.status.success(),
         "a panic is reachable (or the build failed):\n{err}"
+    );
+}
+
+/// Boots the flight-computer firmware in QEMU with UART0 on a pseudo-terminal; returns QEMU
+/// and the terminal's path.
+fn boot_flight_computer() -> (std::process::Child, String) {
+    let elf = workspace_root()
+        .join("firmware-example/target")
+        .join(TARGET)
+        .join("release/flight_computer");
+    let mut child = Command::new("qemu-system-arm")
+        .args([
+            "-M",
+            "mps2-an386",
+            "-display",
+            "none",
+            "-monitor",
+            "none",
+            "-serial",
+            "pty",
+        ])
+        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
+        .arg(&elf)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("start qemu-system-arm");
+    // QEMU names the terminal on stdout: "char device redirected to /dev/pts/N (label serial0)".
+    let mut reader = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    use std::io::BufRead;
+    reader.read_line(&mut line).unwrap();
+    let dev = line
+        .split_whitespace()
+        .find(|w| w.starts_with("/dev/pts/"))
+        .unwrap_or_else(|| panic!("no pty in: {line}"))
+        .to_string();
+    // Keep draining QEMU's stdout so that it never blocks on a full pipe.
+    std::thread::spawn(move || std::io::copy(&mut reader, &mut std::io::sink()));
+    (child, dev)
+}
+
+#[test]
+fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
+    if !target_installed() {
+        return skip_or_fail(&format!(
+            "Rust target {TARGET} not installed (rustup target add {TARGET})"
+        ));
+    }
+    if !have_program("qemu-system-arm") {
+        return skip_or_fail("qemu-system-arm not found (apt-get install qemu-system-arm)");
+    }
+    build_firmware();
+    let (mut qemu, dev) = boot_flight_computer();
+    let dir = dasmat_tests::scratch_dir("firmware_hil");
+    let script = std::fs::read_to_string(workspace_root().join("scripts/hil_udp_sil.rhai"))
+        .unwrap()
+        .replace(
+            "sim.link(#{",
+            &format!("sim.link(#{{ transport: \"serial\", device: \"{dev}\", baud: 921600,"),
+        )
+        .replace("    peer: peer,\n", "")
+        .replace("    timeout: timeout,", "    timeout: 0.5,");
+    let path = dir.join("firmware.rhai");
+    std::fs::write(&path, script).unwrap();
+    let (ok, out, err) = dasmat_tests::run_dasmat(
+        &dir,
+        &["run", path.to_str().unwrap(), "--quiet", "--out", dir.to_str().unwrap()],
+    );
+    let start = Instant::now();
+    while qemu.try_wait().unwrap().is_none() && start.elapsed() < Duration::from_secs(10) {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let status = qemu.try_wait().unwrap();
+    let _ = qemu.kill();
+    let _ = qemu.wait();
+    assert!(ok, "{err}");
+    println!("{}", out.lines().find(|l| l.starts_with("link:")).unwrap_or(""));
+    assert!(
+        out.contains("7000 sent, 7000 answered, 0 lost, 0 late, 0 corrupt"),
+        "{out}"
+    );
+    assert_eq!(
+        status.and_then(|s| s.code()),
+        Some(0),
+        "the firmware ends cleanly on the shutdown command"
+    );
+    let csv = dasmat_tests::Csv::read(&dir.join("hil_udp.csv"));
+    let col = |n: &str| -> Vec<f64> {
+        let i = csv.header.iter().position(|h| h.split(" [").next() == Some(n)).unwrap();
+        csv.rows.iter().map(|r| r[i].parse().unwrap()).collect()
+    };
+    let (t, h, psi) = (col("t"), col("H"), col("psi"));
+    for k in 0..t.len() {
+        if t[k] < 40.0 {
+            assert!((h[k] - 1828.8).abs() < 1.0, "altitude hold: {} at {}", h[k], t[k]);
+        }
+        if t[k] >= 110.0 {
+            assert!(
+                (h[k] - 1878.8).abs() < 2.0 && (psi[k].to_degrees() - 30.0).abs() < 2.0,
+                "capture at {}",
+                t[k]
+            );
+        }
+    }
+    // The autopilot is the same f32 code on the Cortex-M4F as in the host's stand-in: the
+    // emulated flight computer's trajectory equals the stand-in's bit for bit.
+    let mut sil = Command::new(dasmat_tests::dasmat_bin())
+        .args(["fc-sil", "--bind", "127.0.0.1:0", "--announce"])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    use std::io::BufRead;
+    std::io::BufReader::new(sil.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let addr = line.trim().rsplit(' ').next().unwrap().to_string();
+    let sil_dir = dasmat_tests::scratch_dir("firmware_hil_sil");
+    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
+    let (ok, _, err) = dasmat_tests::run_dasmat(
+        &sil_dir,
+        &[
+            "run",
+            script.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            sil_dir.to_str().unwrap(),
+            "--",
+            &addr,
+        ],
+    );
+    let _ = sil.wait();
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(sil_dir.join("hil_udp.csv")).unwrap(),
+        std::fs::read(dir.join("hil_udp.csv")).unwrap()
     );
 }

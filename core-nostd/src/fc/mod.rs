@@ -26,6 +26,7 @@ pub use session::{FcSession, Reply};
 
 use crate::control::{Block, Pid, RateLimit};
 use crate::link::{ActuatorFrame, SensorFrame, MAX_ACTUATORS};
+use crate::Scalar;
 
 /// Longitudinal mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -249,8 +250,8 @@ impl Autopilot {
                     _ => self.psi_hold,
                 };
                 let step_max = g.turn_rate * self.dt;
-                self.psi_ref = wrap(self.psi_ref + wrap(target - self.psi_ref).clamp(-step_max, step_max));
-                (g.psi * wrap(self.psi_ref - psi)).clamp(-g.phi_limit, g.phi_limit)
+                self.psi_ref = wrap(self.psi_ref + wrap(target - self.psi_ref).clamp_to(-step_max, step_max));
+                (g.psi * wrap(self.psi_ref - psi)).clamp_to(-g.phi_limit, g.phi_limit)
             }
         };
         let da = self.trim[1] + self.phi_pi.step(phi - phi_cmd) + g.p * p;

@@ -7,6 +7,8 @@
 #![no_std]
 #![no_main]
 
+#[path = "../uart.rs"]
+#[allow(dead_code)] // the receive half serves the flight-computer binary
 mod uart;
 
 use core::fmt::Write;
