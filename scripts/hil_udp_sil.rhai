@@ -4,6 +4,9 @@
 //
 //   dasmat run scripts/hil_udp_sil.rhai [-- PEER [TIMEOUT_S]]
 //
+// PEER is a UDP address, or a serial device (/dev/..., COMn) at 921600 baud: the example firmware
+// in QEMU, started with `-serial pty`, or a real board on a USB-serial adapter.
+//
 // The flight computer holds altitude and heading, then captures +50 m and a 30° heading change
 // commanded at t = 40 s. Every frame is recorded; `dasmat replay` re-runs the session.
 
@@ -12,10 +15,15 @@ let timeout = if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 0.2 };
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 
+let transport = if peer.starts_with("/dev/") || peer.starts_with("COM") {
+    #{ transport: "serial", device: peer, baud: 921600 }
+} else {
+    #{ peer: peer }
+};
+
 let sim = simulation(ac, trim);
 sim.record(["H", "psi", "theta", "phi", "V", "deltae", "deltaa", "deltar", "pz"], 0.1);
-sim.link(#{
-    peer: peer,
+sim.link(transport + #{
     period: 0.02,
     timeout: timeout,
     on_timeout: "hold",

@@ -234,19 +234,20 @@ fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
     build_firmware();
     let (mut qemu, dev) = boot_flight_computer();
     let dir = dasmat_tests::scratch_dir("firmware_hil");
-    let script = std::fs::read_to_string(workspace_root().join("scripts/hil_udp_sil.rhai"))
-        .unwrap()
-        .replace(
-            "sim.link(#{",
-            &format!("sim.link(#{{ transport: \"serial\", device: \"{dev}\", baud: 921600,"),
-        )
-        .replace("    peer: peer,\n", "")
-        .replace("    timeout: timeout,", "    timeout: 0.5,");
-    let path = dir.join("firmware.rhai");
-    std::fs::write(&path, script).unwrap();
+    // The user's script, pointed at the emulated UART: a device path selects the serial link.
+    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
     let (ok, out, err) = dasmat_tests::run_dasmat(
         &dir,
-        &["run", path.to_str().unwrap(), "--quiet", "--out", dir.to_str().unwrap()],
+        &[
+            "run",
+            script.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+            "--",
+            &dev,
+            "0.5",
+        ],
     );
     let start = Instant::now();
     while qemu.try_wait().unwrap().is_none() && start.elapsed() < Duration::from_secs(10) {

@@ -174,19 +174,23 @@ fn lockstep_over_a_serial_pseudo_terminal() {
     let (mut sil, device) = start_sil(&["--serial-pty"]);
     assert!(device.starts_with("/dev/"), "{device}");
     let dir = scratch_dir("hil_serial");
-    let script = std::fs::read_to_string(workspace_root().join("scripts/hil_udp_sil.rhai"))
-        .unwrap()
-        .replace(
-            "sim.link(#{",
-            &format!("sim.link(#{{ transport: \"serial\", device: \"{device}\", baud: 921600,"),
-        )
-        .replace("    peer: peer,\n", "");
-    let path = dir.join("serial.rhai");
-    std::fs::write(&path, script).unwrap();
+    // The user's script with the device as its peer argument: a path selects the serial link.
+    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
     let (ok, out, err) = run_dasmat(
         &dir,
-        &["run", path.to_str().unwrap(), "--quiet", "--out", dir.to_str().unwrap()],
+        &[
+            "run",
+            script.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+            "--",
+            &device,
+        ],
     );
+    if !ok {
+        let _ = sil.kill();
+    }
     let _ = sil.wait();
     assert!(ok, "{err}");
     assert_eq!(
