@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+pub mod hil;
+
 /// The folder `shared/reference/` beside the checkout (or `$DASMAT_REFERENCE`).
 pub fn reference_dir() -> PathBuf {
     if let Ok(p) = std::env::var("DASMAT_REFERENCE") {
@@ -46,6 +48,15 @@ impl Csv {
             .iter()
             .position(|h| h == name)
             .unwrap_or_else(|| panic!("column {name} missing"))
+    }
+    /// A whole numeric column, found by its name alone or as a recording header `name [unit]`.
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        let i = self
+            .header
+            .iter()
+            .position(|h| h == name || h.split(" [").next() == Some(name))
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
+        (0..self.rows.len()).map(|r| self.num(r, &self.header[i])).collect()
     }
     /// A numeric field.
     pub fn num(&self, row: usize, name: &str) -> f64 {

@@ -5,7 +5,8 @@
 use dasmat_core::aircraft::beaver::{beaver, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
-use dasmat_tests::{have_program, skip_or_fail, workspace_root};
+use dasmat_tests::hil::{assert_holds_and_captures, run_hil_script, start_sil};
+use dasmat_tests::{have_program, scratch_dir, skip_or_fail, workspace_root, Csv};
 use std::io::Read;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
@@ -233,22 +234,9 @@ fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
     }
     build_firmware();
     let (mut qemu, dev) = boot_flight_computer();
-    let dir = dasmat_tests::scratch_dir("firmware_hil");
+    let dir = scratch_dir("firmware_hil");
     // The user's script, pointed at the emulated UART: a device path selects the serial link.
-    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
-    let (ok, out, err) = dasmat_tests::run_dasmat(
-        &dir,
-        &[
-            "run",
-            script.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-            "--",
-            &dev,
-            "0.5",
-        ],
-    );
+    let (ok, out, err) = run_hil_script(&dir, &[&dev, "0.5"]);
     let start = Instant::now();
     while qemu.try_wait().unwrap().is_none() && start.elapsed() < Duration::from_secs(10) {
         std::thread::sleep(Duration::from_millis(50));
@@ -267,51 +255,12 @@ fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
         Some(0),
         "the firmware ends cleanly on the shutdown command"
     );
-    let csv = dasmat_tests::Csv::read(&dir.join("hil_udp.csv"));
-    let col = |n: &str| -> Vec<f64> {
-        let i = csv.header.iter().position(|h| h.split(" [").next() == Some(n)).unwrap();
-        csv.rows.iter().map(|r| r[i].parse().unwrap()).collect()
-    };
-    let (t, h, psi) = (col("t"), col("H"), col("psi"));
-    for k in 0..t.len() {
-        if t[k] < 40.0 {
-            assert!((h[k] - 1828.8).abs() < 1.0, "altitude hold: {} at {}", h[k], t[k]);
-        }
-        if t[k] >= 110.0 {
-            assert!(
-                (h[k] - 1878.8).abs() < 2.0 && (psi[k].to_degrees() - 30.0).abs() < 2.0,
-                "capture at {}",
-                t[k]
-            );
-        }
-    }
+    assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
     // The autopilot is the same f32 code on the Cortex-M4F as in the host's stand-in: the
     // emulated flight computer's trajectory equals the stand-in's bit for bit.
-    let mut sil = Command::new(dasmat_tests::dasmat_bin())
-        .args(["fc-sil", "--bind", "127.0.0.1:0", "--announce"])
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    use std::io::BufRead;
-    std::io::BufReader::new(sil.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let addr = line.trim().rsplit(' ').next().unwrap().to_string();
-    let sil_dir = dasmat_tests::scratch_dir("firmware_hil_sil");
-    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
-    let (ok, _, err) = dasmat_tests::run_dasmat(
-        &sil_dir,
-        &[
-            "run",
-            script.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            sil_dir.to_str().unwrap(),
-            "--",
-            &addr,
-        ],
-    );
+    let (mut sil, addr) = start_sil(&[]);
+    let sil_dir = scratch_dir("firmware_hil_sil");
+    let (ok, _, err) = run_hil_script(&sil_dir, &[&addr]);
     let _ = sil.wait();
     assert!(ok, "{err}");
     assert_eq!(

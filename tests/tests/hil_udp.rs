@@ -4,66 +4,14 @@
 //! frames, and the replay of the recorded session is bit for bit the same; then the same with
 //! injected faults, and the timeout and restart policies.
 
-use dasmat_tests::{dasmat_bin, run_dasmat, scratch_dir, workspace_root, Csv};
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
-
-/// Starts `dasmat fc-sil` on a free port; returns the process and its address.
-fn start_sil(extra: &[&str]) -> (Child, String) {
-    let mut child = Command::new(dasmat_bin())
-        .args(["fc-sil", "--bind", "127.0.0.1:0", "--announce"])
-        .args(extra)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start fc-sil");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let addr = line.trim().rsplit(' ').next().unwrap().to_string();
-    (child, addr)
-}
-
-fn column(csv: &Csv, name: &str) -> Vec<f64> {
-    let i = csv
-        .header
-        .iter()
-        .position(|h| h.split(" [").next() == Some(name))
-        .unwrap();
-    csv.rows.iter().map(|r| r[i].parse().unwrap()).collect()
-}
-
-fn stat(out: &str, what: &str) -> u64 {
-    // "link: 7000 sent, 7000 answered, 0 lost, …"
-    let line = out
-        .lines()
-        .find(|l| l.starts_with("link:"))
-        .unwrap_or_else(|| panic!("no link report in\n{out}"));
-    line.split([',', ';'])
-        .find(|p| p.trim_end().ends_with(what))
-        .and_then(|p| p.split_whitespace().rev().nth(1))
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("{what} in {line}"))
-}
+use dasmat_tests::hil::{assert_holds_and_captures, link_stat as stat, run_hil_script, start_sil};
+use dasmat_tests::{run_dasmat, scratch_dir, Csv};
 
 #[test]
 fn lockstep_flight_with_the_stand_in_flight_computer_and_exact_replay() {
     let (mut sil, addr) = start_sil(&[]);
     let dir = scratch_dir("hil_udp");
-    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
-    let (ok, out, err) = run_dasmat(
-        &dir,
-        &[
-            "run",
-            script.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-            "--",
-            &addr,
-        ],
-    );
+    let (ok, out, err) = run_hil_script(&dir, &[&addr]);
     let _ = sil.wait();
     assert!(ok, "{err}");
     assert_eq!(
@@ -72,21 +20,7 @@ fn lockstep_flight_with_the_stand_in_flight_computer_and_exact_replay() {
         "{out}"
     );
     let csv = Csv::read(&dir.join("hil_udp.csv"));
-    let (t, h, psi) = (column(&csv, "t"), column(&csv, "H"), column(&csv, "psi"));
-    for k in 0..t.len() {
-        if t[k] < 40.0 {
-            assert!((h[k] - 1828.8).abs() < 1.0, "hold: H {} at {}", h[k], t[k]);
-        }
-        if t[k] >= 110.0 {
-            assert!((h[k] - 1878.8).abs() < 2.0, "altitude select: H {} at {}", h[k], t[k]);
-            assert!(
-                (psi[k].to_degrees() - 30.0).abs() < 2.0,
-                "heading select: {} at {}",
-                psi[k].to_degrees(),
-                t[k]
-            );
-        }
-    }
+    assert_holds_and_captures(&csv);
     let replay = dir.join("replay.csv");
     let (ok, _, err) = run_dasmat(
         &dir,
@@ -110,27 +44,14 @@ fn injected_faults_are_counted_and_handled() {
     // Drop every 97th sensor frame, corrupt every 89th reply, restart after 3000 answers.
     let (mut sil, addr) = start_sil(&["--drop-every", "97", "--corrupt-every", "89", "--restart-after", "3000"]);
     let dir = scratch_dir("hil_udp_faults");
-    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
-    let (ok, out, err) = run_dasmat(
-        &dir,
-        &[
-            "run",
-            script.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-            "--",
-            &addr,
-            "0.02",
-        ],
-    );
+    let (ok, out, err) = run_hil_script(&dir, &[&addr, "0.02"]);
     let _ = sil.wait();
     assert!(ok, "{err}");
     assert!(stat(&out, "lost") > 50 && stat(&out, "corrupt") > 50, "{out}");
     assert_eq!(stat(&out, "restarts"), 1, "{out}");
     // Holding the last command through the faults, the flight computer still captures.
     let csv = Csv::read(&dir.join("hil_udp.csv"));
-    let (t, h) = (column(&csv, "t"), column(&csv, "H"));
+    let (t, h) = (csv.column("t"), csv.column("H"));
     let last = h.len() - 1;
     assert!(
         t[last] > 139.0 && (h[last] - 1878.8).abs() < 3.0,
@@ -175,19 +96,7 @@ fn lockstep_over_a_serial_pseudo_terminal() {
     assert!(device.starts_with("/dev/"), "{device}");
     let dir = scratch_dir("hil_serial");
     // The user's script with the device as its peer argument: a path selects the serial link.
-    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
-    let (ok, out, err) = run_dasmat(
-        &dir,
-        &[
-            "run",
-            script.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-            "--",
-            &device,
-        ],
-    );
+    let (ok, out, err) = run_hil_script(&dir, &[&device]);
     if !ok {
         let _ = sil.kill();
     }
@@ -199,7 +108,7 @@ fn lockstep_over_a_serial_pseudo_terminal() {
         "{out}"
     );
     let csv = Csv::read(&dir.join("hil_udp.csv"));
-    let h = column(&csv, "H");
+    let h = csv.column("H");
     assert!((h[h.len() - 1] - 1878.8).abs() < 2.0);
     // An absent device is a clear error, not a hang.
     let bad = dir.join("bad.rhai");

@@ -41,16 +41,6 @@ fn run(name: &str, extra: &[&str]) -> (PathBuf, String) {
     (out, stdout)
 }
 
-/// A recording CSV with headers `name [unit]`: the column by name.
-fn column(csv: &Csv, name: &str) -> Vec<f64> {
-    let i = csv
-        .header
-        .iter()
-        .position(|h| h == name || h.split(" [").next() == Some(name))
-        .unwrap_or_else(|| panic!("no column {name} in {:?}", csv.header));
-    csv.rows.iter().map(|r| r[i].parse::<f64>().unwrap()).collect()
-}
-
 fn assert_png(p: &Path) {
     let bytes = std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{} is not a PNG", p.display());
@@ -115,7 +105,7 @@ fn fdc_open_loop_matches_a_direct_core_run_bit_for_bit() {
     let names = [
         "V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H",
     ];
-    let cols: Vec<Vec<f64>> = names.iter().map(|n| column(&csv, n)).collect();
+    let cols: Vec<Vec<f64>> = names.iter().map(|n| csv.column(n)).collect();
     for k in 0..=12_000usize {
         if k % 10 == 0 {
             let row = k / 10;
@@ -164,8 +154,8 @@ fn elevator_3211_records_the_input_and_the_sensors() {
     assert_png(&out.join("elevator_3211.png"));
     let csv = Csv::read(&out.join("elevator_3211.csv"));
     assert_eq!(csv.rows.len(), 1001);
-    let de = column(&csv, "deltae");
-    let t = column(&csv, "t");
+    let de = csv.column("deltae");
+    let t = csv.column("t");
     let trim = de[0];
     let a = 2f64.to_radians();
     // +a for 2.1 s, −a for 1.4 s, +a for 0.7 s, −a for 0.7 s from t = 1 s.
@@ -173,7 +163,7 @@ fn elevator_3211_records_the_input_and_the_sensors() {
         let k = t.iter().position(|x| (*x - tq).abs() < 1e-9).unwrap();
         assert!((de[k] - trim - sign * a).abs() < 1e-12, "t = {tq}");
     }
-    let (alpha, vane, q) = (column(&csv, "alpha"), column(&csv, "alpha_vane"), column(&csv, "q"));
+    let (alpha, vane, q) = (csv.column("alpha"), csv.column("alpha_vane"), csv.column("q"));
     // A vane 2 m ahead of the c.g. sees α − q·2/V (plus the 0.3 m height's effect).
     let k = q
         .iter()
@@ -182,7 +172,7 @@ fn elevator_3211_records_the_input_and_the_sensors() {
         .unwrap()
         .0;
     assert!((vane[k] - alpha[k]).abs() > 1e-3 && (vane[k] - alpha[k]).signum() == -q[k].signum());
-    let (az, az_s) = (column(&csv, "Az"), column(&csv, "Az_s"));
+    let (az, az_s) = (csv.column("Az"), csv.column("Az_s"));
     assert!(
         az.iter().zip(&az_s).any(|(a, b)| (a - b).abs() > 1e-3),
         "the IMU off the c.g. sees q̇ terms"
@@ -194,10 +184,10 @@ fn trim_sweep_is_the_elevator_trim_curve() {
     let (out, _) = run("trim_sweep", &[]);
     let csv = Csv::read(&out.join("elevator_trim_curve.csv"));
     assert_eq!(csv.rows.len(), 21);
-    let de = column(&csv, "deltae");
+    let de = csv.column("deltae");
     assert!(de.windows(2).all(|w| w[1] > w[0]), "stable trim curve: δe rises with V");
     // The curve goes through FDC's cruise trim at 45 m/s.
-    let v = column(&csv, "V");
+    let v = csv.column("V");
     let k = v.iter().position(|x| *x == 45.0).unwrap();
     assert!((de[k] + 0.04252208).abs() < 1e-5);
 }
@@ -207,7 +197,7 @@ fn altitude_hold_captures_the_altitude_step() {
     let (out, _) = run("apilot_altitude_hold", &[]);
     assert_png(&out.join("apilot_altitude_hold.png"));
     let csv = Csv::read(&out.join("apilot_altitude_hold.csv"));
-    let (h, t) = (column(&csv, "H"), column(&csv, "t"));
+    let (h, t) = (csv.column("H"), csv.column("t"));
     let target = h[0] + 20.0;
     // Before the step the autopilot holds the trim altitude.
     for (k, tk) in t.iter().enumerate().filter(|(_, tk)| **tk <= 10.0) {
@@ -218,7 +208,7 @@ fn altitude_hold_captures_the_altitude_step() {
         assert!((h[k] - target).abs() < 1.0, "t = {tk}: H {} vs {target}", h[k]);
     }
     assert!(h.iter().cloned().fold(f64::MIN, f64::max) - target < 3.0);
-    let de = column(&csv, "deltae");
+    let de = csv.column("deltae");
     assert!(
         de.iter()
             .all(|d| (-30f64.to_radians()..=20f64.to_radians()).contains(d)),
@@ -234,7 +224,7 @@ fn monte_carlo_batch_is_deterministic_and_shards_merge_to_the_whole() {
     let csv = Csv::read(&full.join("monte_carlo.csv"));
     assert_eq!(csv.rows.len(), 24);
     assert!(csv.rows.iter().all(|r| r.last().unwrap() == "\"ok\""));
-    let phi = column(&csv, "max_abs:phi");
+    let phi = csv.column("max_abs:phi");
     assert!(
         phi.iter().all(|p| *p > 0.0) && phi.windows(2).any(|w| w[0] != w[1]),
         "the runs differ"
@@ -281,8 +271,8 @@ fn engine_only_shell_static_and_dynamic() {
         Csv::read(&out.join("engine_static.csv")),
         Csv::read(&out.join("engine_dynamic.csv")),
     );
-    let (ps, pd) = (column(&st, "P"), column(&dy, "P"));
-    let t = column(&st, "t");
+    let (ps, pd) = (st.column("P"), dy.column("P"));
+    let t = st.column("t");
     let k2 = t.iter().position(|x| (*x - 2.0).abs() < 1e-9).unwrap();
     assert!(
         pd[k2] < ps[k2] - 1000.0,
@@ -298,7 +288,7 @@ fn engine_only_shell_static_and_dynamic() {
         ps.last().unwrap() > &(ps[0] + 50_000.0),
         "more manifold pressure and rpm, more power"
     );
-    let (pz_cmd, pz_eng) = (column(&dy, "pz"), column(&dy, "pz_engine"));
+    let (pz_cmd, pz_eng) = (dy.column("pz"), dy.column("pz_engine"));
     assert!(
         pz_eng[k2] < pz_cmd[k2] - 0.5,
         "the engine's manifold pressure trails the command"
@@ -310,7 +300,7 @@ fn closure_controller_holds_pitch() {
     let (out, stdout) = run("closure_pitch_hold", &[]);
     assert!(stdout.contains("theta after 30 s"));
     let csv = Csv::read(&out.join("closure_pitch_hold.csv"));
-    let th = column(&csv, "theta");
+    let th = csv.column("theta");
     let target = th[0] + 3f64.to_radians();
     assert!(
         (th.last().unwrap() - target).abs() < 0.3f64.to_radians(),
@@ -337,11 +327,11 @@ fn moderate_turbulence_run_is_seeded_and_has_the_specified_intensity() {
     .sigma[2];
     assert!((sigma - 10.3 * 0.3048).abs() < 0.01);
     for c in ["uw", "vw", "ww"] {
-        let v = column(&csv, c);
+        let v = csv.column(c);
         let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
         assert!(rms > sigma / 1.6 && rms < sigma * 1.6, "{c}: rms {rms}");
     }
-    let alpha = column(&csv, "alpha");
+    let alpha = csv.column("alpha");
     assert!(
         alpha.iter().all(|a| (0.0..0.3).contains(a)),
         "attitude hold keeps α in range"
@@ -366,12 +356,7 @@ fn downburst_run_meets_headwind_downdraft_tailwind() {
     assert!(stdout.contains("lowest altitude"));
     assert_png(&out.join("downburst.png"));
     let csv = Csv::read(&out.join("downburst.csv"));
-    let (wn, wd, h, t) = (
-        column(&csv, "Vw_n"),
-        column(&csv, "Vw_d"),
-        column(&csv, "H"),
-        column(&csv, "t"),
-    );
+    let (wn, wd, h, t) = (csv.column("Vw_n"), csv.column("Vw_d"), csv.column("H"), csv.column("t"));
     let k_head = wn.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
     let k_tail = wn.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
     let k_down = wd.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;

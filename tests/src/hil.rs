@@ -1,0 +1,74 @@
+//! Helpers of the flight-computer-in-the-loop tests: the stand-in flight computer, the user's
+//! lockstep script, its link report and the flight it must fly.
+
+use crate::{dasmat_bin, run_dasmat, workspace_root, Csv};
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+
+/// Starts `dasmat fc-sil --announce` with `extra` flags; returns the process and the address
+/// (UDP `host:port`, or the pty's `/dev/pts/N` with `--serial-pty`) it announced.
+pub fn start_sil(extra: &[&str]) -> (Child, String) {
+    let mut child = Command::new(dasmat_bin())
+        .args(["fc-sil", "--bind", "127.0.0.1:0", "--announce"])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start fc-sil");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let addr = line.trim().rsplit(' ').next().unwrap().to_string();
+    (child, addr)
+}
+
+/// Runs `scripts/hil_udp_sil.rhai -- ARGS` (peer, then timeout) with its files in `dir`;
+/// returns (exit success, stdout, stderr).
+pub fn run_hil_script(dir: &Path, args: &[&str]) -> (bool, String, String) {
+    let script = workspace_root().join("scripts/hil_udp_sil.rhai");
+    let mut all = vec![
+        "run",
+        script.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+        "--",
+    ];
+    all.extend_from_slice(args);
+    run_dasmat(dir, &all)
+}
+
+/// One counter of the link report line, "link: 7000 sent, 7000 answered, 0 lost, …".
+pub fn link_stat(out: &str, what: &str) -> u64 {
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("link:"))
+        .unwrap_or_else(|| panic!("no link report in\n{out}"));
+    line.split([',', ';'])
+        .find(|p| p.trim_end().ends_with(what))
+        .and_then(|p| p.split_whitespace().rev().nth(1))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{what} in {line}"))
+}
+
+/// The flight of `hil_udp_sil.rhai` in `csv`: altitude held within 1 m of 1828.8 m before the
+/// commands at 40 s, then from 110 s on the +50 m and the 30° heading captured within 2 m and 2°.
+pub fn assert_holds_and_captures(csv: &Csv) {
+    let (t, h, psi) = (csv.column("t"), csv.column("H"), csv.column("psi"));
+    for k in 0..t.len() {
+        if t[k] < 40.0 {
+            assert!((h[k] - 1828.8).abs() < 1.0, "hold: H {} at {}", h[k], t[k]);
+        }
+        if t[k] >= 110.0 {
+            assert!((h[k] - 1878.8).abs() < 2.0, "altitude select: H {} at {}", h[k], t[k]);
+            assert!(
+                (psi[k].to_degrees() - 30.0).abs() < 2.0,
+                "heading select: {} at {}",
+                psi[k].to_degrees(),
+                t[k]
+            );
+        }
+    }
+}
