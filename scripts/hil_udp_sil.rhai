@@ -2,32 +2,54 @@
 // runs in the flight computer on the other end of the link. Start it first, e.g. the software-
 // in-the-loop stand-in:  dasmat fc-sil --bind 127.0.0.1:9001
 //
-//   dasmat run scripts/hil_udp_sil.rhai [-- PEER [TIMEOUT_S]]
+//   dasmat run scripts/hil_udp_sil.rhai [--wind 8@270] [-- PEER [TIMEOUT_S] [KEY=VALUE ...]]
 //
-// PEER is a UDP address, or a serial device (/dev/..., COMn) at 921600 baud: the example firmware
-// in QEMU, started with `-serial pty`, or a real board on a USB-serial adapter.
+// PEER is a UDP address (host:port); tcp:host:port (the example firmware in QEMU with
+// `-serial tcp:127.0.0.1:PORT,server=on,wait=off,nodelay=on`); or a serial device (/dev/...,
+// COMn) at 921600 baud: the firmware in QEMU with `-serial pty`, or a real board on a USB-serial
+// adapter. Options: mode=realtime (wall-clock pacing; default lockstep), drop=N and corrupt=M
+// (inject faults: drop every Nth sensor frame, corrupt every Mth), on_restart=stop.
 //
 // The flight computer holds altitude and heading, then captures +50 m and a 30° heading change
 // commanded at t = 40 s. Every frame is recorded; `dasmat replay` re-runs the session.
 
 let peer = if ARGS.len() > 0 { ARGS[0] } else { "127.0.0.1:9001" };
-let timeout = if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 0.2 };
+let timeout = 0.2;
+let options = #{ mode: "lockstep", on_restart: "resync" };
+let faults = #{};
+let rest = ARGS; rest.remove(0);
+for a in rest {
+    let kv = a.split("=");
+    if kv.len() == 1 {
+        timeout = parse_float(a);
+    } else if kv[0] == "drop" {
+        faults.drop_every = parse_int(kv[1]);
+    } else if kv[0] == "corrupt" {
+        faults.corrupt_every = parse_int(kv[1]);
+    } else if kv[0] == "mode" || kv[0] == "on_restart" {
+        options[kv[0]] = kv[1];
+    } else {
+        throw `unknown option ${a}: use TIMEOUT_S, mode=realtime, drop=N, corrupt=M or on_restart=stop`;
+    }
+}
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 
 let transport = if peer.starts_with("/dev/") || peer.starts_with("COM") {
     #{ transport: "serial", device: peer, baud: 921600 }
+} else if peer.starts_with("tcp:") {
+    #{ transport: "tcp", peer: peer.sub_string(4) }
 } else {
     #{ peer: peer }
 };
 
 let sim = simulation(ac, trim);
-sim.record(["H", "psi", "theta", "phi", "V", "deltae", "deltaa", "deltar", "pz"], 0.1);
-sim.link(transport + #{
+sim.record(["H", "psi", "theta", "phi", "V", "xe", "ye", "deltae", "deltaa", "deltar", "pz"], 0.1);
+sim.link(transport + options + #{
     period: 0.02,
     timeout: timeout,
     on_timeout: "hold",
-    on_restart: "resync",
+    faults: faults,
     record: "hil_udp.hil",
     commands: [
         #{ t: 40.0, kind: "altitude", value: trim.get("H") + 50.0 },

@@ -1,7 +1,7 @@
 //! Helpers of the flight-computer-in-the-loop tests: the stand-in flight computer, the user's
 //! lockstep script, its link report and the flight it must fly.
 
-use crate::{dasmat_bin, run_dasmat, workspace_root, Csv};
+use crate::{dasmat_bin, workspace_root, Csv};
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -24,20 +24,37 @@ pub fn start_sil(extra: &[&str]) -> (Child, String) {
     (child, addr)
 }
 
-/// Runs `scripts/hil_udp_sil.rhai -- ARGS` (peer, then timeout) with its files in `dir`;
-/// returns (exit success, stdout, stderr).
+/// Runs `scripts/hil_udp_sil.rhai -- ARGS` (peer, then timeout and options) with its files in
+/// `dir`; returns (exit success, stdout, stderr).
 pub fn run_hil_script(dir: &Path, args: &[&str]) -> (bool, String, String) {
+    run_hil_script_with(dir, &[], args, false)
+}
+
+/// As [`run_hil_script`], with `flags` for `dasmat run` (such as `--wind 8@270`), and pinned to
+/// the emulator's core with `pin` (see [`crate::qemu::pinned`]).
+pub fn run_hil_script_with(dir: &Path, flags: &[&str], args: &[&str], pin: bool) -> (bool, String, String) {
     let script = workspace_root().join("scripts/hil_udp_sil.rhai");
-    let mut all = vec![
-        "run",
-        script.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        dir.to_str().unwrap(),
-        "--",
-    ];
-    all.extend_from_slice(args);
-    run_dasmat(dir, &all)
+    let mut cmd = if pin {
+        crate::qemu::pinned(dasmat_bin())
+    } else {
+        Command::new(dasmat_bin())
+    };
+    let out = cmd
+        .current_dir(dir)
+        .arg("run")
+        .arg(&script)
+        .args(["--quiet", "--out"])
+        .arg(dir)
+        .args(flags)
+        .arg("--")
+        .args(args)
+        .output()
+        .expect("run dasmat");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 /// One counter of the link report line, "link: 7000 sent, 7000 answered, 0 lost, …".

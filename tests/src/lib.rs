@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 pub mod hil;
+pub mod qemu;
 
 /// The folder `shared/reference/` beside the checkout (or `$DASMAT_REFERENCE`).
 pub fn reference_dir() -> PathBuf {

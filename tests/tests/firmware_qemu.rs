@@ -1,96 +1,20 @@
 //! The example firmware builds for thumbv7em-none-eabihf, boots in qemu-system-arm
-//! (mps2-an386), runs the Beaver f32 model on the emulated Cortex-M4F, and gets the same bits
-//! as the host's f32 model.
+//! (mps2-an386), runs the Beaver f32 model on the emulated Cortex-M4F with the same bits as the
+//! host's f32 model, and flies the simulated Beaver as the flight computer over the emulated
+//! UART (a pseudo-terminal and TCP): calm air, constant wind, and injected faults with a board
+//! reset.
 
 use dasmat_core::aircraft::beaver::{beaver, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
-use dasmat_tests::hil::{assert_holds_and_captures, run_hil_script, start_sil};
-use dasmat_tests::{have_program, scratch_dir, skip_or_fail, workspace_root, Csv};
-use std::io::Read;
-use std::path::PathBuf;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use dasmat_tests::hil::{assert_holds_and_captures, link_stat as stat, run_hil_script, run_hil_script_with, start_sil};
+use dasmat_tests::qemu::{cargo_build_firmware, firmware, firmware_available, free_port, Qemu, Serial};
+use dasmat_tests::{run_dasmat, scratch_dir, Csv};
+use std::sync::Mutex;
+use std::time::Duration;
 
-const TARGET: &str = "thumbv7em-none-eabihf";
-
-fn target_installed() -> bool {
-    let sysroot = Command::new("rustc")
-        .args(["--print", "sysroot"])
-        .output()
-        .ok()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
-    sysroot.is_some_and(|s| PathBuf::from(s).join("lib/rustlib").join(TARGET).is_dir())
-}
-
-/// Builds the firmware (release) into `firmware-example/<target_dir>` with extra cargo
-/// arguments; returns the build's output. Builds with different features use different target
-/// folders, so that tests running side by side never overwrite each other's ELF files.
-fn cargo_build_firmware(target_dir: &str, extra: &[&str]) -> std::process::Output {
-    let dir = workspace_root().join("firmware-example");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    Command::new(cargo)
-        .current_dir(&dir)
-        .args(["build", "--release", "--target", TARGET, "--target-dir"])
-        .arg(dir.join(target_dir))
-        .args(extra)
-        .env_remove("CARGO_TARGET_DIR")
-        .output()
-        .expect("run cargo")
-}
-
-/// Builds the firmware (release) and returns the ELF path.
-fn build_firmware() -> PathBuf {
-    let out = cargo_build_firmware("target", &[]);
-    assert!(
-        out.status.success(),
-        "firmware build failed:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    workspace_root()
-        .join("firmware-example/target")
-        .join(TARGET)
-        .join("release/step_check")
-}
-
-/// Boots `elf` in QEMU and returns what UART0 printed; ends QEMU after `limit`.
-fn run_qemu(elf: &PathBuf, limit: Duration) -> (String, Option<i32>) {
-    let mut child = Command::new("qemu-system-arm")
-        .args([
-            "-M",
-            "mps2-an386",
-            "-display",
-            "none",
-            "-monitor",
-            "none",
-            "-serial",
-            "stdio",
-        ])
-        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
-        .arg(elf)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start qemu-system-arm");
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().expect("wait for qemu") {
-            break s.code();
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    let mut text = String::new();
-    if let Some(mut o) = child.stdout.take() {
-        let _ = o.read_to_string(&mut text);
-    }
-    (text, status)
-}
+/// One emulated flight at a time: the flights share one pinned core.
+static FLIGHT: Mutex<()> = Mutex::new(());
 
 fn parse_bits(text: &str, key: &str) -> Vec<f32> {
     let line = text
@@ -103,20 +27,42 @@ fn parse_bits(text: &str, key: &str) -> Vec<f32> {
         .collect()
 }
 
+/// The benchmark line of `step_check`: (steps, SysTick ticks at 25 MHz).
+fn rk4_bench(text: &str) -> (f64, f64) {
+    let w: Vec<&str> = text
+        .lines()
+        .find(|l| l.starts_with("rk4_bench "))
+        .unwrap_or_else(|| panic!("no rk4_bench line in:\n{text}"))
+        .split_whitespace()
+        .collect();
+    (w[2].parse().unwrap(), w[4].parse().unwrap())
+}
+
 #[test]
 fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
-    if !target_installed() {
-        return skip_or_fail(&format!(
-            "Rust target {TARGET} not installed (rustup target add {TARGET})"
-        ));
+    if !firmware_available(true) {
+        return;
     }
-    if !have_program("qemu-system-arm") {
-        return skip_or_fail("qemu-system-arm not found (apt-get install qemu-system-arm)");
-    }
-    let elf = build_firmware();
-    let (text, status) = run_qemu(&elf, Duration::from_secs(60));
+    let (status, text) = Qemu::boot(&firmware("step_check"), Serial::Stdio, false).finish(Duration::from_secs(60));
     assert_eq!(status, Some(0), "firmware did not exit cleanly; it printed:\n{text}");
     assert!(text.contains("dasmat-firmware: ok"), "{text}");
+    // Under `-icount shift=0` a SysTick tick (25 MHz) is 40 guest instructions.
+    let (icount_status, icount_text) =
+        Qemu::boot(&firmware("step_check"), Serial::Stdio, true).finish(Duration::from_secs(60));
+    assert_eq!(icount_status, Some(0), "{icount_text}");
+    let (steps, ticks) = rk4_bench(&text);
+    let (isteps, iticks) = rk4_bench(&icount_text);
+    let instructions = iticks * 40.0 / isteps;
+    println!(
+        "firmware: Beaver f32 RK4 step = {instructions:.0} guest instructions (QEMU -icount shift=0); {:.0} steps/s under QEMU (wall-clock proxy)",
+        steps / (ticks / 25e6)
+    );
+    // The model runs in hardware f32: software f64 would cost 17–28 times as many instructions
+    // (about 130 k for a 12-state linear model alone).
+    assert!(
+        (5_000.0..150_000.0).contains(&instructions),
+        "{instructions} instructions per RK4 step"
+    );
 
     // The same computation on the host, in f32.
     let ac = beaver::<f32>();
@@ -162,10 +108,8 @@ fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
 
 #[test]
 fn no_panic_path_is_reachable_from_the_firmware() {
-    if !target_installed() {
-        return skip_or_fail(&format!(
-            "Rust target {TARGET} not installed (rustup target add {TARGET})"
-        ));
+    if !firmware_available(false) {
+        return;
     }
     // With `prove-no-panic` the panic handler references an undefined symbol: the link of both
     // firmware binaries succeeds only if the optimiser proved every panic in the model, the
@@ -182,80 +126,33 @@ fn no_panic_path_is_reachable_from_the_firmware() {
     );
 }
 
-/// Boots the flight-computer firmware in QEMU with UART0 on a pseudo-terminal; returns QEMU
-/// and the terminal's path.
-fn boot_flight_computer() -> (std::process::Child, String) {
-    let elf = workspace_root()
-        .join("firmware-example/target")
-        .join(TARGET)
-        .join("release/flight_computer");
-    let mut child = Command::new("qemu-system-arm")
-        .args([
-            "-M",
-            "mps2-an386",
-            "-display",
-            "none",
-            "-monitor",
-            "none",
-            "-serial",
-            "pty",
-        ])
-        .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
-        .arg(&elf)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::inherit())
-        .spawn()
-        .expect("start qemu-system-arm");
-    // QEMU names the terminal on stdout: "char device redirected to /dev/pts/N (label serial0)".
-    let mut reader = std::io::BufReader::new(child.stdout.take().unwrap());
-    let mut line = String::new();
-    use std::io::BufRead;
-    reader.read_line(&mut line).unwrap();
-    let dev = line
-        .split_whitespace()
-        .find(|w| w.starts_with("/dev/pts/"))
-        .unwrap_or_else(|| panic!("no pty in: {line}"))
-        .to_string();
-    // Keep draining QEMU's stdout so that it never blocks on a full pipe.
-    std::thread::spawn(move || std::io::copy(&mut reader, &mut std::io::sink()));
-    (child, dev)
-}
-
 #[test]
 fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
-    if !target_installed() {
-        return skip_or_fail(&format!(
-            "Rust target {TARGET} not installed (rustup target add {TARGET})"
-        ));
+    if !firmware_available(true) {
+        return;
     }
-    if !have_program("qemu-system-arm") {
-        return skip_or_fail("qemu-system-arm not found (apt-get install qemu-system-arm)");
-    }
-    build_firmware();
-    let (mut qemu, dev) = boot_flight_computer();
+    let _one = FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    let qemu = Qemu::boot(&firmware("flight_computer"), Serial::Pty, false);
+    let dev = qemu.pty.clone().unwrap();
     let dir = scratch_dir("firmware_hil");
     // The user's script, pointed at the emulated UART: a device path selects the serial link.
-    let (ok, out, err) = run_hil_script(&dir, &[&dev, "0.5"]);
-    let start = Instant::now();
-    while qemu.try_wait().unwrap().is_none() && start.elapsed() < Duration::from_secs(10) {
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    let status = qemu.try_wait().unwrap();
-    let _ = qemu.kill();
-    let _ = qemu.wait();
+    let (ok, out, err) = run_hil_script_with(&dir, &[], &[&dev, "0.5"], true);
+    let (status, _) = qemu.finish(Duration::from_secs(10));
     assert!(ok, "{err}");
     println!("{}", out.lines().find(|l| l.starts_with("link:")).unwrap_or(""));
     assert!(
         out.contains("7000 sent, 7000 answered, 0 lost, 0 late, 0 corrupt"),
         "{out}"
     );
-    assert_eq!(
-        status.and_then(|s| s.code()),
-        Some(0),
-        "the firmware ends cleanly on the shutdown command"
+    assert_eq!(status, Some(0), "the firmware ends cleanly on the shutdown command");
+    let csv = Csv::read(&dir.join("hil_udp.csv"));
+    assert_holds_and_captures(&csv);
+    let k40 = csv.column("t").iter().position(|&t| t >= 40.0).unwrap();
+    let ye = csv.column("ye")[k40];
+    assert!(
+        (ye + 26.5).abs() < 1.0,
+        "calm air: only the trim sideslip's drift, ye {ye} m"
     );
-    assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
     // The autopilot is the same f32 code on the Cortex-M4F as in the host's stand-in: the
     // emulated flight computer's trajectory equals the stand-in's bit for bit.
     let (mut sil, addr) = start_sil(&[]);
@@ -266,5 +163,117 @@ fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
     assert_eq!(
         std::fs::read(sil_dir.join("hil_udp.csv")).unwrap(),
         std::fs::read(dir.join("hil_udp.csv")).unwrap()
+    );
+}
+
+#[test]
+fn firmware_flies_in_a_constant_wind_over_tcp_and_the_replay_is_exact() {
+    if !firmware_available(true) {
+        return;
+    }
+    let _one = FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    let port = free_port();
+    let qemu = Qemu::boot(&firmware("flight_computer"), Serial::Tcp(port), false);
+    let dir = scratch_dir("firmware_hil_wind");
+    // 8 m/s from the west: a crosswind on the initial northerly heading.
+    let peer = format!("tcp:127.0.0.1:{port}");
+    let (ok, out, err) = run_hil_script_with(&dir, &["--wind", "8@270"], &[&peer, "0.5"], true);
+    let (status, _) = qemu.finish(Duration::from_secs(10));
+    assert!(ok, "{err}");
+    println!("{}", out.lines().find(|l| l.starts_with("link:")).unwrap_or(""));
+    assert_eq!(
+        (
+            stat(&out, "sent"),
+            stat(&out, "answered"),
+            stat(&out, "lost"),
+            stat(&out, "corrupt")
+        ),
+        (7000, 7000, 0, 0),
+        "{out}"
+    );
+    assert_eq!(status, Some(0));
+    let csv = Csv::read(&dir.join("hil_udp.csv"));
+    assert_holds_and_captures(&csv);
+    // The wind is really there: holding a northerly heading, the aircraft drifts east with the
+    // air mass at 8 m/s, 320 m by 40 s (less the 26 m its trim sideslip of -0.84° makes it
+    // drift west in calm air too).
+    let k40 = csv.column("t").iter().position(|&t| t >= 40.0).unwrap();
+    let ye = csv.column("ye")[k40];
+    assert!((ye - 320.0 + 26.5).abs() < 1.0, "ye {ye} m at 40 s");
+    let replay = dir.join("replay.csv");
+    let (ok, _, err) = run_dasmat(
+        &dir,
+        &[
+            "replay",
+            dir.join("hil_udp.hil").to_str().unwrap(),
+            "-o",
+            replay.to_str().unwrap(),
+        ],
+    );
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(&replay).unwrap(),
+        std::fs::read(dir.join("hil_udp.csv")).unwrap(),
+        "the replay of the firmware session is bit for bit"
+    );
+}
+
+#[test]
+fn firmware_flight_with_injected_faults_and_a_board_reset_completes_with_them_counted() {
+    if !firmware_available(true) {
+        return;
+    }
+    let _one = FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    let qemu = Qemu::boot(&firmware("flight_computer"), Serial::Pty, false);
+    let dev = qemu.pty.clone().unwrap();
+    let dir = scratch_dir("firmware_hil_faults");
+    // The simulator drops every 1000th and corrupts every 500th sensor frame it sends; a few
+    // seconds in, the board is reset (a new boot, so a new session id).
+    let run = {
+        let dir = dir.clone();
+        std::thread::spawn(move || run_hil_script_with(&dir, &[], &[&dev, "0.2", "drop=1000", "corrupt=500"], true))
+    };
+    std::thread::sleep(Duration::from_secs(5));
+    assert!(!run.is_finished(), "the run ended before the reset");
+    qemu.reset();
+    let (ok, out, err) = run.join().unwrap();
+    let (status, _) = qemu.finish(Duration::from_secs(10));
+    assert!(ok, "{err}");
+    println!("{}", out.lines().find(|l| l.starts_with("link:")).unwrap_or(""));
+    let injected = |what: &str| -> u64 {
+        let part = out.split("injected: ").nth(1).unwrap_or("");
+        let part = part.split(what).next().unwrap_or("");
+        part.split_whitespace()
+            .rev()
+            .find_map(|w| w.parse().ok())
+            .unwrap_or_else(|| panic!("{what} in {out}"))
+    };
+    // Every 1000th frame is dropped; of every 500th, those not dropped are corrupted.
+    let (drops, corruptions) = (injected(" sensor frames dropped"), injected(" corrupted"));
+    assert!(drops >= 6 && corruptions >= 6, "{out}");
+    assert_eq!(stat(&out, "restarts"), 1, "{out}");
+    // Every dropped or corrupted sensor frame went unanswered (the firmware discards a frame
+    // whose CRC fails), and so did the frames sent while the board was rebooting.
+    assert!(stat(&out, "lost") >= drops + corruptions, "{out}");
+    // The firmware counted the corrupted frames it saw since its reboot.
+    let peer = out.split("the flight computer received").nth(1).unwrap_or("");
+    let fc_corrupt: u64 = peer
+        .split(',')
+        .nth(1)
+        .and_then(|p| p.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no flight-computer counters in {out}"));
+    assert!(fc_corrupt >= 1, "{out}");
+    assert_eq!(status, Some(0));
+    // Resynchronised, the flight computer still captured the commanded altitude and heading.
+    let csv = Csv::read(&dir.join("hil_udp.csv"));
+    let (t, h, psi) = (csv.column("t"), csv.column("H"), csv.column("psi"));
+    let last = t.len() - 1;
+    assert!(t[last] > 139.0);
+    assert!((h[last] - 1878.8).abs() < 3.0, "H {}", h[last]);
+    assert!(
+        (psi[last].to_degrees() - 30.0).abs() < 3.0,
+        "psi {}",
+        psi[last].to_degrees()
     );
 }

@@ -138,7 +138,14 @@ impl FcSession {
                 });
                 self.send(h.step, h.time, &reply, out)
             }
-            Message::Status(_) | Message::Actuator(_) => 0,
+            // The simulator's status (about once a second): answer with this side's counters,
+            // so that faults the flight computer saw reach the simulator's report.
+            Message::Status(_) => {
+                let mut c = self.decoder.counters;
+                c.sent = self.seq.wrapping_add(1);
+                self.send(h.step, h.time, &Message::Status(c), out)
+            }
+            Message::Actuator(_) => 0,
         };
         if n == 0 {
             Reply::None

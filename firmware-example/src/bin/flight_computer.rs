@@ -1,16 +1,15 @@
 //! The example flight computer: the link session and the f32 autopilot of `dasmat-core` on the
-//! Cortex-M4F, talking over UART0. The hardware edge is this file and `uart.rs`; everything else
-//! is the same portable code the software-in-the-loop process runs.
+//! Cortex-M4F, talking over UART0. The hardware edge is this file and the crate's `uart` and
+//! `boot` modules; everything else is the same portable code the software-in-the-loop process
+//! runs. Received bytes come in by interrupt; between frames the core sleeps (WFI).
 #![no_std]
 #![no_main]
 
-#[path = "../uart.rs"]
-mod uart;
-
-use cortex_m_rt::entry;
+use cortex_m_rt::{entry, exception};
 use cortex_m_semihosting::debug;
 use dasmat_core::fc::{FcSession, Gains, Reply};
 use dasmat_core::link::MAX_WIRE;
+use dasmat_firmware_example::{boot, uart};
 #[cfg(feature = "panic-halt")]
 use panic_halt as _;
 
@@ -25,20 +24,39 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
     unsafe { dasmat_core_code_reachable_from_main_can_panic() }
 }
 
-/// A session id that differs from boot to boot would come from a hardware RNG or a counter in
-/// non-volatile memory; under QEMU the cycle counter at start-up is the same every boot, so the
-/// id mixes in a build-time constant only. The simulator still notices a restart: a restarted
-/// session answers sensor frames with a handshake until it gets the trim again.
-const SESSION: u32 = 0xDA5A_F1C0;
+/// Every interrupt without a handler of its own: UART0's receive interrupt is IRQ 0.
+#[exception]
+unsafe fn DefaultHandler(irqn: i16) {
+    if irqn == 0 {
+        uart::on_rx_interrupt();
+    }
+}
+
+/// The next received byte; sleeps until one comes. Interrupts are masked between the check and
+/// the WFI, so a byte arriving in between still wakes the core (WFI wakes on a pending
+/// interrupt even when it is masked) and is never left waiting for the next one.
+fn next_byte() -> u8 {
+    loop {
+        if let Some(b) = uart::RX.pop() {
+            return b;
+        }
+        cortex_m::interrupt::free(|_| {
+            if uart::RX.is_empty() {
+                cortex_m::asm::wfi();
+            }
+        });
+    }
+}
 
 #[entry]
 fn main() -> ! {
+    let session = boot::session_id(boot::count_boot());
     let mut uart = uart::Uart::uart0();
-    uart.enable_rx();
-    let mut fc = FcSession::new(SESSION, 0.02, Gains::default());
+    uart.enable_rx_interrupt();
+    let mut fc = FcSession::new(session, 0.02, Gains::default());
     let mut out = [0u8; MAX_WIRE];
     loop {
-        let Some(byte) = uart.read_byte() else { continue };
+        let byte = next_byte();
         let Some(Ok((h, m))) = fc.decoder.push(byte) else {
             continue;
         };
@@ -47,6 +65,9 @@ fn main() -> ! {
             Reply::Send(n) => uart.write_all(out.get(..n).unwrap_or(&[])),
             Reply::SendAndStop(n) => {
                 uart.write_all(out.get(..n).unwrap_or(&[]));
+                // Give the acknowledgement time to leave before the board stops (about 10 ms
+                // at 25 MHz; under QEMU, exiting drops what the host has not read yet).
+                cortex_m::asm::delay(250_000);
                 debug::exit(debug::EXIT_SUCCESS);
             }
         }

@@ -3,13 +3,13 @@
 //!
 //! For now it evaluates the Beaver's derivatives and takes one RK4 step from FDC's 45 m/s,
 //! 6000 ft trim, printing the results with their f32 bit patterns so the host can compare them
-//! with its own f32 run bit for bit. Then it ends the emulation through semihosting.
+//! with its own f32 run bit for bit. Then it times `BENCH_STEPS` more RK4 steps with SysTick
+//! (the core clock, 25 MHz) and prints the total ticks: without `-icount` that is QEMU's
+//! wall-clock proxy for steps per second; with `-icount shift=0` one instruction is one
+//! nanosecond of guest time, so a tick is 40 instructions. Then it ends the emulation through
+//! semihosting.
 #![no_std]
 #![no_main]
-
-#[path = "../uart.rs"]
-#[allow(dead_code)] // the receive half serves the flight-computer binary
-mod uart;
 
 use core::fmt::Write;
 use cortex_m_rt::entry;
@@ -17,6 +17,7 @@ use cortex_m_semihosting::debug;
 use dasmat_core::aircraft::beaver::{beaver, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
+use dasmat_firmware_example::uart;
 #[cfg(feature = "panic-halt")]
 use panic_halt as _;
 
@@ -48,6 +49,28 @@ const X0: [f32; NX] = [
 ];
 const U0: [f32; 6] = [-0.042_522_08, 0.009_141_45, -0.045_971_38, 0.0, 1800.0, 21.071_626];
 
+/// RK4 steps timed for the benchmark line.
+const BENCH_STEPS: u32 = 200;
+
+/// SysTick's 24-bit down-counter, free running at the core clock.
+fn start_systick() -> Option<cortex_m::peripheral::SYST> {
+    use cortex_m::peripheral::syst::SystClkSource;
+    let mut syst = cortex_m::Peripherals::take()?.SYST;
+    syst.set_clock_source(SystClkSource::Core);
+    syst.set_reload(0x00FF_FFFF);
+    syst.clear_current();
+    syst.enable_counter();
+    Some(syst)
+}
+
+/// Ticks of `f` by SysTick (correct while one call takes under 2^24 ticks, 0.67 s at 25 MHz).
+fn ticks(f: &mut impl FnMut()) -> u32 {
+    let a = cortex_m::peripheral::SYST::get_current();
+    f();
+    let b = cortex_m::peripheral::SYST::get_current();
+    a.wrapping_sub(b) & 0x00FF_FFFF
+}
+
 #[entry]
 fn main() -> ! {
     let mut out = uart::Uart::uart0();
@@ -70,6 +93,27 @@ fn main() -> ! {
                 (x1[0] * 1000.0) as i32,
                 (x1[11] * 1000.0) as i32
             );
+            // The benchmark: a warm-up step (QEMU translates the code once), then the timed ones.
+            if start_systick().is_some() {
+                let mut x = x1;
+                let mut t = 0.01f32;
+                let mut failed = false;
+                let mut step = || match rk4_step(&mut f, t, &x, 0.01) {
+                    Ok(n) => {
+                        x = n;
+                        t += 0.01;
+                    }
+                    Err(_) => failed = true,
+                };
+                ticks(&mut step);
+                let mut total = 0u64;
+                for _ in 0..BENCH_STEPS {
+                    total += ticks(&mut step) as u64;
+                }
+                if !failed {
+                    let _ = writeln!(out, "rk4_bench steps {BENCH_STEPS} ticks {total} clock_hz 25000000");
+                }
+            }
             let _ = writeln!(out, "dasmat-firmware: ok");
             debug::exit(debug::EXIT_SUCCESS);
         }

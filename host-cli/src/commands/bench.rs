@@ -236,7 +236,7 @@ fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<f64, String> {
 /// thread of this process), one sensor/actuator exchange every simulation step.
 fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
     use crate::hil::transport::Udp;
-    use crate::hil::{LinkController, RestartPolicy, TimeoutPolicy};
+    use crate::hil::{LinkController, LinkOptions, RestartPolicy, TimeoutPolicy};
     use crate::sim::{simulate, SimSpec};
     let sock = std::net::UdpSocket::bind("127.0.0.1:0").map_err(|e| e.to_string())?;
     let addr = sock.local_addr().map_err(|e| e.to_string())?.to_string();
@@ -260,17 +260,12 @@ fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
         ))
         .map_err(|e| e.to_string())?;
     let udp = Udp::new("127.0.0.1:0", &addr)?;
-    let mut lc = LinkController::new(
-        udp,
-        0.01,
-        Duration::from_millis(200),
-        TimeoutPolicy::Abort,
-        RestartPolicy::Stop,
-        t.u.to_vec(),
-        t.x[7],
-        vec![],
-        None,
-    );
+    let opt = LinkOptions {
+        on_timeout: TimeoutPolicy::Abort,
+        on_restart: RestartPolicy::Stop,
+        ..LinkOptions::lockstep(0.01)
+    };
+    let mut lc = LinkController::new(udp, opt, t.u.to_vec(), t.x[7], vec![], None);
     lc.connect(Duration::from_secs(5))?;
     let mut spec = SimSpec::new(t.x.to_vec(), t.u.to_vec());
     spec.t_end = 20.0;

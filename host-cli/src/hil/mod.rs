@@ -3,24 +3,26 @@
 //! [`LinkController`] is the closed-loop shell's controller when the flight computer is real
 //! (or the emulated firmware, or the software-in-the-loop process): at each control sample it
 //! sends a sensor frame for step k and, in lockstep, waits for the actuator frame that answers k,
-//! with a bounded wait and a policy on timeout (hold the last command, or abort). It handshakes
+//! with a bounded wait and a policy on timeout (hold the last command, or abort); in real time
+//! it paces the samples by the wall clock instead and measures the jitter. It handshakes
 //! (protocol version and schema hash), sends the trim and the scenario's commands, notices a
 //! restart of the flight computer (its session id changes) and resynchronises or stops, counts
 //! everything and measures the round-trip latency; it can record every frame and every applied
 //! command, and [`replay`] re-runs a recorded session bit for bit.
 
 pub mod record;
+pub mod stats;
 pub mod transport;
 
 use crate::sim::ClosureController;
 use dasmat_core::fc::sensor_frame;
 use dasmat_core::fc::session::command;
 use dasmat_core::link::{
-    encode, schema_hash, Command, Counters, Decoder, Handshake, Header, Message, MAX_ACTUATORS, MAX_WIRE,
-    PROTOCOL_VERSION,
+    encode, schema_hash, Command, Decoder, Handshake, Header, Message, MAX_ACTUATORS, MAX_WIRE, PROTOCOL_VERSION,
 };
 use dasmat_core::outputs::Outputs;
 use record::Recorder;
+pub use stats::LinkStats;
 use std::time::{Duration, Instant};
 use transport::Transport;
 
@@ -42,55 +44,55 @@ pub enum RestartPolicy {
     Stop,
 }
 
-/// Link statistics.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct LinkStats {
-    /// Sensor frames sent.
-    pub sent: u64,
-    /// Actuator frames received in time.
-    pub received: u64,
-    /// Control samples without an answer in time.
-    pub lost: u64,
-    /// Actuator frames that came after their sample was given up.
-    pub late: u64,
-    /// The decoder's counters (corrupt frames, resynchronisations …).
-    pub decoder: Counters,
-    /// Flight-computer restarts noticed.
-    pub restarts: u64,
-    /// Round-trip times (s), one per answered sample.
-    pub latencies: Vec<f64>,
+/// How the samples are paced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pacing {
+    /// The simulation waits for each answer (as fast as the flight computer answers).
+    Lockstep,
+    /// Sample k leaves at k·period of wall-clock time after the first; an answer that misses
+    /// the next sample's start is given up (held) and counted late when it comes.
+    RealTime,
 }
 
-impl LinkStats {
-    /// The latency quantile q ∈ [0, 1] (s).
-    pub fn latency(&self, q: f64) -> f64 {
-        if self.latencies.is_empty() {
-            return f64::NAN;
+/// Faults the simulator injects into the sensor frames it sends, to test how the flight
+/// computer and the link cope: every Nth frame not sent, every Mth sent with a byte flipped.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Faults {
+    /// Drop every Nth sensor frame (0: never).
+    pub drop_every: u64,
+    /// Corrupt one byte of every Mth sensor frame (0: never).
+    pub corrupt_every: u64,
+}
+
+/// How a link runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkOptions {
+    /// Control period (s).
+    pub period: f64,
+    /// The longest wait for an answer.
+    pub timeout: Duration,
+    /// What to do when it does not come.
+    pub on_timeout: TimeoutPolicy,
+    /// What to do when the flight computer restarts.
+    pub on_restart: RestartPolicy,
+    /// Lockstep or real time.
+    pub pacing: Pacing,
+    /// Injected faults.
+    pub faults: Faults,
+}
+
+impl LinkOptions {
+    /// Lockstep at `period` with a 200 ms timeout, holding on timeout, resynchronising after a
+    /// restart, no faults.
+    pub fn lockstep(period: f64) -> Self {
+        Self {
+            period,
+            timeout: Duration::from_millis(200),
+            on_timeout: TimeoutPolicy::Hold,
+            on_restart: RestartPolicy::Resync,
+            pacing: Pacing::Lockstep,
+            faults: Faults::default(),
         }
-        let mut v = self.latencies.clone();
-        v.sort_by(f64::total_cmp);
-        v[((v.len() - 1) as f64 * q).round() as usize]
-    }
-    /// Corrupt frames: CRC, COBS, oversize and malformed.
-    pub fn corrupt(&self) -> u64 {
-        let c = &self.decoder;
-        (c.crc_errors + c.cobs_errors + c.oversize + c.malformed) as u64
-    }
-    /// A one-paragraph report.
-    pub fn report(&self) -> String {
-        format!(
-            "link: {} sent, {} answered, {} lost, {} late, {} corrupt, {} resynchronisations, {} restarts; round trip p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms",
-            self.sent,
-            self.received,
-            self.lost,
-            self.late,
-            self.corrupt(),
-            self.decoder.resyncs,
-            self.restarts,
-            1e3 * self.latency(0.5),
-            1e3 * self.latency(0.99),
-            1e3 * self.latency(1.0)
-        )
     }
 }
 
@@ -106,10 +108,7 @@ pub struct Scheduled {
 /// The simulator's side of the link, as a controller of the closed-loop shell.
 pub struct LinkController<T: Transport> {
     transport: T,
-    period: f64,
-    timeout: Duration,
-    policy: TimeoutPolicy,
-    restart: RestartPolicy,
+    opt: LinkOptions,
     session: u32,
     seq: u32,
     peer: Option<u32>,
@@ -119,21 +118,21 @@ pub struct LinkController<T: Transport> {
     schedule: Vec<Scheduled>,
     next: usize,
     held: Vec<f64>,
+    /// Sensor frames offered to the transport (for fault injection).
+    offered: u64,
+    /// Real time: the wall-clock instant of simulation time `epoch.1`.
+    epoch: Option<(Instant, f64)>,
     /// Statistics.
     pub stats: LinkStats,
     recorder: Option<Recorder>,
 }
 
 impl<T: Transport> LinkController<T> {
-    /// A controller over `transport`, sampling every `period` s, waiting `timeout` for each
-    /// answer; `trim` are the trim controls, `theta_trim` the trim pitch attitude.
-    #[allow(clippy::too_many_arguments)]
+    /// A controller over `transport`, run as `opt` says; `trim` are the trim controls,
+    /// `theta_trim` the trim pitch attitude, `schedule` the scenario's commands.
     pub fn new(
         transport: T,
-        period: f64,
-        timeout: Duration,
-        policy: TimeoutPolicy,
-        restart: RestartPolicy,
+        opt: LinkOptions,
         trim: Vec<f64>,
         theta_trim: f64,
         schedule: Vec<Scheduled>,
@@ -148,10 +147,7 @@ impl<T: Transport> LinkController<T> {
         let n = trim.len();
         Self {
             transport,
-            period,
-            timeout,
-            policy,
-            restart,
+            opt,
             session,
             seq: 0,
             peer: None,
@@ -161,6 +157,8 @@ impl<T: Transport> LinkController<T> {
             schedule,
             next: 0,
             held: vec![0.0; n],
+            offered: 0,
+            epoch: None,
             stats: LinkStats::default(),
             recorder,
         }
@@ -176,6 +174,20 @@ impl<T: Transport> LinkController<T> {
         };
         let mut buf = [0u8; MAX_WIRE];
         let n = encode(&h, m, &mut buf).map_err(|e| format!("link: cannot encode a frame: {e}"))?;
+        if let Message::Sensor(_) = m {
+            self.offered += 1;
+            let f = self.opt.faults;
+            if f.drop_every > 0 && self.offered % f.drop_every == 0 {
+                self.stats.injected_drops += 1;
+                return Ok(());
+            }
+            if f.corrupt_every > 0 && self.offered % f.corrupt_every == 0 {
+                // A byte in the payload, changed to a value that is not the delimiter.
+                let b = &mut buf[n / 2];
+                *b = if *b == 0x55 { 0xAA } else { *b ^ 0x55 };
+                self.stats.injected_corruptions += 1;
+            }
+        }
         if let Some(r) = self.recorder.as_mut() {
             r.frame(0, time, &buf[..n])?;
         }
@@ -216,6 +228,9 @@ impl<T: Transport> LinkController<T> {
                     if h.session != p && found.is_none() {
                         return Err(format!("restart:{}", h.session));
                     }
+                }
+                if let Message::Status(c) = m {
+                    self.stats.peer = Some(c);
                 }
                 if found.is_none() && want(&h, &m, &mut self.stats) {
                     found = Some((h, m));
@@ -302,15 +317,69 @@ impl<T: Transport> LinkController<T> {
 
     /// Ends the session: asks the flight computer to stop and waits for its acknowledgement.
     pub fn shutdown(&mut self) -> Result<(), String> {
+        self.exchange_status(0.0)?;
         let c = Command {
             kind: command::SHUTDOWN,
             ..Default::default()
         };
-        self.command(&c, 0.0)?;
+        match self.command(&c, 0.0) {
+            // A flight computer that stops as asked may close the line before its
+            // acknowledgement is read (an emulator exiting closes its pseudo-terminal).
+            Err(e) if e.starts_with("link: receive failed") && self.closed_after_shutdown() => {}
+            other => other?,
+        }
         if let Some(r) = self.recorder.as_mut() {
             r.finish()?;
         }
         Ok(())
+    }
+
+    /// Whether the transport now reports the far end gone (after a shutdown was sent).
+    fn closed_after_shutdown(&mut self) -> bool {
+        let mut buf = [0u8; 64];
+        self.transport.recv(&mut buf, Duration::from_millis(1)).is_err()
+    }
+
+    /// Sends this side's counters and waits (briefly) for the flight computer's.
+    fn exchange_status(&mut self, time: f64) -> Result<(), String> {
+        for _ in 0..3 {
+            let mut c = self.stats.decoder;
+            c.sent = self.seq.wrapping_add(1);
+            self.send(0, time, &Message::Status(c))?;
+            let got = self.wait(Duration::from_millis(300), time, |_, m, _| {
+                matches!(m, Message::Status(_))
+            })?;
+            if got.is_some() {
+                return Ok(());
+            }
+        }
+        Ok(())
+    }
+
+    /// Real time: sleeps until sample `t` is due; returns how long there is for its answer.
+    fn pace(&mut self, t: f64) -> Duration {
+        let (t0, s0) = *self.epoch.get_or_insert((Instant::now(), t));
+        let due = t0 + Duration::from_secs_f64((t - s0).max(0.0));
+        let next = due + Duration::from_secs_f64(self.opt.period);
+        // Sleep to within a millisecond of the start, then spin: sleeps overshoot.
+        loop {
+            let now = Instant::now();
+            if now >= due {
+                break;
+            }
+            let left = due - now;
+            if left > Duration::from_millis(1) {
+                std::thread::sleep(left - Duration::from_millis(1));
+            } else {
+                std::hint::spin_loop();
+            }
+        }
+        let now = Instant::now();
+        self.stats.jitter.push((now - due).as_secs_f64());
+        if now >= next {
+            self.stats.overruns += 1;
+        }
+        next.saturating_duration_since(now).min(self.opt.timeout)
     }
 
     fn sample(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
@@ -319,19 +388,37 @@ impl<T: Transport> LinkController<T> {
             self.command(&c, t)?;
             self.next += 1;
         }
-        let step = (t / self.period).round() as u64;
+        let step = (t / self.opt.period).round() as u64;
+        // About once a second, counters both ways (the flight computer's answer comes in
+        // with the next frames).
+        let per_second = (1.0 / self.opt.period).round().max(1.0) as u64;
+        if step > 0 && step % per_second == 0 {
+            let mut c = self.stats.decoder;
+            c.sent = self.seq.wrapping_add(1);
+            self.send(step, t, &Message::Status(c))?;
+        }
         let frame = sensor_frame(outputs);
+        let timeout = match self.opt.pacing {
+            Pacing::Lockstep => self.opt.timeout,
+            Pacing::RealTime => self.pace(t),
+        };
         let sent_at = Instant::now();
         self.send(step, t, &Message::Sensor(frame))?;
         self.stats.sent += 1;
-        let got = self.wait(self.timeout, t, |_, m, stats| match m {
+        let got = self.wait(timeout, t, |h, m, stats| match m {
             Message::Actuator(a) if a.echo_step == step => true,
             Message::Actuator(a) if a.echo_step < step => {
                 stats.late += 1;
                 false
             }
+            // A handshake answering this very frame: the flight computer lost its set-up
+            // (it restarted, even if its session id did not change).
+            Message::Handshake(_) => h.step == step,
             _ => false,
         })?;
+        if let Some((h, Message::Handshake(_))) = got {
+            return Err(format!("restart:{}", h.session));
+        }
         match got {
             Some((_, Message::Actuator(a))) => {
                 self.stats.received += 1;
@@ -344,10 +431,10 @@ impl<T: Transport> LinkController<T> {
             }
             _ => {
                 self.stats.lost += 1;
-                if self.policy == TimeoutPolicy::Abort {
+                if self.opt.on_timeout == TimeoutPolicy::Abort {
                     return Err(format!(
                         "link: no actuator frame for step {step} within {:.0} ms (timeout policy: abort); {}",
-                        1e3 * self.timeout.as_secs_f64(),
+                        1e3 * timeout.as_secs_f64(),
                         self.stats.report()
                     ));
                 }
@@ -363,13 +450,13 @@ impl<T: Transport> LinkController<T> {
 
 impl<T: Transport> ClosureController for LinkController<T> {
     fn period(&self) -> f64 {
-        self.period
+        self.opt.period
     }
     fn call(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
         match self.sample(t, outputs, dev) {
             Err(e) if e.starts_with("restart:") => {
                 self.stats.restarts += 1;
-                match self.restart {
+                match self.opt.on_restart {
                     RestartPolicy::Stop => Err(format!(
                         "link: the flight computer restarted (new session {}); stopping as asked",
                         &e[8..]
@@ -378,6 +465,7 @@ impl<T: Transport> ClosureController for LinkController<T> {
                         // A restarted flight computer knows nothing: trim, then the scenario's
                         // commands so far, in order.
                         self.connect(Duration::from_secs(10))?;
+                        self.epoch = None;
                         for i in 0..self.next {
                             let c = self.schedule[i].command;
                             self.command(&c, t)?;

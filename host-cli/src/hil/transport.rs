@@ -1,5 +1,5 @@
-//! Byte transports for the link: UDP datagrams (one frame each) and serial ports (a byte
-//! stream; the decoder finds the frames).
+//! Byte transports for the link: UDP datagrams (one frame each), and the byte streams of serial
+//! ports and TCP connections (the decoder finds the frames).
 
 use std::io::{self, Read, Write};
 use std::net::UdpSocket;
@@ -132,6 +132,69 @@ impl Transport for Serial {
             Ok(n) => Ok(Some(n)),
             Err(e) if e.kind() == io::ErrorKind::TimedOut || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
             Err(e) => Err(io::Error::new(e.kind(), format!("{}: {e} (unplugged?)", self.device))),
+        }
+    }
+}
+
+/// A TCP connection to the flight computer (for instance QEMU's
+/// `-serial tcp:127.0.0.1:PORT,server=on,wait=off,nodelay=on`), with Nagle's algorithm off.
+pub struct Tcp {
+    stream: std::net::TcpStream,
+    addr: String,
+}
+
+impl Tcp {
+    /// Connects to `addr` (`host:port`), trying again for up to `patience` while nothing listens
+    /// there yet (a flight computer still starting).
+    pub fn connect(addr: &str, patience: Duration) -> Result<Self, String> {
+        use std::net::ToSocketAddrs;
+        let target = addr
+            .to_socket_addrs()
+            .map_err(|e| format!("tcp: bad address {addr}: {e} (use host:port)"))?
+            .next()
+            .ok_or(format!("tcp: {addr} resolves to no address"))?;
+        let start = std::time::Instant::now();
+        let stream = loop {
+            match std::net::TcpStream::connect_timeout(&target, Duration::from_secs(1)) {
+                Ok(s) => break s,
+                Err(e) if start.elapsed() < patience => {
+                    let _ = e;
+                    std::thread::sleep(Duration::from_millis(100));
+                }
+                Err(e) => {
+                    return Err(format!(
+                        "tcp: cannot connect to {addr}: {e} (is the flight computer listening there?)"
+                    ))
+                }
+            }
+        };
+        stream
+            .set_nodelay(true)
+            .map_err(|e| format!("tcp: cannot turn Nagle off on {addr}: {e}"))?;
+        Ok(Self {
+            stream,
+            addr: addr.to_string(),
+        })
+    }
+}
+
+impl Transport for Tcp {
+    fn send(&mut self, bytes: &[u8]) -> io::Result<()> {
+        self.stream
+            .write_all(bytes)
+            .map_err(|e| io::Error::new(e.kind(), format!("{}: {e}", self.addr)))
+    }
+    fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>> {
+        self.stream
+            .set_read_timeout(Some(timeout.max(Duration::from_micros(100))))?;
+        match self.stream.read(buf) {
+            Ok(0) => Err(io::Error::new(
+                io::ErrorKind::BrokenPipe,
+                format!("{}: the flight computer closed the connection", self.addr),
+            )),
+            Ok(n) => Ok(Some(n)),
+            Err(e) if e.kind() == io::ErrorKind::TimedOut || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
+            Err(e) => Err(io::Error::new(e.kind(), format!("{}: {e}", self.addr))),
         }
     }
 }

@@ -33,32 +33,7 @@ pub struct SimH {
     /// A closure controller: period and function.
     pub closure: Option<(f64, FnPtr)>,
     /// A flight computer on a link.
-    pub link: Option<LinkSpec>,
-}
-
-/// How to reach a flight computer.
-#[derive(Clone, Debug)]
-pub struct LinkSpec {
-    /// Local address (host:port), for UDP.
-    pub bind: String,
-    /// The flight computer's address (UDP host:port), or its serial device.
-    pub peer: String,
-    /// A serial port at this baud rate instead of UDP.
-    pub serial_baud: Option<u32>,
-    /// Control period (s).
-    pub period: f64,
-    /// Wait for each answer (s).
-    pub timeout: f64,
-    /// Timeout policy.
-    pub on_timeout: crate::hil::TimeoutPolicy,
-    /// Restart policy.
-    pub on_restart: crate::hil::RestartPolicy,
-    /// Recording file, if any.
-    pub record: Option<String>,
-    /// Scenario commands.
-    pub commands: Vec<crate::hil::Scheduled>,
-    /// How long to try the handshake (s).
-    pub handshake_timeout: f64,
+    pub link: Option<super::api_link::LinkSpec>,
 }
 
 /// A chain of blocks.
@@ -191,7 +166,7 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
         let spec = lift(resolved(ac, &sim))?;
         let progress = |f: f64| pb.set_position((f * steps as f64) as u64);
         if let Some(link) = &sim.link {
-            let (rec, stats) = lift(run_link(ctx, ac, &spec, &sim, link, &progress))?;
+            let (rec, stats) = lift(super::api_link::run_link(ctx, ac, &spec, &sim, link, &progress))?;
             link_stats = Some(Arc::new(stats));
             rec
         } else {
@@ -211,183 +186,6 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
     });
     pb.finish_and_clear();
     Ok(ResultsH(Arc::new(rec), link_stats))
-}
-
-/// A run with the flight computer on the link as the controller.
-fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
-    ctx: &Context,
-    ac: &A,
-    spec: &SimSpec,
-    sim: &SimH,
-    link: &LinkSpec,
-    progress: &(dyn Fn(f64) + Sync),
-) -> Result<(Recording, crate::hil::LinkStats), String> {
-    use crate::hil::record::{Recorder, RunHeader};
-    use crate::hil::transport::Udp;
-    use crate::hil::LinkController;
-    if spec.controller.is_some() || !spec.inputs.is_empty() {
-        return Err(
-            "link: with a flight computer in the loop the run has no other controller and no open-loop inputs".into(),
-        );
-    }
-    let wind = match spec.wind {
-        dasmat_core::wind::AnyWind::Zero => None,
-        dasmat_core::wind::AnyWind::Constant(w) => {
-            let v = w.velocity();
-            Some(((v.x * v.x + v.y * v.y).sqrt(), (-v.y).atan2(-v.x)))
-        }
-        _ => {
-            return Err(
-                "link: runs with a flight computer support calm air and constant wind (for exact replay)".into(),
-            )
-        }
-    };
-    if spec.turbulence.is_some() {
-        return Err("link: runs with a flight computer do not take turbulence yet".into());
-    }
-    let recorder = match &link.record {
-        Some(f) => Some(Recorder::create(
-            &ctx.output_path(f)?,
-            &RunHeader {
-                aircraft: ac.name().into(),
-                x0: spec.x0.clone(),
-                u0: spec.u0.clone(),
-                dt: spec.dt,
-                period: link.period,
-                wind,
-                record: sim.record.clone(),
-                record_dt: sim.record_dt.max(spec.dt),
-            },
-        )?),
-        None => None,
-    };
-    let udp: Box<dyn crate::hil::transport::Transport> = match link.serial_baud {
-        Some(baud) => Box::new(crate::hil::transport::Serial::new(&link.peer, baud)?),
-        None => Box::new(Udp::new(&link.bind, &link.peer)?),
-    };
-    let theta = spec.x0.get(7).copied().unwrap_or(0.0);
-    let mut lc = LinkController::new(
-        udp,
-        link.period,
-        std::time::Duration::from_secs_f64(link.timeout),
-        link.on_timeout,
-        link.on_restart,
-        spec.u0.clone(),
-        theta,
-        link.commands.clone(),
-        recorder,
-    );
-    lc.connect(std::time::Duration::from_secs_f64(link.handshake_timeout))?;
-    let rec = simulate(ac, spec, Some(&mut lc), progress)?;
-    lc.shutdown()?;
-    Ok((rec, lc.stats.clone()))
-}
-
-fn link_spec(m: &Map) -> R<LinkSpec> {
-    use crate::hil::{RestartPolicy, Scheduled, TimeoutPolicy};
-    use dasmat_core::fc::session::command;
-    use dasmat_core::link::Command;
-    let w = "link";
-    only_keys(
-        m,
-        &[
-            "transport",
-            "bind",
-            "peer",
-            "device",
-            "baud",
-            "period",
-            "timeout",
-            "on_timeout",
-            "on_restart",
-            "record",
-            "commands",
-            "handshake_timeout",
-        ],
-        w,
-    )?;
-    let (peer, serial_baud) = match str_opt(m, "transport", w)?.as_deref() {
-        None | Some("udp") => (
-            str_opt(m, "peer", w)?.ok_or("link: give the flight computer's address, e.g. peer: \"127.0.0.1:9001\"")?,
-            None,
-        ),
-        Some("serial") => {
-            let baud = num_opt(m, "baud", w)?.unwrap_or(921_600.0);
-            if !(1.0..=20_000_000.0).contains(&baud) {
-                return fail("link: baud must be between 1 and 20000000");
-            }
-            (
-                str_opt(m, "device", w)?.ok_or("link: give the serial device, e.g. device: \"/dev/ttyUSB0\"")?,
-                Some(baud as u32),
-            )
-        }
-        Some(o) => return fail(format!("link: transport must be \"udp\" or \"serial\", got \"{o}\"")),
-    };
-    let period = num_opt(m, "period", w)?.unwrap_or(0.02);
-    let timeout = num_opt(m, "timeout", w)?.unwrap_or(0.2);
-    if !(period > 0.0 && timeout > 0.0) {
-        return fail("link: period and timeout must be positive");
-    }
-    let on_timeout = match str_opt(m, "on_timeout", w)?.as_deref() {
-        None | Some("hold") => TimeoutPolicy::Hold,
-        Some("abort") => TimeoutPolicy::Abort,
-        Some(o) => return fail(format!("link: on_timeout must be \"hold\" or \"abort\", got \"{o}\"")),
-    };
-    let on_restart = match str_opt(m, "on_restart", w)?.as_deref() {
-        None | Some("resync") => RestartPolicy::Resync,
-        Some("stop") => RestartPolicy::Stop,
-        Some(o) => return fail(format!("link: on_restart must be \"resync\" or \"stop\", got \"{o}\"")),
-    };
-    let mut commands = vec![];
-    if let Some(c) = m.get("commands") {
-        let arr = c
-            .read_lock::<Array>()
-            .ok_or("link: commands must be an array of #{ t, kind, value } maps")?
-            .clone();
-        for (i, e) in arr.iter().enumerate() {
-            let cm = e
-                .read_lock::<Map>()
-                .ok_or(format!("link: commands[{i}] must be a map"))?
-                .clone();
-            only_keys(&cm, &["t", "kind", "value"], "link command")?;
-            let t = num_opt(&cm, "t", w)?.ok_or(format!("link: commands[{i}] needs t"))?;
-            let kind = match str_opt(&cm, "kind", w)?.as_deref() {
-                Some("altitude") => command::ALTITUDE_SELECT,
-                Some("heading") => command::HEADING_SELECT,
-                Some("altitude_hold") => command::ALTITUDE_HOLD,
-                Some("heading_hold") => command::HEADING_HOLD,
-                Some("pitch") => command::PITCH_HOLD,
-                Some("roll") => command::ROLL_HOLD,
-                o => {
-                    return fail(format!(
-                    "link: commands[{i}].kind {o:?}: use altitude, heading, altitude_hold, heading_hold, pitch or roll"
-                ))
-                }
-            };
-            let value = num_opt(&cm, "value", w)?.unwrap_or(0.0) as f32;
-            commands.push(Scheduled {
-                t,
-                command: Command {
-                    kind,
-                    value,
-                    ..Default::default()
-                },
-            });
-        }
-    }
-    commands.sort_by(|a, b| a.t.total_cmp(&b.t));
-    Ok(LinkSpec {
-        bind: str_opt(m, "bind", w)?.unwrap_or_else(|| "127.0.0.1:0".into()),
-        peer,
-        serial_baud,
-        period,
-        timeout,
-        on_timeout,
-        on_restart,
-        record: str_opt(m, "record", w)?,
-        commands,
-        handshake_timeout: num_opt(m, "handshake_timeout", w)?.unwrap_or(10.0).max(0.1),
-    })
 }
 
 fn chain(v: &Dynamic, what: &str) -> R<Vec<BlockSpec>> {
@@ -663,35 +461,6 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_fn("turbulence", |s: &mut SimH, m: Map| -> R<()> {
         s.spec.turbulence = Some(turbulence(&m)?);
         Ok(())
-    });
-    e.register_fn("link", |s: &mut SimH, m: Map| -> R<()> {
-        s.link = Some(link_spec(&m)?);
-        Ok(())
-    });
-    e.register_fn("link_report", |r: &mut ResultsH| -> String {
-        r.1.as_ref().map(|s| s.report()).unwrap_or_else(|| "no link".into())
-    });
-    e.register_fn("link_stat", |r: &mut ResultsH, name: &str| -> R<f64> {
-        let s =
-            r.1.as_ref()
-                .ok_or("link_stat: this run had no flight computer on a link")?;
-        Ok(match name {
-            "sent" => s.sent as f64,
-            "received" => s.received as f64,
-            "lost" => s.lost as f64,
-            "late" => s.late as f64,
-            "corrupt" => s.corrupt() as f64,
-            "resyncs" => s.decoder.resyncs as f64,
-            "restarts" => s.restarts as f64,
-            "p50" => s.latency(0.5),
-            "p99" => s.latency(0.99),
-            "max" => s.latency(1.0),
-            o => {
-                return fail(format!(
-                "link_stat: unknown `{o}`; use sent, received, lost, late, corrupt, resyncs, restarts, p50, p99, max"
-            ))
-            }
-        })
     });
     e.register_fn("controller", |s: &mut SimH, c: ControllerH| {
         s.spec.controller = Some(c.0);

@@ -1,0 +1,309 @@
+//! Flight computer in the loop from scripts: `sim.link(...)` (how to reach the flight computer,
+//! its timing, policies and scenario commands), the run with the link as the controller, and
+//! the link's report.
+
+use super::api_sim::{ResultsH, SimH};
+use super::convert::{fail, num_opt, only_keys, str_opt, R};
+use super::Context;
+use crate::model::Model;
+use crate::sim::record::Recording;
+use crate::sim::{simulate, SimSpec};
+use rhai::{Array, Engine, Map};
+
+/// How to reach a flight computer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Peer {
+    /// UDP from `bind` to `peer` (both host:port).
+    Udp {
+        /// Local address.
+        bind: String,
+        /// The flight computer's address.
+        peer: String,
+    },
+    /// A serial device at a baud rate.
+    Serial {
+        /// The device (/dev/ttyUSB0, /dev/pts/3, COM4).
+        device: String,
+        /// Baud rate (8N1).
+        baud: u32,
+    },
+    /// A TCP connection to host:port.
+    Tcp {
+        /// The flight computer's address.
+        addr: String,
+    },
+}
+
+/// A flight computer on a link, as a script set it up.
+#[derive(Clone, Debug)]
+pub struct LinkSpec {
+    /// Where it is.
+    pub peer: Peer,
+    /// Timing, policies, pacing, injected faults.
+    pub options: crate::hil::LinkOptions,
+    /// Recording file, if any.
+    pub record: Option<String>,
+    /// Scenario commands.
+    pub commands: Vec<crate::hil::Scheduled>,
+    /// How long to try the handshake (s).
+    pub handshake_timeout: f64,
+}
+
+/// A run with the flight computer on the link as the controller.
+pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
+    ctx: &Context,
+    ac: &A,
+    spec: &SimSpec,
+    sim: &SimH,
+    link: &LinkSpec,
+    progress: &(dyn Fn(f64) + Sync),
+) -> Result<(Recording, crate::hil::LinkStats), String> {
+    use crate::hil::record::{Recorder, RunHeader};
+    use crate::hil::transport::{Serial, Tcp, Transport, Udp};
+    use crate::hil::LinkController;
+    if spec.controller.is_some() || !spec.inputs.is_empty() {
+        return Err(
+            "link: with a flight computer in the loop the run has no other controller and no open-loop inputs".into(),
+        );
+    }
+    let wind = match spec.wind {
+        dasmat_core::wind::AnyWind::Zero => None,
+        dasmat_core::wind::AnyWind::Constant(w) => {
+            let v = w.velocity();
+            Some(((v.x * v.x + v.y * v.y).sqrt(), (-v.y).atan2(-v.x)))
+        }
+        _ => {
+            return Err(
+                "link: runs with a flight computer support calm air and constant wind (for exact replay)".into(),
+            )
+        }
+    };
+    if spec.turbulence.is_some() {
+        return Err("link: runs with a flight computer do not take turbulence yet".into());
+    }
+    let recorder = match &link.record {
+        Some(f) => Some(Recorder::create(
+            &ctx.output_path(f)?,
+            &RunHeader {
+                aircraft: ac.name().into(),
+                x0: spec.x0.clone(),
+                u0: spec.u0.clone(),
+                dt: spec.dt,
+                period: link.options.period,
+                wind,
+                record: sim.record.clone(),
+                record_dt: sim.record_dt.max(spec.dt),
+            },
+        )?),
+        None => None,
+    };
+    let patience = std::time::Duration::from_secs_f64(link.handshake_timeout);
+    let transport: Box<dyn Transport> = match &link.peer {
+        Peer::Udp { bind, peer } => Box::new(Udp::new(bind, peer)?),
+        Peer::Serial { device, baud } => Box::new(Serial::new(device, *baud)?),
+        Peer::Tcp { addr } => Box::new(Tcp::connect(addr, patience)?),
+    };
+    let theta = spec.x0.get(7).copied().unwrap_or(0.0);
+    let mut lc = LinkController::new(
+        transport,
+        link.options,
+        spec.u0.clone(),
+        theta,
+        link.commands.clone(),
+        recorder,
+    );
+    lc.connect(patience)?;
+    let rec = simulate(ac, spec, Some(&mut lc), progress)?;
+    lc.shutdown()?;
+    Ok((rec, lc.stats.clone()))
+}
+
+fn link_spec(m: &Map) -> R<LinkSpec> {
+    use crate::hil::{Faults, LinkOptions, Pacing, RestartPolicy, Scheduled, TimeoutPolicy};
+    use dasmat_core::fc::session::command;
+    use dasmat_core::link::Command;
+    let w = "link";
+    only_keys(
+        m,
+        &[
+            "transport",
+            "bind",
+            "peer",
+            "device",
+            "baud",
+            "period",
+            "timeout",
+            "on_timeout",
+            "on_restart",
+            "mode",
+            "faults",
+            "record",
+            "commands",
+            "handshake_timeout",
+        ],
+        w,
+    )?;
+    let address = || -> R<String> {
+        Ok(str_opt(m, "peer", w)?.ok_or("link: give the flight computer's address, e.g. peer: \"127.0.0.1:9001\"")?)
+    };
+    let peer = match str_opt(m, "transport", w)?.as_deref() {
+        None | Some("udp") => Peer::Udp {
+            bind: str_opt(m, "bind", w)?.unwrap_or_else(|| "127.0.0.1:0".into()),
+            peer: address()?,
+        },
+        Some("tcp") => Peer::Tcp { addr: address()? },
+        Some("serial") => {
+            let baud = num_opt(m, "baud", w)?.unwrap_or(921_600.0);
+            if !(1.0..=20_000_000.0).contains(&baud) {
+                return fail("link: baud must be between 1 and 20000000");
+            }
+            Peer::Serial {
+                device: str_opt(m, "device", w)?
+                    .ok_or("link: give the serial device, e.g. device: \"/dev/ttyUSB0\"")?,
+                baud: baud as u32,
+            }
+        }
+        Some(o) => {
+            return fail(format!(
+                "link: transport must be \"udp\", \"tcp\" or \"serial\", got \"{o}\""
+            ))
+        }
+    };
+    let period = num_opt(m, "period", w)?.unwrap_or(0.02);
+    let timeout = num_opt(m, "timeout", w)?.unwrap_or(0.2);
+    if !(period > 0.0 && timeout > 0.0 && timeout <= 60.0) {
+        return fail("link: period must be positive and timeout between 0 and 60 s");
+    }
+    let on_timeout = match str_opt(m, "on_timeout", w)?.as_deref() {
+        None | Some("hold") => TimeoutPolicy::Hold,
+        Some("abort") => TimeoutPolicy::Abort,
+        Some(o) => return fail(format!("link: on_timeout must be \"hold\" or \"abort\", got \"{o}\"")),
+    };
+    let on_restart = match str_opt(m, "on_restart", w)?.as_deref() {
+        None | Some("resync") => RestartPolicy::Resync,
+        Some("stop") => RestartPolicy::Stop,
+        Some(o) => return fail(format!("link: on_restart must be \"resync\" or \"stop\", got \"{o}\"")),
+    };
+    let pacing = match str_opt(m, "mode", w)?.as_deref() {
+        None | Some("lockstep") => Pacing::Lockstep,
+        Some("realtime") => Pacing::RealTime,
+        Some(o) => return fail(format!("link: mode must be \"lockstep\" or \"realtime\", got \"{o}\"")),
+    };
+    let mut faults = Faults::default();
+    if let Some(f) = m.get("faults") {
+        let f = f
+            .read_lock::<Map>()
+            .ok_or("link: faults must be a map #{ drop_every: N, corrupt_every: M }")?
+            .clone();
+        only_keys(&f, &["drop_every", "corrupt_every"], "link faults")?;
+        let every = |k: &str| -> R<u64> {
+            match num_opt(&f, k, "link faults")? {
+                None => Ok(0),
+                Some(v) if v >= 0.0 && v.fract() == 0.0 && v < 1e15 => Ok(v as u64),
+                Some(v) => fail(format!(
+                    "link faults: {k} must be a whole number ≥ 0 (0: never), got {v}"
+                )),
+            }
+        };
+        faults = Faults {
+            drop_every: every("drop_every")?,
+            corrupt_every: every("corrupt_every")?,
+        };
+    }
+    let options = LinkOptions {
+        period,
+        timeout: std::time::Duration::from_secs_f64(timeout),
+        on_timeout,
+        on_restart,
+        pacing,
+        faults,
+    };
+    let mut commands = vec![];
+    if let Some(c) = m.get("commands") {
+        let arr = c
+            .read_lock::<Array>()
+            .ok_or("link: commands must be an array of #{ t, kind, value } maps")?
+            .clone();
+        for (i, e) in arr.iter().enumerate() {
+            let cm = e
+                .read_lock::<Map>()
+                .ok_or(format!("link: commands[{i}] must be a map"))?
+                .clone();
+            only_keys(&cm, &["t", "kind", "value"], "link command")?;
+            let t = num_opt(&cm, "t", w)?.ok_or(format!("link: commands[{i}] needs t"))?;
+            let kind = match str_opt(&cm, "kind", w)?.as_deref() {
+                Some("altitude") => command::ALTITUDE_SELECT,
+                Some("heading") => command::HEADING_SELECT,
+                Some("altitude_hold") => command::ALTITUDE_HOLD,
+                Some("heading_hold") => command::HEADING_HOLD,
+                Some("pitch") => command::PITCH_HOLD,
+                Some("roll") => command::ROLL_HOLD,
+                o => {
+                    return fail(format!(
+                    "link: commands[{i}].kind {o:?}: use altitude, heading, altitude_hold, heading_hold, pitch or roll"
+                ))
+                }
+            };
+            let value = num_opt(&cm, "value", w)?.unwrap_or(0.0) as f32;
+            commands.push(Scheduled {
+                t,
+                command: Command {
+                    kind,
+                    value,
+                    ..Default::default()
+                },
+            });
+        }
+    }
+    commands.sort_by(|a, b| a.t.total_cmp(&b.t));
+    Ok(LinkSpec {
+        peer,
+        options,
+        record: str_opt(m, "record", w)?,
+        commands,
+        handshake_timeout: num_opt(m, "handshake_timeout", w)?.unwrap_or(10.0).max(0.1),
+    })
+}
+
+/// Registers the link API.
+pub fn register(e: &mut Engine) {
+    e.register_fn("link", |s: &mut SimH, m: Map| -> R<()> {
+        s.link = Some(link_spec(&m)?);
+        Ok(())
+    });
+    e.register_fn("link_report", |r: &mut ResultsH| -> String {
+        r.1.as_ref().map(|s| s.report()).unwrap_or_else(|| "no link".into())
+    });
+    e.register_fn("link_stat", |r: &mut ResultsH, name: &str| -> R<f64> {
+        let s =
+            r.1.as_ref()
+                .ok_or("link_stat: this run had no flight computer on a link")?;
+        Ok(match name {
+            "sent" => s.sent as f64,
+            "received" => s.received as f64,
+            "lost" => s.lost as f64,
+            "late" => s.late as f64,
+            "corrupt" => s.corrupt() as f64,
+            "resyncs" => s.decoder.resyncs as f64,
+            "restarts" => s.restarts as f64,
+            "injected_drops" => s.injected_drops as f64,
+            "injected_corruptions" => s.injected_corruptions as f64,
+            "peer_frames" => s.peer.map_or(f64::NAN, |p| p.frames as f64),
+            "peer_corrupt" => s
+                .peer
+                .map_or(f64::NAN, |p| (p.crc_errors + p.cobs_errors + p.oversize + p.malformed) as f64),
+            "jitter_p50" => s.jitter(0.5),
+            "jitter_p99" => s.jitter(0.99),
+            "jitter_max" => s.jitter(1.0),
+            "overruns" => s.overruns as f64,
+            "p50" => s.latency(0.5),
+            "p99" => s.latency(0.99),
+            "max" => s.latency(1.0),
+            o => {
+                return fail(format!(
+                "link_stat: unknown `{o}`; use sent, received, lost, late, corrupt, resyncs, restarts, p50, p99, max, injected_drops, injected_corruptions, peer_frames, peer_corrupt, jitter_p50, jitter_p99, jitter_max, overruns"
+            ))
+            }
+        })
+    });
+}
