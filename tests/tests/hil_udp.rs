@@ -116,3 +116,64 @@ fn lockstep_over_a_serial_pseudo_terminal() {
     let (ok, _, err) = run_dasmat(&dir, &["run", bad.to_str().unwrap(), "--quiet"]);
     assert!(!ok && err.contains("cannot open /dev/dasmat-no-such-port"), "{err}");
 }
+
+#[test]
+fn lockstep_over_tcp() {
+    let (mut sil, addr) = start_sil(&["--tcp"]);
+    assert!(addr.starts_with("tcp:"), "{addr}");
+    let dir = scratch_dir("hil_tcp");
+    let (ok, out, err) = run_hil_script(&dir, &[&addr]);
+    let _ = sil.wait();
+    assert!(ok, "{err}");
+    assert_eq!(
+        (
+            stat(&out, "sent"),
+            stat(&out, "answered"),
+            stat(&out, "lost"),
+            stat(&out, "corrupt")
+        ),
+        (7000, 7000, 0, 0),
+        "{out}"
+    );
+    assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
+}
+
+#[test]
+fn real_time_pacing_with_late_answers() {
+    // Every 25th answer comes 30 ms late: past the next 20 ms sample, so it is given up (the
+    // last command held) and counted late when it arrives.
+    let (mut sil, addr) = start_sil(&["--delay-every", "25", "--delay-ms", "30"]);
+    let dir = scratch_dir("hil_realtime");
+    std::fs::write(
+        dir.join("rt.rhai"),
+        r#"
+let ac = aircraft("beaver");
+let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
+let sim = simulation(ac, trim);
+sim.link(#{ peer: ARGS[0], period: 0.02, mode: "realtime", timeout: 0.2 });
+let res = sim.run(3.0);
+print(res.link_report());
+print(`jitter_p99 ${res.link_stat("jitter_p99")}`);
+"#,
+    )
+    .unwrap();
+    let start = std::time::Instant::now();
+    let (ok, out, err) = run_dasmat(&dir, &["run", "rt.rhai", "--quiet", "--", &addr]);
+    let wall = start.elapsed().as_secs_f64();
+    let _ = sil.wait();
+    assert!(ok, "{err}");
+    println!("{out}");
+    // Paced by the wall clock: 150 samples 20 ms apart take at least 2.98 s (a lockstep run of
+    // the same length takes a few tens of milliseconds).
+    assert!(wall >= 2.95, "the run took {wall} s");
+    assert_eq!(stat(&out, "sent"), 150, "{out}");
+    assert_eq!(stat(&out, "lost"), 6, "{out}");
+    assert_eq!(stat(&out, "late"), 6, "{out}");
+    assert!(out.contains("real time: send jitter p50"), "{out}");
+    let p99: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("jitter_p99 "))
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    assert!((0.0..0.02).contains(&p99), "jitter p99 {p99} s");
+}

@@ -246,8 +246,11 @@ fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
         drop_every: 0,
         corrupt_every: 0,
         restart_after: 0,
+        delay_every: 0,
+        delay_ms: 0.0,
         announce: false,
         serial_pty: false,
+        tcp: false,
     };
     let server = std::thread::spawn(move || crate::commands::fc_sil::serve(&sock, &args));
     let ac = beaver::<f64>();

@@ -25,6 +25,12 @@ pub struct Args {
     /// frames (0: never).
     #[arg(long, default_value_t = 0)]
     pub restart_after: u32,
+    /// Fault injection: answer every Nth sensor frame `--delay-ms` late (0: never).
+    #[arg(long, default_value_t = 0)]
+    pub delay_every: u64,
+    /// The delay of `--delay-every` (ms).
+    #[arg(long, default_value_t = 0.0)]
+    pub delay_ms: f64,
     /// Print the address listened on (or the pseudo-terminal to open), then serve.
     #[arg(long)]
     pub announce: bool,
@@ -32,6 +38,9 @@ pub struct Args {
     /// simulator opens the printed /dev/pts/N as a serial port.
     #[arg(long)]
     pub serial_pty: bool,
+    /// Serve one TCP connection on `--bind` instead of UDP (like QEMU's `-serial tcp:…,server`).
+    #[arg(long)]
+    pub tcp: bool,
 }
 
 fn session_id(salt: u32) -> u32 {
@@ -42,6 +51,65 @@ fn session_id(salt: u32) -> u32 {
     (t ^ std::process::id().rotate_left(16) ^ salt.wrapping_mul(0x9E37_79B9)) | 1
 }
 
+/// The flight computer's session with the injected faults of the flags.
+struct Faulty<'a> {
+    a: &'a Args,
+    fc: FcSession,
+    sensors: u64,
+    replies: u64,
+    restarted: bool,
+}
+
+impl<'a> Faulty<'a> {
+    fn new(a: &'a Args) -> Self {
+        Self {
+            a,
+            fc: FcSession::new(session_id(0), a.period as f32, Gains::default()),
+            sensors: 0,
+            replies: 0,
+            restarted: false,
+        }
+    }
+
+    /// Handles the frames decoded from `bytes`, handing each reply to `send`; true when the
+    /// simulator ended the session.
+    fn feed(&mut self, bytes: &[u8], mut send: impl FnMut(&[u8]) -> Result<(), String>) -> Result<bool, String> {
+        let mut frames = vec![];
+        self.fc.decoder.feed(bytes, |h, m| frames.push((h, m)));
+        let a = self.a;
+        for (h, m) in frames {
+            if matches!(m, dasmat_core::link::Message::Sensor(_)) {
+                self.sensors += 1;
+                if a.drop_every > 0 && self.sensors % a.drop_every == 0 {
+                    continue;
+                }
+                if a.delay_every > 0 && self.sensors % a.delay_every == 0 {
+                    std::thread::sleep(std::time::Duration::from_secs_f64(a.delay_ms.max(0.0) / 1e3));
+                }
+            }
+            let mut out = [0u8; MAX_WIRE];
+            let (len, stop) = match self.fc.on_message(&h, &m, &mut out) {
+                Reply::None => continue,
+                Reply::Send(n) => (n, false),
+                Reply::SendAndStop(n) => (n, true),
+            };
+            self.replies += 1;
+            if a.corrupt_every > 0 && self.replies % a.corrupt_every == 0 && len > 4 {
+                out[len / 2] ^= 0x5A;
+            }
+            send(&out[..len])?;
+            if stop {
+                return Ok(true);
+            }
+            if a.restart_after > 0 && !self.restarted && self.fc.answered >= a.restart_after {
+                self.restarted = true;
+                self.fc = FcSession::new(session_id(1), a.period as f32, Gains::default());
+            }
+        }
+        Ok(false)
+    }
+}
+
 /// Serves until the simulator ends the session.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.period.is_finite() && a.period > 0.0) {
@@ -50,6 +118,9 @@ pub fn run(a: &Args) -> Result<(), String> {
     #[cfg(unix)]
     if a.serial_pty {
         return serve_pty(a);
+    }
+    if a.tcp {
+        return serve_tcp(a);
     }
     let sock = UdpSocket::bind(&a.bind).map_err(|e| format!("--bind {}: {e}", a.bind))?;
     if a.announce {
@@ -63,9 +134,7 @@ pub fn run(a: &Args) -> Result<(), String> {
 
 /// Serves on a bound socket until the simulator ends the session.
 pub fn serve(sock: &UdpSocket, a: &Args) -> Result<(), String> {
-    let mut fc = FcSession::new(session_id(0), a.period as f32, Gains::default());
-    let mut restarted = false;
-    let (mut sensors, mut replies) = (0u64, 0u64);
+    let mut fc = Faulty::new(a);
     let mut buf = [0u8; 4096];
     let mut mode = 1;
     loop {
@@ -73,35 +142,44 @@ pub fn serve(sock: &UdpSocket, a: &Args) -> Result<(), String> {
         let got = crate::hil::transport::recv_hybrid(sock, &mut buf, std::time::Duration::from_secs(1), &mut mode)
             .map_err(|e| format!("fc-sil: receive failed: {e}"))?;
         let Some((n, from)) = got else { continue };
-        let mut frames = vec![];
-        fc.decoder.feed(&buf[..n], |h, m| frames.push((h, m)));
-        for (h, m) in frames {
-            if matches!(m, dasmat_core::link::Message::Sensor(_)) {
-                sensors += 1;
-                if a.drop_every > 0 && sensors % a.drop_every == 0 {
-                    continue;
-                }
-            }
-            let mut out = [0u8; MAX_WIRE];
-            let reply = fc.on_message(&h, &m, &mut out);
-            let (len, stop) = match reply {
-                Reply::None => continue,
-                Reply::Send(n) => (n, false),
-                Reply::SendAndStop(n) => (n, true),
-            };
-            replies += 1;
-            if a.corrupt_every > 0 && replies % a.corrupt_every == 0 && len > 4 {
-                out[len / 2] ^= 0x5A;
-            }
-            sock.send_to(&out[..len], from)
-                .map_err(|e| format!("fc-sil: send failed: {e}"))?;
-            if stop {
-                return Ok(());
-            }
-            if a.restart_after > 0 && !restarted && fc.answered >= a.restart_after {
-                restarted = true;
-                fc = FcSession::new(session_id(1), a.period as f32, Gains::default());
-            }
+        let send = |out: &[u8]| {
+            sock.send_to(out, from)
+                .map(|_| ())
+                .map_err(|e| format!("fc-sil: send failed: {e}"))
+        };
+        if fc.feed(&buf[..n], send)? {
+            return Ok(());
+        }
+    }
+}
+
+/// Serves one TCP connection (a byte stream, framed by the decoder).
+fn serve_tcp(a: &Args) -> Result<(), String> {
+    use std::io::{Read, Write};
+    let listener = std::net::TcpListener::bind(&a.bind).map_err(|e| format!("--bind {}: {e}", a.bind))?;
+    if a.announce {
+        println!(
+            "fc-sil listening on tcp:{}",
+            listener.local_addr().map(|x| x.to_string()).unwrap_or_default()
+        );
+    }
+    let (mut stream, _) = listener
+        .accept()
+        .map_err(|e| format!("fc-sil: accepting the simulator's connection failed: {e}"))?;
+    let _ = stream.set_nodelay(true);
+    let mut fc = Faulty::new(a);
+    let mut buf = [0u8; 4096];
+    loop {
+        let n = stream
+            .read(&mut buf)
+            .map_err(|e| format!("fc-sil: receive failed: {e}"))?;
+        if n == 0 {
+            return Err("fc-sil: the simulator closed the connection before ending the session".into());
+        }
+        let mut w = stream.try_clone().map_err(|e| e.to_string())?;
+        let send = |out: &[u8]| w.write_all(out).map_err(|e| format!("fc-sil: send failed: {e}"));
+        if fc.feed(&buf[..n], send)? {
+            return Ok(());
         }
     }
 }
@@ -135,10 +213,8 @@ fn serve_pty(a: &Args) -> Result<(), String> {
     if a.announce {
         println!("fc-sil listening on {path}");
     }
-    let mut fc = FcSession::new(session_id(0), a.period as f32, Gains::default());
+    let mut fc = Faulty::new(a);
     let mut buf = [0u8; 4096];
-    let (mut sensors, mut replies) = (0u64, 0u64);
-    let mut restarted = false;
     loop {
         let mut pfd = libc::pollfd {
             fd: master,
@@ -157,29 +233,11 @@ fn serve_pty(a: &Args) -> Result<(), String> {
             std::thread::sleep(std::time::Duration::from_millis(5));
             continue;
         }
-        let mut frames = vec![];
-        fc.decoder.feed(&buf[..n as usize], |h, m| frames.push((h, m)));
-        for (h, m) in frames {
-            if matches!(m, dasmat_core::link::Message::Sensor(_)) {
-                sensors += 1;
-                if a.drop_every > 0 && sensors % a.drop_every == 0 {
-                    continue;
-                }
-            }
-            let mut out = [0u8; MAX_WIRE];
-            let (len, stop) = match fc.on_message(&h, &m, &mut out) {
-                Reply::None => continue,
-                Reply::Send(n) => (n, false),
-                Reply::SendAndStop(n) => (n, true),
-            };
-            replies += 1;
-            if a.corrupt_every > 0 && replies % a.corrupt_every == 0 && len > 4 {
-                out[len / 2] ^= 0x5A;
-            }
+        let send = |out: &[u8]| {
             let mut sent = 0;
-            while sent < len {
+            while sent < out.len() {
                 // SAFETY: writing from our buffer to our own descriptor.
-                let w = unsafe { libc::write(master, out[sent..len].as_ptr().cast(), len - sent) };
+                let w = unsafe { libc::write(master, out[sent..].as_ptr().cast(), out.len() - sent) };
                 if w <= 0 {
                     return Err(format!(
                         "fc-sil: write to the pseudo-terminal failed: {}",
@@ -188,20 +246,17 @@ fn serve_pty(a: &Args) -> Result<(), String> {
                 }
                 sent += w as usize;
             }
-            if stop {
-                // Let the last bytes drain before the terminal goes away.
-                std::thread::sleep(std::time::Duration::from_millis(100));
-                // SAFETY: closing our descriptors once.
-                unsafe {
-                    libc::close(slave);
-                    libc::close(master);
-                }
-                return Ok(());
+            Ok(())
+        };
+        if fc.feed(&buf[..n as usize], send)? {
+            // Let the last bytes drain before the terminal goes away.
+            std::thread::sleep(std::time::Duration::from_millis(100));
+            // SAFETY: closing our descriptors once.
+            unsafe {
+                libc::close(slave);
+                libc::close(master);
             }
-            if a.restart_after > 0 && !restarted && fc.answered >= a.restart_after {
-                restarted = true;
-                fc = FcSession::new(session_id(1), a.period as f32, Gains::default());
-            }
+            return Ok(());
         }
     }
 }

@@ -201,7 +201,7 @@ impl<T: Transport> LinkController<T> {
         &mut self,
         timeout: Duration,
         time: f64,
-        mut want: impl FnMut(&Header, &Message, &mut LinkStats) -> bool,
+        mut want: impl FnMut(&Header, &Message) -> bool,
     ) -> Result<Option<(Header, Message)>, String> {
         let deadline = Instant::now() + timeout;
         let mut buf = [0u8; 2048];
@@ -232,8 +232,11 @@ impl<T: Transport> LinkController<T> {
                 if let Message::Status(c) = m {
                     self.stats.peer = Some(c);
                 }
-                if found.is_none() && want(&h, &m, &mut self.stats) {
+                if found.is_none() && want(&h, &m) {
                     found = Some((h, m));
+                } else if let Message::Actuator(_) = m {
+                    // Not the answer waited for: one that comes after its sample was given up.
+                    self.stats.late += 1;
                 }
             }
             self.stats.decoder = self.decoder.counters;
@@ -263,7 +266,7 @@ impl<T: Transport> LinkController<T> {
                     role: 0,
                 }),
             )?;
-            let got = self.wait(Duration::from_millis(300), 0.0, |_, m, _| {
+            let got = self.wait(Duration::from_millis(300), 0.0, |_, m| {
                 matches!(m, Message::Handshake(_))
             })?;
             if let Some((h, Message::Handshake(hs))) = got {
@@ -302,7 +305,7 @@ impl<T: Transport> LinkController<T> {
                 .wait(
                     Duration::from_millis(300),
                     time,
-                    |_, m, _| matches!(m, Message::Command(a) if a.kind == kind),
+                    |_, m| matches!(m, Message::Command(a) if a.kind == kind),
                 )?
                 .is_some()
             {
@@ -346,9 +349,7 @@ impl<T: Transport> LinkController<T> {
             let mut c = self.stats.decoder;
             c.sent = self.seq.wrapping_add(1);
             self.send(0, time, &Message::Status(c))?;
-            let got = self.wait(Duration::from_millis(300), time, |_, m, _| {
-                matches!(m, Message::Status(_))
-            })?;
+            let got = self.wait(Duration::from_millis(300), time, |_, m| matches!(m, Message::Status(_)))?;
             if got.is_some() {
                 return Ok(());
             }
@@ -379,7 +380,9 @@ impl<T: Transport> LinkController<T> {
         if now >= next {
             self.stats.overruns += 1;
         }
-        next.saturating_duration_since(now).min(self.opt.timeout)
+        // The answer window closes a millisecond early: waking up costs about that.
+        next.saturating_duration_since(now + Duration::from_millis(1))
+            .min(self.opt.timeout)
     }
 
     fn sample(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
@@ -405,12 +408,8 @@ impl<T: Transport> LinkController<T> {
         let sent_at = Instant::now();
         self.send(step, t, &Message::Sensor(frame))?;
         self.stats.sent += 1;
-        let got = self.wait(timeout, t, |h, m, stats| match m {
-            Message::Actuator(a) if a.echo_step == step => true,
-            Message::Actuator(a) if a.echo_step < step => {
-                stats.late += 1;
-                false
-            }
+        let got = self.wait(timeout, t, |h, m| match m {
+            Message::Actuator(a) => a.echo_step == step,
             // A handshake answering this very frame: the flight computer lost its set-up
             // (it restarted, even if its session id did not change).
             Message::Handshake(_) => h.step == step,

@@ -17,7 +17,7 @@ pub trait Transport: Send {
 pub struct Udp {
     sock: UdpSocket,
     /// The socket's mode for [`recv_hybrid`].
-    timeout_ms: u64,
+    mode: u64,
 }
 
 impl Udp {
@@ -27,10 +27,7 @@ impl Udp {
         sock.connect(peer)
             .map_err(|e| format!("udp: cannot set the peer {peer}: {e}"))?;
         // Blocking without a timeout, as created: not mode 0, so the first receive sets it.
-        Ok(Self {
-            sock,
-            timeout_ms: u64::MAX,
-        })
+        Ok(Self { sock, mode: u64::MAX })
     }
 }
 
@@ -44,7 +41,7 @@ impl Transport for Udp {
         }
     }
     fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>> {
-        Ok(recv_hybrid(&self.sock, buf, timeout, &mut self.timeout_ms)?.map(|(n, _)| n))
+        Ok(recv_hybrid(&self.sock, buf, timeout, &mut self.mode)?.map(|(n, _)| n))
     }
 }
 
@@ -54,7 +51,7 @@ const SPIN: Duration = Duration::from_micros(150);
 
 /// Receives a datagram: polls without blocking for [`SPIN`], then waits in the kernel for the
 /// rest of `timeout`. `mode` remembers the socket's state to save system calls: 0 non-blocking,
-/// otherwise blocking with that read timeout in milliseconds.
+/// otherwise blocking with that read timeout in microseconds.
 pub fn recv_hybrid(
     sock: &UdpSocket,
     buf: &mut [u8],
@@ -85,10 +82,10 @@ pub fn recv_hybrid(
     if left.is_zero() {
         return Ok(None);
     }
-    let ms = (left.as_micros() as u64).div_ceil(1000).max(1);
+    let us = (left.as_micros() as u64).max(1);
     sock.set_nonblocking(false)?;
-    sock.set_read_timeout(Some(Duration::from_millis(ms)))?;
-    *mode = ms;
+    sock.set_read_timeout(Some(Duration::from_micros(us)))?;
+    *mode = us;
     match sock.recv_from(buf) {
         Ok(r) => Ok(Some(r)),
         Err(e) if quiet(&e) || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
