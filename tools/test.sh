@@ -41,5 +41,8 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "dasmat-core builds for thumbv7em-none-eabihf (no_std, no allocator)"
 cargo build -p dasmat-core --release --target thumbv7em-none-eabihf
 
+step "firmware: release build and memory figures"
+bash tools/firmware.sh
+
 step "cargo test --workspace"
 cargo test --workspace

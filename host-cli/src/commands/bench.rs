@@ -20,6 +20,11 @@ pub struct Args {
     /// Seconds to spend on each figure (more: steadier figures).
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
+    /// Also measure the example firmware under qemu-system-arm: the folder with its release
+    /// ELF files (`flight_computer`, `step_check`), normally
+    /// firmware-example/target/thumbv7em-none-eabihf/release.
+    #[arg(long)]
+    firmware: Option<std::path::PathBuf>,
 }
 
 /// One measured figure.
@@ -291,6 +296,70 @@ fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
     Ok((best, p50))
 }
 
+/// The firmware's figures under QEMU (see [`super::bench_firmware`]).
+fn firmware_figures(dir: &std::path::Path) -> Result<Vec<Figure>, String> {
+    use super::bench_firmware as fw;
+    let elf = |name: &str| {
+        let p = dir.join(name);
+        if p.is_file() {
+            Ok(p)
+        } else {
+            Err(format!(
+                "--firmware: no {} (build it: cd firmware-example && cargo build --release)",
+                p.display()
+            ))
+        }
+    };
+    let (fc, check) = (elf("flight_computer")?, elf("step_check")?);
+    let (tcp, tcp_p50) = fw::uart_tcp(&fc, 1000)?;
+    let (pty, pty_p50) = fw::uart_pty(&fc, 1000)?;
+    let (instructions, per_s) = fw::rk4(&check)?;
+    Ok(vec![
+        fig(
+            "hil_uart_tcp_round_trips_per_s",
+            "Lockstep round trips/s, emulated UART (TCP)",
+            tcp,
+            "1/s",
+            None,
+        ),
+        fig(
+            "hil_uart_tcp_latency_p50_us",
+            "  round trip p50",
+            tcp_p50 * 1e6,
+            "us",
+            None,
+        ),
+        fig(
+            "hil_uart_pty_round_trips_per_s",
+            "Lockstep round trips/s, emulated UART (pty)",
+            pty,
+            "1/s",
+            None,
+        ),
+        fig(
+            "hil_uart_pty_latency_p50_us",
+            "  round trip p50",
+            pty_p50 * 1e6,
+            "us",
+            None,
+        ),
+        fig(
+            "firmware_rk4_instructions",
+            "Firmware Beaver f32 RK4 step (QEMU -icount)",
+            instructions,
+            "instr",
+            None,
+        ),
+        fig(
+            "firmware_rk4_steps_per_s_qemu",
+            "Firmware RK4 steps/s under QEMU (proxy)",
+            per_s,
+            "1/s",
+            None,
+        ),
+    ])
+}
+
 /// Runs the benchmark and prints its figures.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
@@ -416,6 +485,9 @@ pub fn run(a: &Args) -> Result<(), String> {
         "Hz",
         None,
     ));
+    if let Some(dir) = &a.firmware {
+        figures.extend(firmware_figures(dir)?);
+    }
     let value = |k: &str| figures.iter().find(|f| f.key == k).map(|f| f.value).unwrap_or(f64::NAN);
     let ratio = value("script_open_loop_steps_per_s") / value("rk4_steps_per_s_f64");
     figures.push(fig(

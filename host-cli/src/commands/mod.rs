@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod bench_firmware;
 pub mod fc_sil;
 pub mod linearize;
 pub mod merge;
