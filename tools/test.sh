@@ -2,9 +2,11 @@
 # The README's test command: installs what the tests need on a fresh machine, then runs the
 # formatting and lint checks, the no_std build of dasmat-core for the Cortex-M4F, and every test.
 #
-# Needs: a Rust toolchain from rustup. Installs: the thumbv7em-none-eabihf target and llvm-tools
-# (rustup), qemu-system-arm (apt-get, when run as root). Tests that need a program that could not
-# be installed skip with a printed reason; under CI (CI=true) they fail instead.
+# Needs: a Rust toolchain from rustup and Python 3 with venv. Installs: the thumbv7em-none-eabihf
+# target and llvm-tools (rustup); qemu-system-arm and socat (apt-get, when run as root); a Python
+# virtual environment target/interop-venv with pymavlink, pyserial and flightgear-python (pip),
+# the real protocol clients of the interop tests. Tests that need a program that could not be
+# installed skip with a printed reason; under CI (CI=true) they fail instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,17 +20,33 @@ else
     echo "rustup not found: the thumbv7em-none-eabihf target must already be installed"
 fi
 
-step "qemu-system-arm (runs the firmware)"
-if ! command -v qemu-system-arm >/dev/null 2>&1; then
+step "qemu-system-arm (runs the firmware), socat (pseudo-terminal pairs)"
+missing=""
+command -v qemu-system-arm >/dev/null 2>&1 || missing="$missing qemu-system-arm"
+command -v socat >/dev/null 2>&1 || missing="$missing socat"
+if [ -n "$missing" ]; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
         apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq qemu-system-arm >/dev/null
+        # shellcheck disable=SC2086
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing >/dev/null
     else
-        echo "qemu-system-arm missing and cannot be installed here (needs root and apt-get):"
-        echo "the firmware test will skip (or fail under CI)"
+        echo "missing and cannot be installed here (needs root and apt-get):$missing"
+        echo "the tests that need them will skip (or fail under CI)"
     fi
 fi
 command -v qemu-system-arm >/dev/null 2>&1 && qemu-system-arm --version | head -n 1
+command -v socat >/dev/null 2>&1 && socat -V | sed -n 2p
+
+step "Python clients: target/interop-venv (pymavlink, pyserial, flightgear-python)"
+venv=target/interop-venv
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import pymavlink, serial, flightgear_python" 2>/dev/null; then
+    if command -v python3 >/dev/null 2>&1 && python3 -m venv "$venv"; then
+        "$venv/bin/pip" install -q pymavlink==2.4.50 pyserial==3.5 flightgear-python==2.1.0 \
+            || echo "pip could not install the clients: the interop tests will skip (or fail under CI)"
+    else
+        echo "python3 with venv not found: the interop tests will skip (or fail under CI)"
+    fi
+fi
 
 step "cargo fmt --check"
 cargo fmt --all -- --check

@@ -6,6 +6,7 @@ mod aircraft;
 mod commands;
 mod files;
 mod hil;
+mod mavlink;
 mod model;
 mod plot;
 mod script;

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 pub mod hil;
+pub mod interop;
 pub mod qemu;
 
 /// The folder `shared/reference/` beside the checkout (or `$DASMAT_REFERENCE`).
@@ -94,8 +95,13 @@ pub fn skip_or_fail(reason: &str) {
 
 /// True when `program` runs (`program --version` exits 0).
 pub fn have_program(program: &str) -> bool {
+    program_answers(program, "--version")
+}
+
+/// True when `program ARG` exits 0 (for programs that ask for their version differently).
+pub fn program_answers(program: &str, arg: &str) -> bool {
     std::process::Command::new(program)
-        .arg("--version")
+        .arg(arg)
         .output()
         .is_ok_and(|o| o.status.success())
 }

@@ -30,6 +30,8 @@ pub struct LinkStats {
     pub jitter: Vec<f64>,
     /// Real time: samples that started after their whole period had passed.
     pub overruns: u64,
+    /// Protocol-specific lines appended to the report (MAVLink counters, …).
+    pub notes: Vec<String>,
 }
 
 impl LinkStats {
@@ -86,6 +88,10 @@ impl LinkStats {
                 1e3 * self.jitter(1.0),
                 self.overruns
             );
+        }
+        for n in &self.notes {
+            s += "\n";
+            s += n;
         }
         s
     }

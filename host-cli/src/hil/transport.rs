@@ -175,6 +175,39 @@ impl Tcp {
     }
 }
 
+impl Tcp {
+    /// Listens on `listen` (`host:port`) and takes the first connection within `patience`: the
+    /// simulator as the server, as PX4's SITL expects it (port 4560).
+    pub fn accept(listen: &str, patience: Duration) -> Result<Self, String> {
+        let l = std::net::TcpListener::bind(listen).map_err(|e| format!("tcp: cannot listen on {listen}: {e}"))?;
+        l.set_nonblocking(true).map_err(|e| e.to_string())?;
+        let start = std::time::Instant::now();
+        let (stream, from) = loop {
+            match l.accept() {
+                Ok(c) => break c,
+                Err(e) if e.kind() == io::ErrorKind::WouldBlock && start.elapsed() < patience => {
+                    std::thread::sleep(Duration::from_millis(20))
+                }
+                Err(e) if e.kind() == io::ErrorKind::WouldBlock => {
+                    return Err(format!(
+                        "tcp: no flight computer connected to {listen} within {:.1} s",
+                        patience.as_secs_f64()
+                    ))
+                }
+                Err(e) => return Err(format!("tcp: accepting on {listen} failed: {e}")),
+            }
+        };
+        stream.set_nonblocking(false).map_err(|e| e.to_string())?;
+        stream
+            .set_nodelay(true)
+            .map_err(|e| format!("tcp: cannot turn Nagle off: {e}"))?;
+        Ok(Self {
+            stream,
+            addr: from.to_string(),
+        })
+    }
+}
+
 impl Transport for Tcp {
     fn send(&mut self, bytes: &[u8]) -> io::Result<()> {
         self.stream

@@ -269,6 +269,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
 pub fn register(e: &mut Engine) {
     e.register_fn("link", |s: &mut SimH, m: Map| -> R<()> {
         s.link = Some(link_spec(&m)?);
+        s.mavlink = None;
         Ok(())
     });
     e.register_fn("link_report", |r: &mut ResultsH| -> String {

@@ -34,6 +34,8 @@ pub struct SimH {
     pub closure: Option<(f64, FnPtr)>,
     /// A flight computer on a link.
     pub link: Option<super::api_link::LinkSpec>,
+    /// A MAVLink flight computer.
+    pub mavlink: Option<super::api_mavlink::MavlinkSpec>,
 }
 
 /// A chain of blocks.
@@ -167,6 +169,10 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
         let progress = |f: f64| pb.set_position((f * steps as f64) as u64);
         if let Some(link) = &sim.link {
             let (rec, stats) = lift(super::api_link::run_link(ctx, ac, &spec, &sim, link, &progress))?;
+            link_stats = Some(Arc::new(stats));
+            rec
+        } else if let Some(mav) = &sim.mavlink {
+            let (rec, stats) = lift(super::api_mavlink::run_mavlink(ac, &spec, mav, &progress))?;
             link_stats = Some(Arc::new(stats));
             rec
         } else {
@@ -377,6 +383,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             stop: vec![],
             closure: None,
             link: None,
+            mavlink: None,
         })
     });
     e.register_fn("input", |s: &mut SimH, control: &str, sig: HostSignal| -> R<()> {

@@ -1,0 +1,381 @@
+//! The simulator's side of MAVLink HIL, as PX4's SITL simulator does it: the closed-loop
+//! shell's controller is a flight computer speaking MAVLink 2.
+//!
+//! The flight computer sends a HEARTBEAT first. Then, every control period, the simulator sends
+//! HIL_STATE_QUATERNION (the truth, at its own rate), HIL_GPS (at its rate) and HIL_SENSOR
+//! (always last, `id` 0: in lockstep its `time_usec` sets the flight computer's clock), and waits
+//! for one HIL_ACTUATOR_CONTROLS before the physics steps. Until the first actuator message the
+//! simulator freewheels (samples without an answer are not counted lost). Actuator channels map
+//! to control deviations from the trim: `u = u_trim + scale · c`.
+
+use super::frame::{encode, Parser, Source};
+use super::messages::{self as msg, HilActuatorControls, HilGps, HilSensor, HilStateQuaternion};
+use crate::hil::transport::Transport;
+use crate::hil::{LinkStats, TimeoutPolicy};
+use crate::sim::ClosureController;
+use dasmat_core::frames::EulerAngles;
+use dasmat_core::math::Vec3;
+use dasmat_core::outputs::{Outputs, SignalId as Id};
+use std::time::{Duration, Instant};
+
+/// One actuator channel driving one control.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Channel {
+    /// Index of the control in the aircraft's controls.
+    pub control: usize,
+    /// HIL_ACTUATOR_CONTROLS channel (0..15).
+    pub channel: usize,
+    /// Control deviation per unit of the channel.
+    pub scale: f64,
+}
+
+/// Where the simulated aircraft is on the earth, and the earth's magnetic field there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Site {
+    /// Latitude of xe = ye = 0 (rad).
+    pub lat: f64,
+    /// Longitude of xe = ye = 0 (rad).
+    pub lon: f64,
+    /// Magnetic field north, east, down (gauss).
+    pub mag_ned: [f64; 3],
+}
+
+impl Default for Site {
+    /// Delft (52.0° N, 4.37° E), a field of 0.49 gauss at 67° inclination, no declination.
+    fn default() -> Self {
+        Self {
+            lat: 52.0f64.to_radians(),
+            lon: 4.37f64.to_radians(),
+            mag_ned: [0.19, 0.0, 0.45],
+        }
+    }
+}
+
+/// How the MAVLink HIL link runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MavlinkOptions {
+    /// HIL_SENSOR period (s): the control period.
+    pub period: f64,
+    /// HIL_GPS period (s).
+    pub gps_period: f64,
+    /// HIL_STATE_QUATERNION period (s).
+    pub state_period: f64,
+    /// Longest wait for an actuator message.
+    pub timeout: Duration,
+    /// What to do when it does not come.
+    pub on_timeout: TimeoutPolicy,
+    /// Actuator channels.
+    pub channels: Vec<Channel>,
+    /// Site.
+    pub site: Site,
+}
+
+/// WGS-84 semi-major axis (m) and first eccentricity squared.
+const A_WGS84: f64 = 6_378_137.0;
+const E2_WGS84: f64 = 6.694_379_990_14e-3;
+
+/// Latitude and longitude (rad) of the point xe north and ye east of the site at height h:
+/// dφ = xe/(M + h), dλ = ye/((N + h) cos φ0), with the meridian radius M = a(1−e²)/(1−e²sin²φ)^1.5
+/// and the prime-vertical radius N = a/√(1−e²sin²φ) (a local flat earth, exact to first order).
+pub fn lat_lon(site: &Site, xe: f64, ye: f64, h: f64) -> (f64, f64) {
+    let s2 = site.lat.sin().powi(2);
+    let w = (1.0 - E2_WGS84 * s2).sqrt();
+    let m = A_WGS84 * (1.0 - E2_WGS84) / (w * w * w);
+    let n = A_WGS84 / w;
+    (site.lat + xe / (m + h), site.lon + ye / ((n + h) * site.lat.cos()))
+}
+
+/// The simulator's side of MAVLink HIL, as a controller of the closed-loop shell.
+pub struct MavlinkController<T: Transport> {
+    transport: T,
+    opt: MavlinkOptions,
+    parser: Parser,
+    seq: u8,
+    out: Vec<u8>,
+    held: Vec<f64>,
+    answered_once: bool,
+    next_gps: f64,
+    next_state: f64,
+    next_heartbeat: f64,
+    /// Messages sent: HIL_SENSOR, HIL_GPS, HIL_STATE_QUATERNION.
+    pub sent: [u64; 3],
+    /// Samples before the first actuator message (freewheeling).
+    pub freewheel: u64,
+    /// Actuator messages without the lockstep flag.
+    pub not_lockstep: u64,
+    /// The flight computer's HEARTBEAT.
+    pub peer: Option<msg::Heartbeat>,
+    /// Statistics, as for the project's own link.
+    pub stats: LinkStats,
+}
+
+const SELF: Source = Source {
+    system: 1,
+    component: 51,
+};
+
+fn cm(v: f64) -> i16 {
+    (v * 100.0).round().clamp(i16::MIN as f64, i16::MAX as f64) as i16
+}
+
+fn deg_e7(rad: f64) -> i32 {
+    (rad.to_degrees() * 1e7).round() as i32
+}
+
+impl<T: Transport> MavlinkController<T> {
+    /// A controller over `transport`; `controls` is the number of the aircraft's controls.
+    pub fn new(transport: T, opt: MavlinkOptions, controls: usize) -> Self {
+        Self {
+            transport,
+            opt,
+            parser: Parser::new(msg::crc_extra),
+            seq: 0,
+            out: Vec::with_capacity(512),
+            held: vec![0.0; controls],
+            answered_once: false,
+            next_gps: 0.0,
+            next_state: 0.0,
+            next_heartbeat: 0.0,
+            sent: [0; 3],
+            freewheel: 0,
+            not_lockstep: 0,
+            peer: None,
+            stats: LinkStats::default(),
+        }
+    }
+
+    fn queue(&mut self, msgid: u32, payload: &[u8]) {
+        let extra = msg::crc_extra(msgid).unwrap_or(0);
+        encode(&mut self.out, self.seq, SELF, msgid, extra, payload);
+        self.seq = self.seq.wrapping_add(1);
+    }
+
+    fn flush(&mut self) -> Result<(), String> {
+        let r = self.transport.send(&self.out);
+        self.out.clear();
+        r.map_err(|e| format!("mavlink: send failed: {e}"))
+    }
+
+    /// Receives packets for up to `timeout`, handing each to `f` until it returns true.
+    fn wait(
+        &mut self,
+        timeout: Duration,
+        mut f: impl FnMut(&super::frame::Packet) -> bool,
+    ) -> Result<Option<super::frame::Packet>, String> {
+        let deadline = Instant::now() + timeout;
+        let mut buf = [0u8; 2048];
+        loop {
+            let now = Instant::now();
+            if now >= deadline {
+                return Ok(None);
+            }
+            let Some(n) = self
+                .transport
+                .recv(&mut buf, deadline - now)
+                .map_err(|e| format!("mavlink: receive failed: {e}"))?
+            else {
+                return Ok(None);
+            };
+            let mut found = None;
+            let mut late = 0;
+            self.parser.feed(&buf[..n], |p| {
+                if found.is_none() && f(&p) {
+                    found = Some(p);
+                } else if p.msgid == msg::HIL_ACTUATOR_CONTROLS {
+                    late += 1;
+                }
+            });
+            self.stats.late += late;
+            self.stats.decoder.crc_errors = self.parser.counters.crc_errors as u32;
+            self.stats.decoder.frames = self.parser.counters.packets as u32;
+            if found.is_some() {
+                return Ok(found);
+            }
+        }
+    }
+
+    /// Waits (for at most `patience`) for the flight computer's HEARTBEAT, sending this side's
+    /// every 300 ms meanwhile (a flight computer listening on UDP learns the address from it).
+    pub fn connect(&mut self, patience: Duration) -> Result<(), String> {
+        let start = Instant::now();
+        while start.elapsed() < patience {
+            let hb = msg::Heartbeat {
+                mav_type: 6, // MAV_TYPE_GCS: a simulator, not a vehicle
+                autopilot: 8,
+                ..Default::default()
+            };
+            self.queue(msg::HEARTBEAT, &hb.encode());
+            self.flush()?;
+            let wait = Duration::from_millis(300).min(patience.saturating_sub(start.elapsed()));
+            if let Some(p) = self.wait(wait, |p| p.msgid == msg::HEARTBEAT)? {
+                self.peer = Some(msg::Heartbeat::decode(&p.payload));
+                return Ok(());
+            }
+        }
+        Err(format!(
+            "mavlink: no HEARTBEAT from the flight computer in {:.1} s; is it running, and does it speak MAVLink 2 (pymavlink: MAVLINK20=1)?",
+            patience.as_secs_f64()
+        ))
+    }
+
+    fn queue_sensors(&mut self, t: f64, o: &Outputs<f64>) {
+        let us = (t * 1e6).round() as u64;
+        let g = |id: Id| o.get(id);
+        if t + 1e-9 >= self.next_heartbeat {
+            self.next_heartbeat += 1.0;
+            let hb = msg::Heartbeat {
+                mav_type: 6,
+                autopilot: 8,
+                ..Default::default()
+            };
+            self.queue(msg::HEARTBEAT, &hb.encode());
+        }
+        let (xe, ye, h) = (g(Id::Xe), g(Id::Ye), g(Id::H));
+        let (lat, lon) = lat_lon(&self.opt.site, xe, ye, h);
+        let vned = [g(Id::XeDot), g(Id::YeDot), -g(Id::HDot)];
+        let fs = [g(Id::FxS), g(Id::FyS), g(Id::FzS)];
+        if t + 1e-9 >= self.next_state {
+            self.next_state += self.opt.state_period;
+            let mg = |a: f64| {
+                (a / dasmat_core::atmosphere::G0 * 1000.0)
+                    .round()
+                    .clamp(-32768.0, 32767.0) as i16
+            };
+            let s = HilStateQuaternion {
+                time_usec: us,
+                q: [g(Id::Q0), g(Id::Q1), g(Id::Q2), g(Id::Q3)].map(|v| v as f32),
+                rates: [g(Id::P), g(Id::Q), g(Id::R)].map(|v| v as f32),
+                lat: deg_e7(lat),
+                lon: deg_e7(lon),
+                alt: (h * 1000.0).round() as i32,
+                v: vned.map(cm),
+                ias: (g(Id::Vias) * 100.0).round().clamp(0.0, 65535.0) as u16,
+                tas: (g(Id::V) * 100.0).round().clamp(0.0, 65535.0) as u16,
+                acc: fs.map(mg),
+            };
+            self.queue(msg::HIL_STATE_QUATERNION, &s.encode());
+            self.sent[2] += 1;
+        }
+        if t + 1e-9 >= self.next_gps {
+            self.next_gps += self.opt.gps_period;
+            let vel = (vned[0] * vned[0] + vned[1] * vned[1]).sqrt();
+            let cog = vned[1].atan2(vned[0]).to_degrees().rem_euclid(360.0);
+            let gps = HilGps {
+                time_usec: us,
+                fix_type: 3,
+                lat: deg_e7(lat),
+                lon: deg_e7(lon),
+                alt: (h * 1000.0).round() as i32,
+                eph: 100,
+                epv: 100,
+                vel: (vel * 100.0).round().clamp(0.0, 65534.0) as u16,
+                vned: vned.map(cm),
+                cog: ((cog * 100.0).round() as u16) % 36000,
+                satellites: 10,
+            };
+            self.queue(msg::HIL_GPS, &gps.encode());
+            self.sent[1] += 1;
+        }
+        let e = EulerAngles {
+            psi: g(Id::Psi),
+            theta: g(Id::Theta),
+            phi: g(Id::Phi),
+        };
+        let [mn, me, md] = self.opt.site.mag_ned;
+        let mag = e.dcm_earth_to_body().mul_vec(Vec3 { x: mn, y: me, z: md });
+        let s = HilSensor {
+            time_usec: us,
+            acc: fs.map(|v| v as f32),
+            gyro: [g(Id::P), g(Id::Q), g(Id::R)].map(|v| v as f32),
+            mag: [mag.x, mag.y, mag.z].map(|v| v as f32),
+            abs_pressure: (g(Id::StaticPressure) / 100.0) as f32,
+            diff_pressure: (g(Id::Qc) / 100.0) as f32,
+            pressure_alt: g(Id::HSensor) as f32,
+            temperature: (g(Id::Temperature) - 273.15) as f32,
+            fields_updated: msg::SENSOR_ALL_UPDATED,
+            id: 0,
+        };
+        self.queue(msg::HIL_SENSOR, &s.encode());
+        self.sent[0] += 1;
+    }
+
+    /// The MAVLink-specific part of the report.
+    pub fn report(&self) -> String {
+        let c = &self.parser.counters;
+        let who = self
+            .peer
+            .map(|h| {
+                format!(
+                    "flight computer MAV_TYPE {}, MAV_AUTOPILOT {}; ",
+                    h.mav_type, h.autopilot
+                )
+            })
+            .unwrap_or_default();
+        format!(
+            "mavlink: {who}sent {} HIL_SENSOR, {} HIL_GPS, {} HIL_STATE_QUATERNION; {} freewheeling samples; received {} packets, {} CRC errors, {} of unknown messages, {} MAVLink 1 skipped, {} sequence gaps, {} actuator messages without the lockstep flag",
+            self.sent[0], self.sent[1], self.sent[2], self.freewheel, c.packets, c.crc_errors, c.unknown, c.v1, c.seq_gaps, self.not_lockstep
+        )
+    }
+
+    /// Statistics with the MAVLink report attached.
+    pub fn finish(&self) -> LinkStats {
+        let mut s = self.stats.clone();
+        s.notes.push(self.report());
+        s
+    }
+}
+
+impl<T: Transport> ClosureController for MavlinkController<T> {
+    fn period(&self) -> f64 {
+        self.opt.period
+    }
+    fn call(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
+        let us = (t * 1e6).round() as u64;
+        self.queue_sensors(t, outputs);
+        let sent_at = Instant::now();
+        self.flush()?;
+        self.stats.sent += 1;
+        let got = self.wait(self.opt.timeout, |p| {
+            p.msgid == msg::HIL_ACTUATOR_CONTROLS && {
+                // The answer to this sample (a flight computer that does not echo the time
+                // sends 0 or its own, later clock).
+                let a = HilActuatorControls::decode(&p.payload);
+                a.time_usec >= us || a.time_usec == 0
+            }
+        })?;
+        match got {
+            Some(p) => {
+                self.answered_once = true;
+                self.stats.received += 1;
+                self.stats.latencies.push(sent_at.elapsed().as_secs_f64());
+                let a = HilActuatorControls::decode(&p.payload);
+                if a.flags & msg::FLAG_LOCKSTEP == 0 {
+                    self.not_lockstep += 1;
+                }
+                for ch in &self.opt.channels {
+                    if let Some(h) = self.held.get_mut(ch.control) {
+                        let c = a.controls[ch.channel] as f64;
+                        *h = if c.is_finite() {
+                            ch.scale * c.clamp(-1.0, 1.0)
+                        } else {
+                            *h
+                        };
+                    }
+                }
+            }
+            None if !self.answered_once => self.freewheel += 1,
+            None => {
+                self.stats.lost += 1;
+                if self.opt.on_timeout == TimeoutPolicy::Abort {
+                    return Err(format!(
+                        "mavlink: no HIL_ACTUATOR_CONTROLS for t = {t} s within {:.0} ms (timeout policy: abort); {}",
+                        1e3 * self.opt.timeout.as_secs_f64(),
+                        self.stats.report()
+                    ));
+                }
+            }
+        }
+        dev.copy_from_slice(&self.held[..dev.len()]);
+        Ok(())
+    }
+}
