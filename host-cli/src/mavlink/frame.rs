@@ -130,28 +130,60 @@ impl Parser {
                 break;
             }
             let len = rest[1] as usize;
+            // A packet this side cannot check (a message it does not know) is skipped by its
+            // length only when another packet starts right after it (so it waits for that
+            // byte); otherwise its start byte was noise, and a claimed length could hide real
+            // packets.
+            let framed = |total: usize| matches!(rest[total], STX_V2 | STX_V1);
             if rest[0] == STX_V1 {
-                // v1: STX len seq sys comp msgid payload crc[2].
+                // v1: STX len seq sys comp msgid payload crc[2]; the same CRC_EXTRA.
                 let total = 6 + len + 2;
-                if rest.len() < total {
+                if rest.len() <= total {
                     break;
                 }
-                self.counters.v1 += 1;
-                at += total;
+                let ok = match (self.crc_extra)(rest[5] as u32) {
+                    Some(extra) => {
+                        let crc = crc_accumulate(crc16(&rest[1..6 + len]), extra);
+                        crc == u16::from_le_bytes([rest[6 + len], rest[7 + len]])
+                    }
+                    None => framed(total),
+                };
+                if ok {
+                    self.counters.v1 += 1;
+                    at += total;
+                } else {
+                    self.counters.skipped_bytes += 1;
+                    at += 1;
+                }
                 continue;
             }
             if rest.len() < 1 + HEADER {
                 break;
+            }
+            if rest[2] & !1 != 0 {
+                // Only the signing flag is defined: this start byte begins no packet.
+                self.counters.skipped_bytes += 1;
+                at += 1;
+                continue;
             }
             let signed = rest[2] & 1 != 0;
             let total = 1 + HEADER + len + 2 + if signed { SIGNATURE } else { 0 };
             if rest.len() < total {
                 break;
             }
+            let known = (self.crc_extra)(rest[7] as u32 | (rest[8] as u32) << 8 | (rest[9] as u32) << 16);
+            if known.is_none() && rest.len() == total {
+                break;
+            }
             let msgid = rest[7] as u32 | (rest[8] as u32) << 8 | (rest[9] as u32) << 16;
             let Some(extra) = (self.crc_extra)(msgid) else {
-                self.counters.unknown += 1;
-                at += total;
+                if framed(total) {
+                    self.counters.unknown += 1;
+                    at += total;
+                } else {
+                    self.counters.skipped_bytes += 1;
+                    at += 1;
+                }
                 continue;
             };
             let body_end = 1 + HEADER + len;
@@ -235,5 +267,46 @@ mod tests {
         assert_eq!((n, p.counters.crc_errors), (1, 1));
         // Sequence 11 never arrived intact: one gap.
         assert_eq!(p.counters.seq_gaps, 1);
+    }
+
+    #[test]
+    fn random_garbage_between_packets_never_panics_and_loses_little() {
+        // 2000 packets, each after 0–400 random bytes, fed in random-sized chunks.
+        let mut x = 0x2545_F491_4F6C_DD1Du64;
+        let mut rnd = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let src = Source {
+            system: 1,
+            component: 1,
+        };
+        let mut wire = vec![];
+        for k in 0..2000u32 {
+            for _ in 0..rnd() % 400 {
+                wire.push(rnd() as u8);
+            }
+            let payload: Vec<u8> = (0..1 + rnd() % 60).map(|_| rnd() as u8).collect();
+            encode(&mut wire, k as u8, src, 93, 47, &payload);
+        }
+        let mut p = Parser::new(|id| (id == 93).then_some(47));
+        let mut got = 0u32;
+        let mut at = 0;
+        while at < wire.len() {
+            let n = (1 + rnd() % 300) as usize;
+            let end = (at + n).min(wire.len());
+            p.feed(&wire[at..end], |pk| {
+                if pk.source == src && pk.msgid == 93 {
+                    got += 1;
+                }
+            });
+            at = end;
+        }
+        // Noise that happens to frame as an unchecked packet followed by a start byte can
+        // still hide the packet after it, rarely.
+        assert!(got >= 1990, "{got} of 2000 found; {:?}", p.counters);
+        assert!(p.counters.skipped_bytes > 300_000, "{:?}", p.counters);
     }
 }
