@@ -5,12 +5,14 @@
 mod aircraft;
 mod commands;
 mod files;
+mod flightgear;
 mod hil;
 mod mavlink;
 mod model;
 mod plot;
 mod script;
 mod sim;
+mod site;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -44,21 +44,17 @@ impl Csv {
             .collect();
         Csv { header, rows }
     }
-    /// Index of a column, panicking with its name if absent.
+    /// Index of a column, by its name alone or as a recording header `name [unit]`; panics
+    /// with the header if absent.
     pub fn col(&self, name: &str) -> usize {
         self.header
             .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("column {name} missing"))
-    }
-    /// A whole numeric column, found by its name alone or as a recording header `name [unit]`.
-    pub fn column(&self, name: &str) -> Vec<f64> {
-        let i = self
-            .header
-            .iter()
             .position(|h| h == name || h.split(" [").next() == Some(name))
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
-        (0..self.rows.len()).map(|r| self.num(r, &self.header[i])).collect()
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
+    }
+    /// A whole numeric column (see [`Csv::col`]).
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        (0..self.rows.len()).map(|r| self.num(r, name)).collect()
     }
     /// A numeric field.
     pub fn num(&self, row: usize, name: &str) -> f64 {

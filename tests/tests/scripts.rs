@@ -11,9 +11,13 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
 
 /// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
-const CHECKED: [&str; 11] = [
-    // Checked in tests/tests/hil_udp.rs, with the stand-in flight computer running.
+const CHECKED: [&str; 13] = [
+    // Checked in tests/tests/hil_udp.rs and firmware_qemu.rs, with a flight computer running.
     "hil_udp_sil",
+    // Checked in tests/tests/mavlink_hil.rs, with the pymavlink flight computer.
+    "hil_mavlink",
+    // Checked in tests/tests/flightgear.rs, with flightgear-python decoding the packets.
+    "flightgear_view",
     "turbulence_moderate",
     "downburst",
     "fdc_open_loop",

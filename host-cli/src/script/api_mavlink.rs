@@ -6,10 +6,11 @@ use super::api_sim::SimH;
 use super::convert::{fail, num_opt, numbers, only_keys, str_opt, R};
 use crate::hil::transport::{Serial, Tcp, Transport, Udp};
 use crate::hil::{LinkStats, TimeoutPolicy};
-use crate::mavlink::hil::{Channel, MavlinkController, MavlinkOptions, Site};
+use crate::mavlink::hil::{Channel, MavlinkController, MavlinkOptions};
 use crate::model::Model;
 use crate::sim::record::Recording;
 use crate::sim::{simulate, SimSpec};
+use crate::site::Site;
 use rhai::{Engine, Map};
 use std::time::Duration;
 
@@ -186,33 +187,10 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
             v
         }
     };
-    let mut site = Site::default();
-    if let Some(x) = m.get("site") {
-        let sm = x
-            .read_lock::<Map>()
-            .ok_or("mavlink: site must be a map #{ lat, lon, mag_ned }")?
-            .clone();
-        only_keys(&sm, &["lat", "lon", "mag_ned"], "mavlink site")?;
-        if let Some(lat) = num_opt(&sm, "lat", w)? {
-            if !(-89.0..=89.0).contains(&lat) {
-                return fail(format!("mavlink site: lat must be within ±89°, got {lat}"));
-            }
-            site.lat = lat.to_radians();
-        }
-        if let Some(lon) = num_opt(&sm, "lon", w)? {
-            if !(-180.0..=180.0).contains(&lon) {
-                return fail(format!("mavlink site: lon must be within ±180°, got {lon}"));
-            }
-            site.lon = lon.to_radians();
-        }
-        if let Some(v) = sm.get("mag_ned") {
-            let v = numbers(v, "mavlink site: mag_ned")?;
-            if v.len() != 3 {
-                return fail("mavlink site: mag_ned is [north, east, down] in gauss");
-            }
-            site.mag_ned = [v[0], v[1], v[2]];
-        }
-    }
+    let site = match m.get("site") {
+        Some(x) => site(x, "mavlink site")?,
+        None => Site::default(),
+    };
     let options = MavlinkOptions {
         period,
         gps_period,
@@ -237,6 +215,37 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
         options,
         heartbeat_timeout: num_opt(m, "heartbeat_timeout", w)?.unwrap_or(10.0).max(0.1),
     })
+}
+
+/// A site from a script's `#{ lat, lon, mag_ned }` (degrees, gauss; each optional, defaults
+/// from [`Site::default`]).
+pub fn site(x: &rhai::Dynamic, what: &str) -> R<Site> {
+    let mut site = Site::default();
+    let sm = x
+        .read_lock::<Map>()
+        .ok_or(format!("{what} must be a map #{{ lat, lon, mag_ned }}"))?
+        .clone();
+    only_keys(&sm, &["lat", "lon", "mag_ned"], what)?;
+    if let Some(lat) = num_opt(&sm, "lat", what)? {
+        if !(-89.0..=89.0).contains(&lat) {
+            return fail(format!("{what}: lat must be within ±89°, got {lat}"));
+        }
+        site.lat = lat.to_radians();
+    }
+    if let Some(lon) = num_opt(&sm, "lon", what)? {
+        if !(-180.0..=180.0).contains(&lon) {
+            return fail(format!("{what}: lon must be within ±180°, got {lon}"));
+        }
+        site.lon = lon.to_radians();
+    }
+    if let Some(v) = sm.get("mag_ned") {
+        let v = numbers(v, &format!("{what}: mag_ned"))?;
+        if v.len() != 3 {
+            return fail(format!("{what}: mag_ned is [north, east, down] in gauss"));
+        }
+        site.mag_ned = [v[0], v[1], v[2]];
+    }
+    Ok(site)
 }
 
 /// A run with the MAVLink flight computer as the controller.

@@ -12,6 +12,7 @@
 mod api_aircraft;
 mod api_batch;
 mod api_files;
+mod api_flightgear;
 mod api_link;
 mod api_mavlink;
 mod api_signals;
@@ -119,6 +120,7 @@ pub fn engine(ctx: Arc<Context>) -> Engine {
     api_sim::register(&mut e, ctx.clone());
     api_link::register(&mut e);
     api_mavlink::register(&mut e);
+    api_flightgear::register(&mut e);
     api_batch::register(&mut e, ctx.clone());
     api_files::register(&mut e, ctx);
     e

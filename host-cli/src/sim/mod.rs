@@ -99,6 +99,29 @@ pub struct SimSpec {
     pub turbulence: Option<TurbulenceSpec>,
     /// A native controller.
     pub controller: Option<ControllerSpec>,
+    /// A sink fed as the run goes (FlightGear's view, …).
+    pub stream: Option<Stream>,
+}
+
+/// Something that follows a run as it goes: a 3-D view, a telemetry stream.
+pub trait Sink: Send {
+    /// One sample: time (s), the outputs, and the controls applied.
+    fn sample(&mut self, t: f64, outputs: &Outputs<f64>, controls: &[f64]) -> Result<(), String>;
+}
+
+/// A sink and how often it is fed.
+#[derive(Clone)]
+pub struct Stream {
+    /// Feeding interval (s; rounded to whole steps).
+    pub period: f64,
+    /// The sink.
+    pub sink: std::sync::Arc<std::sync::Mutex<dyn Sink>>,
+}
+
+impl std::fmt::Debug for Stream {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Stream {{ period: {} }}", self.period)
+    }
 }
 
 impl SimSpec {
@@ -117,6 +140,7 @@ impl SimSpec {
             wind: AnyWind::Zero,
             turbulence: None,
             controller: None,
+            stream: None,
         }
     }
 }
@@ -291,6 +315,7 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         }
         _ => None,
     };
+    let stream_every = spec.stream.as_ref().map(|s| ((s.period / dt).round() as usize).max(1));
     let report_every = (steps / 100).max(1);
     rec.ended = "end".into();
     for k in 0..=steps {
@@ -298,9 +323,16 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         let need_ctl = ctl_every.is_some_and(|n| k % n == 0) && k < steps;
         let need_rec = k % record_every == 0 || k == steps;
         let need_stop = !spec.stop.is_empty();
-        if need_ctl || need_rec || need_stop {
+        let need_stream = stream_every.is_some_and(|n| k % n == 0);
+        if need_ctl || need_rec || need_stop || need_stream {
             let u_now = controls_at(t, &held);
             let o = observe(t, &x, &u_now, &track.at(0.0))?;
+            if let (true, Some(s)) = (need_stream, &spec.stream) {
+                s.sink
+                    .lock()
+                    .map_err(|_| "the stream's sink failed earlier".to_string())?
+                    .sample(t, &o, &u_now)?;
+            }
             if need_ctl {
                 if let Some(c) = controller.as_mut() {
                     c.step(t, &o, &u_trim, &open_at(t), &mut held);
