@@ -125,6 +125,9 @@ pub struct LinkController<T: Transport> {
     /// Statistics.
     pub stats: LinkStats,
     recorder: Option<Recorder>,
+    /// Called about once a second of wall-clock time with the statistics so far.
+    pub live: Option<Box<dyn FnMut(&LinkStats)>>,
+    last_live: Instant,
 }
 
 impl<T: Transport> LinkController<T> {
@@ -161,6 +164,8 @@ impl<T: Transport> LinkController<T> {
             epoch: None,
             stats: LinkStats::default(),
             recorder,
+            live: None,
+            last_live: Instant::now(),
         }
     }
 
@@ -442,6 +447,12 @@ impl<T: Transport> LinkController<T> {
         dev.copy_from_slice(&self.held[..dev.len()]);
         if let Some(r) = self.recorder.as_mut() {
             r.applied(step, dev)?;
+        }
+        if self.last_live.elapsed() >= Duration::from_secs(1) {
+            self.last_live = Instant::now();
+            if let Some(f) = self.live.as_mut() {
+                f(&self.stats);
+            }
         }
         Ok(())
     }

@@ -48,6 +48,18 @@ impl LinkStats {
         let c = &self.decoder;
         (c.crc_errors + c.cobs_errors + c.oversize + c.malformed) as u64
     }
+    /// A short line for live display.
+    pub fn live(&self) -> String {
+        format!(
+            "{} sent, {} lost, {} late, {} corrupt, {} restarts, p50 {:.2} ms",
+            self.sent,
+            self.lost,
+            self.late,
+            self.corrupt(),
+            self.restarts,
+            1e3 * self.latency(0.5)
+        )
+    }
     /// A one-paragraph report.
     pub fn report(&self) -> String {
         let mut s = format!(

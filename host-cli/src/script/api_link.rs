@@ -57,6 +57,7 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
     sim: &SimH,
     link: &LinkSpec,
     progress: &(dyn Fn(f64) + Sync),
+    bar: &indicatif::ProgressBar,
 ) -> Result<(Recording, crate::hil::LinkStats), String> {
     use crate::hil::record::{Recorder, RunHeader};
     use crate::hil::transport::{Serial, Tcp, Transport, Udp};
@@ -112,6 +113,9 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
         link.commands.clone(),
         recorder,
     );
+    // Live statistics, once a second, on the progress bar.
+    let bar = bar.clone();
+    lc.live = Some(Box::new(move |s: &crate::hil::LinkStats| bar.set_message(s.live())));
     lc.connect(patience)?;
     let rec = simulate(ac, spec, Some(&mut lc), progress)?;
     lc.shutdown()?;

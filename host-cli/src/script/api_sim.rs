@@ -117,10 +117,12 @@ pub fn progress_bar(ctx: &Context, len: u64, what: &str) -> indicatif::ProgressB
     }
     let pb = indicatif::ProgressBar::new(len);
     pb.set_style(
-        indicatif::ProgressStyle::with_template("{msg:12} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(
+            "{prefix:12} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    pb.set_message(what.to_string());
+    pb.set_prefix(what.to_string());
     pb
 }
 
@@ -168,7 +170,7 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
         let spec = lift(resolved(ac, &sim))?;
         let progress = |f: f64| pb.set_position((f * steps as f64) as u64);
         if let Some(link) = &sim.link {
-            let (rec, stats) = lift(super::api_link::run_link(ctx, ac, &spec, &sim, link, &progress))?;
+            let (rec, stats) = lift(super::api_link::run_link(ctx, ac, &spec, &sim, link, &progress, &pb))?;
             link_stats = Some(Arc::new(stats));
             rec
         } else if let Some(mav) = &sim.mavlink {
