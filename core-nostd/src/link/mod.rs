@@ -14,7 +14,9 @@
 //! | n | payload ([`messages`]) |
 //! | 4 | CRC-32C of everything before it |
 //!
-//! Every multi-byte field is little-endian. The [`Decoder`] takes any byte stream — truncated,
+//! Every multi-byte field is little-endian. The simulator sends a status frame (its counters)
+//! about once a second of simulated time, and the flight computer answers with its own, so
+//! faults seen on either side reach the run's report. The [`Decoder`] takes any byte stream — truncated,
 //! corrupted, garbage, oversized — and yields frames or counts errors ([`Counters`]).
 
 mod cobs;
