@@ -105,6 +105,9 @@ pub struct Scheduled {
     pub command: Command,
 }
 
+/// A receiver of live statistics (a progress bar's message, a log line).
+pub type LiveReport = Box<dyn FnMut(&LinkStats)>;
+
 /// The simulator's side of the link, as a controller of the closed-loop shell.
 pub struct LinkController<T: Transport> {
     transport: T,
@@ -126,7 +129,7 @@ pub struct LinkController<T: Transport> {
     pub stats: LinkStats,
     recorder: Option<Recorder>,
     /// Called about once a second of wall-clock time with the statistics so far.
-    pub live: Option<Box<dyn FnMut(&LinkStats)>>,
+    pub live: Option<LiveReport>,
     last_live: Instant,
 }
 
