@@ -4,7 +4,7 @@
 //! frames, and the replay of the recorded session is bit for bit the same; then the same with
 //! injected faults, and the timeout and restart policies.
 
-use dasmat_tests::hil::{assert_holds_and_captures, link_stat as stat, run_hil_script, start_sil};
+use dasmat_tests::hil::{assert_holds_and_captures, link_stat as stat, run_hil_script, run_hil_script_with, start_sil};
 use dasmat_tests::{run_dasmat, scratch_dir, Csv};
 
 #[test]
@@ -176,4 +176,52 @@ print(`jitter_p99 ${res.link_stat("jitter_p99")}`);
         .and_then(|v| v.parse().ok())
         .unwrap();
     assert!((0.0..0.02).contains(&p99), "jitter p99 {p99} s");
+}
+
+#[test]
+fn linked_run_in_turbulence_replays_bit_for_bit() {
+    // Moderate Dryden turbulence (seed 7) over a 5 m/s wind: the recording carries both, and
+    // the seeded gusts come out the same in the replay.
+    let (mut sil, addr) = start_sil(&[]);
+    let dir = scratch_dir("hil_turbulence");
+    let (ok, out, err) = run_hil_script_with(
+        &dir,
+        &["--turbulence", "moderate:7", "--wind", "5@200"],
+        &[&addr],
+        false,
+    );
+    let _ = sil.wait();
+    assert!(ok, "{err}");
+    assert_eq!((stat(&out, "sent"), stat(&out, "lost")), (7000, 0), "{out}");
+    let csv = Csv::read(&dir.join("hil_udp.csv"));
+    // The gusts move the aircraft: before the commands at 40 s, calm air leaves the wings level
+    // to 1e-6 degrees and the altitude to 1e-5 m; here the bank reaches degrees and the height
+    // wanders by metres.
+    let (t, h, phi) = (csv.column("t"), csv.column("H"), csv.column("phi"));
+    let before: Vec<usize> = (0..t.len()).filter(|&k| t[k] < 40.0).collect();
+    let max_phi = before.iter().map(|&k| phi[k].abs().to_degrees()).fold(0.0, f64::max);
+    let (hmin, hmax) = before
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &k| (a.min(h[k]), b.max(h[k])));
+    assert!(
+        max_phi > 1.0 && hmax - hmin > 2.0,
+        "bank {max_phi}°, height spread {} m",
+        hmax - hmin
+    );
+    let replay = dir.join("replay.csv");
+    let (ok, _, err) = run_dasmat(
+        &dir,
+        &[
+            "replay",
+            dir.join("hil_udp.hil").to_str().unwrap(),
+            "-o",
+            replay.to_str().unwrap(),
+        ],
+    );
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(&replay).unwrap(),
+        std::fs::read(dir.join("hil_udp.csv")).unwrap(),
+        "the replay in turbulence is bit for bit"
+    );
 }

@@ -3,6 +3,7 @@ use core::ops::{Add, AddAssign, Mul, Neg, Sub};
 
 /// A 3-vector, components in the frame the context names (body, earth, …).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Vec3<S> {
     /// First component (x: forward in body axes, north in earth axes).
     pub x: S,

@@ -36,6 +36,7 @@ const KT: f64 = 1852.0 / 3600.0;
 
 /// Turbulence severity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Severity {
     /// Light: W20 = 15 kt, exceedance probability 10⁻².
     Light,
@@ -58,6 +59,7 @@ const TABLE_SIGMA: [[f64; 12]; 3] = [
 
 /// Intensities σ (m/s) and scale lengths L (m) of the three gust components.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DrydenParameters {
     /// σu, σv, σw (m/s).
     pub sigma: [f64; 3],
@@ -295,6 +297,7 @@ fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 
 /// How the filter coefficients follow the airspeed (FDC's two variants).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum AirspeedMode {
     /// Coefficients fixed for this airspeed (m/s), computed once.
     Fixed(f64),
@@ -307,6 +310,7 @@ pub enum AirspeedMode {
 
 /// Where the Dryden parameters come from.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Intensity {
     /// MIL-F-8785C by severity, at the actual altitude (recomputed when it changes by 5 %).
     Severity(Severity),

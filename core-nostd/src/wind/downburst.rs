@@ -18,6 +18,7 @@ use crate::Scalar;
 
 /// The Oseguera–Bowles downburst.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Downburst<S> {
     /// Centre, north (m).
     pub x_c: S,

@@ -74,6 +74,7 @@ impl<S: Scalar> WindField<S> for ZeroWind {
 
 /// A constant, uniform wind, given by its speed and the direction it blows **from**.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ConstantWind<S> {
     velocity: Vec3<S>,
 }
@@ -104,6 +105,7 @@ impl<S: Scalar> WindField<S> for ConstantWind<S> {
 
 /// Any of the library's wind fields, chosen at run time.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum AnyWind<S> {
     /// No wind.
     Zero,

@@ -11,6 +11,7 @@ use crate::Scalar;
 
 /// How the wind speed varies with height above ground h (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Profile<S> {
     /// FDC's boundary layer (Rauw): Vw = (h^0.2545 − 0.4097)/1.3470 for 0 ≤ h ≤ 300 m,
     /// 2.8658 m/s above (continuous there), held at 0 below h₀ = 0.4097^(1/0.2545) = 0.03001 m
@@ -73,6 +74,7 @@ impl<S: Scalar> Profile<S> {
 
 /// A horizontal wind with a height profile, blowing from a fixed direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ProfileWind<S> {
     /// The speed profile.
     pub profile: Profile<S>,

@@ -54,9 +54,12 @@ pub fn run(a: &Args) -> Result<(), String> {
         let mut spec = SimSpec::new(run.x0.clone(), run.u0.clone());
         spec.dt = run.dt;
         spec.t_end = n as f64 * run.period;
-        if let Some((v, from)) = run.wind {
-            spec.wind = AnyWind::Constant(ConstantWind::from_direction(v, from));
-        }
+        spec.wind = match (run.wind_field, run.wind) {
+            (Some(w), _) => w,
+            (None, Some((v, from))) => AnyWind::Constant(ConstantWind::from_direction(v, from)),
+            (None, None) => AnyWind::Zero,
+        };
+        spec.turbulence = run.turbulence;
         spec.record = api_sim_columns(ac, &run.record)?;
         spec.record_every = crate::sim::whole_steps(run.record_dt, run.dt, "the recording interval")?.max(1);
         let mut r = Replay { period: run.period, applied: rec.applied.clone(), next: 0 };

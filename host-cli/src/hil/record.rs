@@ -22,8 +22,14 @@ pub struct RunHeader {
     pub dt: f64,
     /// Control period (s).
     pub period: f64,
-    /// Constant wind (speed m/s, from rad), if any.
+    /// Constant wind (speed m/s, from rad), if any (recordings before `wind_field`).
     pub wind: Option<(f64, f64)>,
+    /// The wind field of the run.
+    #[serde(default)]
+    pub wind_field: Option<dasmat_core::wind::AnyWind<f64>>,
+    /// The run's turbulence (seeded: the replay draws the same gusts).
+    #[serde(default)]
+    pub turbulence: Option<crate::sim::TurbulenceSpec>,
     /// Recorded columns.
     pub record: Vec<String>,
     /// Recording interval (s).

@@ -67,21 +67,6 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
             "link: with a flight computer in the loop the run has no other controller and no open-loop inputs".into(),
         );
     }
-    let wind = match spec.wind {
-        dasmat_core::wind::AnyWind::Zero => None,
-        dasmat_core::wind::AnyWind::Constant(w) => {
-            let v = w.velocity();
-            Some(((v.x * v.x + v.y * v.y).sqrt(), (-v.y).atan2(-v.x)))
-        }
-        _ => {
-            return Err(
-                "link: runs with a flight computer support calm air and constant wind (for exact replay)".into(),
-            )
-        }
-    };
-    if spec.turbulence.is_some() {
-        return Err("link: runs with a flight computer do not take turbulence yet".into());
-    }
     let recorder = match &link.record {
         Some(f) => Some(Recorder::create(
             &ctx.output_path(f)?,
@@ -91,7 +76,9 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
                 u0: spec.u0.clone(),
                 dt: spec.dt,
                 period: link.options.period,
-                wind,
+                wind: None,
+                wind_field: Some(spec.wind),
+                turbulence: spec.turbulence,
                 record: sim.record.clone(),
                 record_dt: sim.record_dt.max(spec.dt),
             },

@@ -146,7 +146,7 @@ impl SimSpec {
 }
 
 /// Dryden turbulence for a run.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TurbulenceSpec {
     /// Intensities and scale lengths.
     pub intensity: Intensity,
