@@ -189,6 +189,12 @@ impl Qemu {
         std::thread::sleep(Duration::from_millis(100));
     }
 
+    /// Ends QEMU at once, as pulling the plug would.
+    pub fn kill(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
     /// Waits up to `limit` for QEMU to exit; kills it otherwise. Returns its exit code (None
     /// when killed) and what UART0 printed on standard output.
     pub fn finish(mut self, limit: Duration) -> (Option<i32>, String) {

@@ -277,3 +277,30 @@ fn firmware_flight_with_injected_faults_and_a_board_reset_completes_with_them_co
         psi[last].to_degrees()
     );
 }
+
+#[test]
+fn a_flight_computer_that_goes_away_mid_run_is_a_clear_error_not_a_hang() {
+    if !firmware_available(true) {
+        return;
+    }
+    let _one = FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    let mut qemu = Qemu::boot(&firmware("flight_computer"), Serial::Pty, false);
+    let dev = qemu.pty.clone().unwrap();
+    let dir = scratch_dir("firmware_unplugged");
+    let run = {
+        let dir = dir.clone();
+        std::thread::spawn(move || run_hil_script_with(&dir, &[], &[&dev, "0.5"], true))
+    };
+    std::thread::sleep(Duration::from_secs(3));
+    assert!(!run.is_finished(), "the run ended before the plug was pulled");
+    let pulled = std::time::Instant::now();
+    qemu.kill();
+    let (ok, _, err) = run.join().unwrap();
+    assert!(!ok, "the run must fail");
+    assert!(err.contains("unplugged") || err.contains("closed"), "{err}");
+    assert!(
+        pulled.elapsed() < Duration::from_secs(5),
+        "it took {:?}",
+        pulled.elapsed()
+    );
+}

@@ -86,6 +86,47 @@ fn timeout_abort_restart_stop_and_unreachable_peer() {
     assert!(!ok && err.contains("restarted"), "{err}");
     let (ok, _, err) = run("nobody", src("on_timeout: \"hold\"", "127.0.0.1:9"));
     assert!(!ok && err.contains("no handshake answer"), "{err}");
+    // Settings refused before anything is sent, each saying what to change.
+    let settings = |name: &str, link: &str| {
+        run(
+            name,
+            format!("let ac = aircraft(\"beaver\");\nlet s = simulation(ac, ac.trim(#{{ tas: 45.0, altitude: 1828.8 }}));\ns.link(#{{ {link} }});\n"),
+        )
+    };
+    for (name, link, want) in [
+        (
+            "budget",
+            r#"transport: "serial", device: "/dev/null", baud: 9600, period: 0.02"#,
+            "at 9600 baud the line carries 960 B/s",
+        ),
+        (
+            "mode",
+            r#"peer: "127.0.0.1:9", mode: "asap""#,
+            "mode must be \"lockstep\" or \"realtime\"",
+        ),
+        (
+            "faults",
+            r#"peer: "127.0.0.1:9", faults: #{ drop_every: -1 }"#,
+            "drop_every must be a whole number",
+        ),
+        ("faults_key", r#"peer: "127.0.0.1:9", faults: #{ drop: 3 }"#, "drop"),
+        (
+            "transport",
+            r#"transport: "can", peer: "x""#,
+            "transport must be \"udp\", \"tcp\" or \"serial\"",
+        ),
+        (
+            "timeout",
+            r#"peer: "127.0.0.1:9", timeout: 0.0"#,
+            "timeout between 0 and 60 s",
+        ),
+    ] {
+        let (ok, _, err) = settings(name, link);
+        assert!(!ok && err.contains(want), "{name}: {err}");
+    }
+    // A TCP flight computer that is not there.
+    let (ok, _, err) = run("tcp_nobody", src("transport: \"tcp\"", "127.0.0.1:9"));
+    assert!(!ok && err.contains("cannot connect to 127.0.0.1:9"), "{err}");
 }
 
 #[test]

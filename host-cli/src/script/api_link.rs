@@ -109,6 +109,13 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
     Ok((rec, lc.stats.clone()))
 }
 
+/// A sensor frame's length on the wire (COBS and delimiter included).
+pub fn sensor_wire_bytes() -> usize {
+    use dasmat_core::link::{encode, Header, Message, MAX_WIRE};
+    let mut buf = [0u8; MAX_WIRE];
+    encode(&Header::default(), &Message::Sensor(Default::default()), &mut buf).unwrap_or(MAX_WIRE)
+}
+
 fn link_spec(m: &Map) -> R<LinkSpec> {
     use crate::hil::{Faults, LinkOptions, Pacing, RestartPolicy, Scheduled, TimeoutPolicy};
     use dasmat_core::fc::session::command;
@@ -200,6 +207,18 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
             drop_every: every("drop_every")?,
             corrupt_every: every("corrupt_every")?,
         };
+    }
+    if let Peer::Serial { baud, .. } = &peer {
+        // Budget the line before starting: a sensor frame every period and a status frame a
+        // second, at ten bits a byte (8N1).
+        let frame = sensor_wire_bytes() as f64;
+        let need = frame / period + 40.0;
+        let capacity = *baud as f64 / 10.0;
+        if need > capacity {
+            return fail(format!(
+                "link: at {baud} baud the line carries {capacity:.0} B/s, but a {frame:.0}-byte sensor frame every {period} s needs {need:.0} B/s: lengthen the period or raise the baud rate"
+            ));
+        }
     }
     let options = LinkOptions {
         period,
