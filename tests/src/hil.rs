@@ -50,11 +50,28 @@ pub fn run_hil_script_with(dir: &Path, flags: &[&str], args: &[&str], pin: bool)
         .args(args)
         .output()
         .expect("run dasmat");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    crate::outcome(&out)
+}
+
+/// `dasmat replay` of `dir/hil_udp.hil` must give back `dir/hil_udp.csv` byte for byte.
+pub fn assert_replay_is_exact(dir: &Path) {
+    let replay = dir.join("replay.csv");
+    let (ok, _, err) = crate::run_dasmat(
+        dir,
+        &[
+            "replay",
+            dir.join("hil_udp.hil").to_str().unwrap(),
+            "-o",
+            replay.to_str().unwrap(),
+        ],
+    );
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(&replay).unwrap(),
+        std::fs::read(dir.join("hil_udp.csv")).unwrap(),
+        "the replay of {} is not bit for bit",
+        dir.display()
+    );
 }
 
 /// One counter of the link report line, "link: 7000 sent, 7000 answered, 0 lost, …".

@@ -42,10 +42,5 @@ pub fn start_client(python: &PathBuf, script: &str, args: &[&str]) -> Child {
 
 /// Waits for a client and returns (exit success, stdout, stderr).
 pub fn finish_client(child: Child) -> (bool, String, String) {
-    let out = child.wait_with_output().expect("wait for the Python client");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    crate::outcome(&child.wait_with_output().expect("wait for the Python client"))
 }

@@ -147,6 +147,11 @@ pub fn run_dasmat(dir: &std::path::Path, args: &[&str]) -> (bool, String, String
         .args(args)
         .output()
         .expect("run dasmat");
+    outcome(&out)
+}
+
+/// A finished process as (exit success, stdout, stderr).
+pub fn outcome(out: &std::process::Output) -> (bool, String, String) {
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -7,9 +7,12 @@
 use dasmat_core::aircraft::beaver::{beaver, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
-use dasmat_tests::hil::{assert_holds_and_captures, link_stat as stat, run_hil_script, run_hil_script_with, start_sil};
+use dasmat_tests::hil::{
+    assert_holds_and_captures, assert_replay_is_exact, link_stat as stat, run_hil_script, run_hil_script_with,
+    start_sil,
+};
 use dasmat_tests::qemu::{cargo_build_firmware, firmware, firmware_available, free_port, Qemu, Serial};
-use dasmat_tests::{run_dasmat, scratch_dir, Csv};
+use dasmat_tests::{scratch_dir, Csv};
 use std::sync::Mutex;
 use std::time::Duration;
 
@@ -200,22 +203,7 @@ fn firmware_flies_in_a_constant_wind_over_tcp_and_the_replay_is_exact() {
     let k40 = csv.column("t").iter().position(|&t| t >= 40.0).unwrap();
     let ye = csv.column("ye")[k40];
     assert!((ye - 320.0 + 26.5).abs() < 1.0, "ye {ye} m at 40 s");
-    let replay = dir.join("replay.csv");
-    let (ok, _, err) = run_dasmat(
-        &dir,
-        &[
-            "replay",
-            dir.join("hil_udp.hil").to_str().unwrap(),
-            "-o",
-            replay.to_str().unwrap(),
-        ],
-    );
-    assert!(ok, "{err}");
-    assert_eq!(
-        std::fs::read(&replay).unwrap(),
-        std::fs::read(dir.join("hil_udp.csv")).unwrap(),
-        "the replay of the firmware session is bit for bit"
-    );
+    assert_replay_is_exact(&dir);
 }
 
 #[test]

@@ -4,7 +4,10 @@
 //! frames, and the replay of the recorded session is bit for bit the same; then the same with
 //! injected faults, and the timeout and restart policies.
 
-use dasmat_tests::hil::{assert_holds_and_captures, link_stat as stat, run_hil_script, run_hil_script_with, start_sil};
+use dasmat_tests::hil::{
+    assert_holds_and_captures, assert_replay_is_exact, link_stat as stat, run_hil_script, run_hil_script_with,
+    start_sil,
+};
 use dasmat_tests::{run_dasmat, scratch_dir, Csv};
 
 #[test]
@@ -21,22 +24,7 @@ fn lockstep_flight_with_the_stand_in_flight_computer_and_exact_replay() {
     );
     let csv = Csv::read(&dir.join("hil_udp.csv"));
     assert_holds_and_captures(&csv);
-    let replay = dir.join("replay.csv");
-    let (ok, _, err) = run_dasmat(
-        &dir,
-        &[
-            "replay",
-            dir.join("hil_udp.hil").to_str().unwrap(),
-            "-o",
-            replay.to_str().unwrap(),
-        ],
-    );
-    assert!(ok, "{err}");
-    assert_eq!(
-        std::fs::read(&replay).unwrap(),
-        std::fs::read(dir.join("hil_udp.csv")).unwrap(),
-        "replay is bit for bit"
-    );
+    assert_replay_is_exact(&dir);
 }
 
 #[test]
@@ -249,20 +237,5 @@ fn linked_run_in_turbulence_replays_bit_for_bit() {
         "bank {max_phi}°, height spread {} m",
         hmax - hmin
     );
-    let replay = dir.join("replay.csv");
-    let (ok, _, err) = run_dasmat(
-        &dir,
-        &[
-            "replay",
-            dir.join("hil_udp.hil").to_str().unwrap(),
-            "-o",
-            replay.to_str().unwrap(),
-        ],
-    );
-    assert!(ok, "{err}");
-    assert_eq!(
-        std::fs::read(&replay).unwrap(),
-        std::fs::read(dir.join("hil_udp.csv")).unwrap(),
-        "the replay in turbulence is bit for bit"
-    );
+    assert_replay_is_exact(&dir);
 }

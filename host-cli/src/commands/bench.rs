@@ -124,9 +124,19 @@ fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
     })
 }
 
+/// The benchmarks' operating point: level flight at 45 m/s, 1828.8 m, 1800 RPM.
+pub fn cruise_request() -> TrimRequest<f64, NU> {
+    TrimRequest::level(45.0, 1828.8, 0.0, [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0])
+}
+
+/// The Beaver trimmed at [`cruise_request`].
+pub fn cruise_trim(ac: &Beaver<f64>) -> Result<dasmat_core::trim::TrimResult<f64, NX, NU>, String> {
+    ac.trim(&cruise_request()).map_err(|e| e.to_string())
+}
+
 /// Microseconds per trim of the cruise condition (from the default initial guess).
 fn trim_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
-    let req = TrimRequest::level(45.0, 1828.8, 0.0, [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0]);
+    let req = cruise_request();
     1e6 / rate(seconds, |n| {
         for _ in 0..n {
             black_box(ac.trim(black_box(&req)).ok());
@@ -203,14 +213,7 @@ fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<f64, String> {
     use crate::sim::{simulate, Column, SimSpec, TurbulenceSpec};
     use dasmat_core::turbulence::{AirspeedMode, Intensity, Severity};
     let ac = beaver::<f64>();
-    let t = ac
-        .trim(&TrimRequest::level(
-            45.0,
-            1828.8,
-            0.0,
-            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
-        ))
-        .map_err(|e| e.to_string())?;
+    let t = cruise_trim(&ac)?;
     let mut spec = SimSpec::new(t.x.to_vec(), t.u.to_vec());
     spec.t_end = 30.0;
     spec.record = vec![Column::Output(dasmat_core::outputs::SignalId::H)];
@@ -259,14 +262,7 @@ fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
     };
     let server = std::thread::spawn(move || crate::commands::fc_sil::serve(&sock, &args));
     let ac = beaver::<f64>();
-    let t = ac
-        .trim(&TrimRequest::level(
-            45.0,
-            1828.8,
-            0.0,
-            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
-        ))
-        .map_err(|e| e.to_string())?;
+    let t = cruise_trim(&ac)?;
     let udp = Udp::new("127.0.0.1:0", &addr)?;
     let opt = LinkOptions {
         on_timeout: TimeoutPolicy::Abort,

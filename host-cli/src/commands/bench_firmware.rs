@@ -11,7 +11,6 @@ use crate::hil::transport::{Serial, Tcp, Transport};
 use crate::hil::{LinkController, LinkOptions, RestartPolicy, TimeoutPolicy};
 use crate::sim::{simulate, SimSpec};
 use dasmat_core::aircraft::beaver::beaver;
-use dasmat_core::trim::TrimRequest;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -93,14 +92,7 @@ fn qemu(elf: &Path, serial: &str, extra: &[&str]) -> Result<Child, String> {
 /// firmware flight computer, over `samples` samples after the handshake and trim.
 fn round_trips<T: Transport>(transport: T, samples: u32) -> Result<(f64, f64), String> {
     let ac = beaver::<f64>();
-    let t = ac
-        .trim(&TrimRequest::level(
-            45.0,
-            1828.8,
-            0.0,
-            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
-        ))
-        .map_err(|e| e.to_string())?;
+    let t = super::bench::cruise_trim(&ac)?;
     let opt = LinkOptions {
         timeout: Duration::from_millis(500),
         on_timeout: TimeoutPolicy::Abort,

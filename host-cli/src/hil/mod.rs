@@ -211,47 +211,34 @@ impl<T: Transport> LinkController<T> {
         time: f64,
         mut want: impl FnMut(&Header, &Message) -> bool,
     ) -> Result<Option<(Header, Message)>, String> {
-        let deadline = Instant::now() + timeout;
-        let mut buf = [0u8; 2048];
-        loop {
-            let now = Instant::now();
-            if now >= deadline {
-                return Ok(None);
+        let mut found = None;
+        let (recorder, decoder, stats, peer) = (&mut self.recorder, &mut self.decoder, &mut self.stats, self.peer);
+        transport::recv_until(&mut self.transport, timeout, "link", |bytes| {
+            if let Some(r) = recorder.as_mut() {
+                r.frame(1, time, bytes)?;
             }
-            let Some(n) = self
-                .transport
-                .recv(&mut buf, deadline - now)
-                .map_err(|e| format!("link: receive failed: {e}"))?
-            else {
-                return Ok(None);
-            };
-            if let Some(r) = self.recorder.as_mut() {
-                r.frame(1, time, &buf[..n])?;
-            }
-            let mut found = None;
             let mut frames = vec![];
-            self.decoder.feed(&buf[..n], |h, m| frames.push((h, m)));
+            decoder.feed(bytes, |h, m| frames.push((h, m)));
             for (h, m) in frames {
-                if let (Some(p), Message::Actuator(_) | Message::Handshake(_)) = (self.peer, &m) {
+                if let (Some(p), Message::Actuator(_) | Message::Handshake(_)) = (peer, &m) {
                     if h.session != p && found.is_none() {
                         return Err(format!("restart:{}", h.session));
                     }
                 }
                 if let Message::Status(c) = m {
-                    self.stats.peer = Some(c);
+                    stats.peer = Some(c);
                 }
                 if found.is_none() && want(&h, &m) {
                     found = Some((h, m));
                 } else if let Message::Actuator(_) = m {
                     // Not the answer waited for: one that comes after its sample was given up.
-                    self.stats.late += 1;
+                    stats.late += 1;
                 }
             }
-            self.stats.decoder = self.decoder.counters;
-            if found.is_some() {
-                return Ok(found);
-            }
-        }
+            stats.decoder = decoder.counters;
+            Ok(found.is_some())
+        })?;
+        Ok(found)
     }
 
     /// Handshake (repeated every 300 ms until answered, for at most `patience`), then the trim.

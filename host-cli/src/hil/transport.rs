@@ -13,6 +13,34 @@ pub trait Transport: Send {
     fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>>;
 }
 
+/// Receives whatever comes within `timeout`, handing each chunk to `take` until it returns
+/// true (what it waited for came); false when the time ran out. `what` names the protocol in a
+/// receive error.
+pub fn recv_until<T: Transport + ?Sized>(
+    transport: &mut T,
+    timeout: Duration,
+    what: &str,
+    mut take: impl FnMut(&[u8]) -> Result<bool, String>,
+) -> Result<bool, String> {
+    let deadline = std::time::Instant::now() + timeout;
+    let mut buf = [0u8; 2048];
+    loop {
+        let now = std::time::Instant::now();
+        if now >= deadline {
+            return Ok(false);
+        }
+        let Some(n) = transport
+            .recv(&mut buf, deadline - now)
+            .map_err(|e| format!("{what}: receive failed: {e}"))?
+        else {
+            return Ok(false);
+        };
+        if take(&buf[..n])? {
+            return Ok(true);
+        }
+    }
+}
+
 /// UDP: bound locally, talking to one peer.
 pub struct Udp {
     sock: UdpSocket,

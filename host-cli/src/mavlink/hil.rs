@@ -126,36 +126,21 @@ impl<T: Transport> MavlinkController<T> {
         timeout: Duration,
         mut f: impl FnMut(&super::frame::Packet) -> bool,
     ) -> Result<Option<super::frame::Packet>, String> {
-        let deadline = Instant::now() + timeout;
-        let mut buf = [0u8; 2048];
-        loop {
-            let now = Instant::now();
-            if now >= deadline {
-                return Ok(None);
-            }
-            let Some(n) = self
-                .transport
-                .recv(&mut buf, deadline - now)
-                .map_err(|e| format!("mavlink: receive failed: {e}"))?
-            else {
-                return Ok(None);
-            };
-            let mut found = None;
-            let mut late = 0;
-            self.parser.feed(&buf[..n], |p| {
+        let mut found = None;
+        let (parser, stats) = (&mut self.parser, &mut self.stats);
+        crate::hil::transport::recv_until(&mut self.transport, timeout, "mavlink", |bytes| {
+            parser.feed(bytes, |p| {
                 if found.is_none() && f(&p) {
                     found = Some(p);
                 } else if p.msgid == msg::HIL_ACTUATOR_CONTROLS {
-                    late += 1;
+                    stats.late += 1;
                 }
             });
-            self.stats.late += late;
-            self.stats.decoder.crc_errors = self.parser.counters.crc_errors as u32;
-            self.stats.decoder.frames = self.parser.counters.packets as u32;
-            if found.is_some() {
-                return Ok(found);
-            }
-        }
+            stats.decoder.crc_errors = parser.counters.crc_errors as u32;
+            stats.decoder.frames = parser.counters.packets as u32;
+            Ok(found.is_some())
+        })?;
+        Ok(found)
     }
 
     /// Waits (for at most `patience`) for the flight computer's HEARTBEAT, sending this side's
