@@ -121,6 +121,17 @@ pub fn recv_hybrid(
     }
 }
 
+/// One read of a byte stream whose read timeout is set: `Ok(None)` on timeout; the far end
+/// closing (`closed` says how) and any other failure are errors naming `name`.
+fn read_stream(r: &mut impl Read, buf: &mut [u8], name: &str, closed: &str) -> io::Result<Option<usize>> {
+    match r.read(buf) {
+        Ok(0) => Err(io::Error::new(io::ErrorKind::BrokenPipe, format!("{name}: {closed}"))),
+        Ok(n) => Ok(Some(n)),
+        Err(e) if e.kind() == io::ErrorKind::TimedOut || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
+        Err(e) => Err(io::Error::new(e.kind(), format!("{name}: {e} (perhaps {closed})"))),
+    }
+}
+
 /// A serial port (a real device, or a pseudo-terminal such as QEMU's `-serial pty`).
 pub struct Serial {
     port: Box<dyn serialport::SerialPort>,
@@ -149,15 +160,7 @@ impl Transport for Serial {
     }
     fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>> {
         self.port.set_timeout(timeout.max(Duration::from_micros(100)))?;
-        match self.port.read(buf) {
-            Ok(0) => Err(io::Error::new(
-                io::ErrorKind::BrokenPipe,
-                format!("{}: the device closed (unplugged?)", self.device),
-            )),
-            Ok(n) => Ok(Some(n)),
-            Err(e) if e.kind() == io::ErrorKind::TimedOut || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
-            Err(e) => Err(io::Error::new(e.kind(), format!("{}: {e} (unplugged?)", self.device))),
-        }
+        read_stream(&mut self.port, buf, &self.device, "the device was unplugged")
     }
 }
 
@@ -245,15 +248,12 @@ impl Transport for Tcp {
     fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>> {
         self.stream
             .set_read_timeout(Some(timeout.max(Duration::from_micros(100))))?;
-        match self.stream.read(buf) {
-            Ok(0) => Err(io::Error::new(
-                io::ErrorKind::BrokenPipe,
-                format!("{}: the flight computer closed the connection", self.addr),
-            )),
-            Ok(n) => Ok(Some(n)),
-            Err(e) if e.kind() == io::ErrorKind::TimedOut || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
-            Err(e) => Err(io::Error::new(e.kind(), format!("{}: {e}", self.addr))),
-        }
+        read_stream(
+            &mut self.stream,
+            buf,
+            &self.addr,
+            "the flight computer closed the connection",
+        )
     }
 }
 
