@@ -3,7 +3,8 @@
 # takes of the board's memory, from the linked ELF's sections (llvm-size from rustup's
 # llvm-tools):
 #   flash = .vector_table + .text + .rodata + .data (the initial values are stored in flash)
-#   RAM   = .data + .bss + .uninit (static; the stack grows down from the top of RAM)
+#   RAM   = .data + .bss + .uninit (static; the stack grows down from the top of RAM: its
+#           high-water mark is measured at run time, see `dasmat bench --firmware`)
 # Board mps2-an386: 4 MiB flash, 4 MiB RAM.
 set -euo pipefail
 cd "$(dirname "$0")/../firmware-example"

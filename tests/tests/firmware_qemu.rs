@@ -53,6 +53,13 @@ fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
     let (icount_status, icount_text) =
         Qemu::boot(&firmware("step_check"), Serial::Stdio, true).finish(Duration::from_secs(60));
     assert_eq!(icount_status, Some(0), "{icount_text}");
+    let peak: u32 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("stack peak "))
+        .and_then(|l| l.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no stack figure in {text}"));
+    println!("firmware: step_check stack peak {peak} bytes");
+    assert!((256..32_768).contains(&peak), "stack peak {peak} bytes");
     let (steps, ticks) = rk4_bench(&text);
     let (isteps, iticks) = rk4_bench(&icount_text);
     let instructions = iticks * 40.0 / isteps;
@@ -140,7 +147,7 @@ fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
     let dir = scratch_dir("firmware_hil");
     // The user's script, pointed at the emulated UART: a device path selects the serial link.
     let (ok, out, err) = run_hil_script_with(&dir, &[], &[&dev, "0.5"], true);
-    let (status, _) = qemu.finish(Duration::from_secs(10));
+    let (status, text) = qemu.finish(Duration::from_secs(10));
     assert!(ok, "{err}");
     println!("{}", out.lines().find(|l| l.starts_with("link:")).unwrap_or(""));
     assert!(
@@ -148,6 +155,15 @@ fn firmware_flies_the_beaver_in_lockstep_over_the_emulated_uart() {
         "{out}"
     );
     assert_eq!(status, Some(0), "the firmware ends cleanly on the shutdown command");
+    // RAM: the statics (tools/firmware.sh) plus the stack's high-water mark, which the
+    // firmware reports through semihosting as it stops.
+    let peak: u32 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("flight_computer: stack peak "))
+        .and_then(|l| l.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no stack figure in {text:?}"));
+    println!("firmware: flight_computer stack peak {peak} bytes");
+    assert!((256..32_768).contains(&peak), "stack peak {peak} bytes");
     let csv = Csv::read(&dir.join("hil_udp.csv"));
     assert_holds_and_captures(&csv);
     let k40 = csv.column("t").iter().position(|&t| t >= 40.0).unwrap();

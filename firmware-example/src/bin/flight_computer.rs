@@ -9,7 +9,7 @@ use cortex_m_rt::{entry, exception};
 use cortex_m_semihosting::debug;
 use dasmat_core::fc::{FcSession, Gains, Reply};
 use dasmat_core::link::MAX_WIRE;
-use dasmat_firmware_example::{boot, uart};
+use dasmat_firmware_example::{boot, stack, uart};
 #[cfg(feature = "panic-halt")]
 use panic_halt as _;
 
@@ -50,6 +50,7 @@ fn next_byte() -> u8 {
 
 #[entry]
 fn main() -> ! {
+    stack::paint();
     let session = boot::session_id(boot::count_boot());
     let mut uart = uart::Uart::uart0();
     uart.enable_rx_interrupt();
@@ -68,6 +69,7 @@ fn main() -> ! {
                 // Give the acknowledgement time to leave before the board stops (about 10 ms
                 // at 25 MHz; under QEMU, exiting drops what the host has not read yet).
                 cortex_m::asm::delay(250_000);
+                cortex_m_semihosting::hprintln!("flight_computer: stack peak {} bytes", stack::peak());
                 debug::exit(debug::EXIT_SUCCESS);
             }
         }

@@ -17,7 +17,7 @@ use cortex_m_semihosting::debug;
 use dasmat_core::aircraft::beaver::{beaver, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
-use dasmat_firmware_example::uart;
+use dasmat_firmware_example::{stack, uart};
 #[cfg(feature = "panic-halt")]
 use panic_halt as _;
 
@@ -73,6 +73,7 @@ fn ticks(f: &mut impl FnMut()) -> u32 {
 
 #[entry]
 fn main() -> ! {
+    stack::paint();
     let mut out = uart::Uart::uart0();
     let ac = beaver::<f32>();
     let _ = writeln!(out, "dasmat-firmware: {} f32 model on Cortex-M4F", ac.name);
@@ -114,6 +115,7 @@ fn main() -> ! {
                     let _ = writeln!(out, "rk4_bench steps {BENCH_STEPS} ticks {total} clock_hz 25000000");
                 }
             }
+            let _ = writeln!(out, "stack peak {} bytes", stack::peak());
             let _ = writeln!(out, "dasmat-firmware: ok");
             debug::exit(debug::EXIT_SUCCESS);
         }

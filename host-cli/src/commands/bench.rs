@@ -307,9 +307,9 @@ fn firmware_figures(dir: &std::path::Path) -> Result<Vec<Figure>, String> {
         }
     };
     let (fc, check) = (elf("flight_computer")?, elf("step_check")?);
-    let (tcp, tcp_p50) = fw::uart_tcp(&fc, 1000)?;
+    let (tcp, tcp_p50, fc_stack) = fw::uart_tcp(&fc, 1000)?;
     let (pty, pty_p50) = fw::uart_pty(&fc, 1000)?;
-    let (instructions, per_s) = fw::rk4(&check)?;
+    let (instructions, per_s, check_stack) = fw::rk4(&check)?;
     Ok(vec![
         fig(
             "hil_uart_tcp_round_trips_per_s",
@@ -351,6 +351,20 @@ fn firmware_figures(dir: &std::path::Path) -> Result<Vec<Figure>, String> {
             "Firmware RK4 steps/s under QEMU (proxy)",
             per_s,
             "1/s",
+            None,
+        ),
+        fig(
+            "firmware_stack_peak_flight_computer",
+            "Firmware stack peak, flight_computer",
+            fc_stack,
+            "bytes",
+            None,
+        ),
+        fig(
+            "firmware_stack_peak_step_check",
+            "Firmware stack peak, step_check (RK4)",
+            check_stack,
+            "bytes",
             None,
         ),
     ])

@@ -112,20 +112,34 @@ fn round_trips<T: Transport>(transport: T, samples: u32) -> Result<(f64, f64), S
     Ok((rate, p50))
 }
 
-fn finish(mut child: Child) {
+/// Waits (5 s at most) for QEMU to exit; returns what it printed (semihosting output).
+fn finish(mut child: Child) -> String {
     let deadline = Instant::now() + Duration::from_secs(5);
     while Instant::now() < deadline {
         if let Ok(Some(_)) = child.try_wait() {
-            return;
+            break;
         }
         std::thread::sleep(Duration::from_millis(20));
     }
     let _ = child.kill();
     let _ = child.wait();
+    let mut text = String::new();
+    if let Some(mut o) = child.stdout.take() {
+        let _ = o.read_to_string(&mut text);
+    }
+    text
 }
 
-/// Lockstep over the emulated UART as a TCP port: (round trips/s, p50 s).
-pub fn uart_tcp(elf: &Path, samples: u32) -> Result<(f64, f64), String> {
+/// The number after `key` in QEMU's output.
+fn figure(text: &str, key: &str) -> Option<f64> {
+    text.lines()
+        .find_map(|l| l.split(key).nth(1))
+        .and_then(|r| r.split_whitespace().next()?.parse().ok())
+}
+
+/// Lockstep over the emulated UART as a TCP port: (round trips/s, p50 s, the firmware's stack
+/// peak in bytes).
+pub fn uart_tcp(elf: &Path, samples: u32) -> Result<(f64, f64, f64), String> {
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())
         .map_err(|e| e.to_string())?
@@ -133,8 +147,9 @@ pub fn uart_tcp(elf: &Path, samples: u32) -> Result<(f64, f64), String> {
     let child = qemu(elf, &format!("tcp:127.0.0.1:{port},server=on,wait=off,nodelay=on"), &[])?;
     let _pin = pin_self();
     let r = Tcp::connect(&format!("127.0.0.1:{port}"), Duration::from_secs(10)).and_then(|t| round_trips(t, samples));
-    finish(child);
-    r
+    let text = finish(child);
+    let (rate, p50) = r?;
+    Ok((rate, p50, figure(&text, "stack peak ").unwrap_or(f64::NAN)))
 }
 
 /// Lockstep over the emulated UART as a pseudo-terminal (`serialport`): (round trips/s, p50 s).
@@ -155,8 +170,8 @@ pub fn uart_pty(elf: &Path, samples: u32) -> Result<(f64, f64), String> {
     r
 }
 
-/// The `rk4_bench` line of `step_check`: SysTick ticks (25 MHz) per RK4 step.
-fn ticks_per_step(elf: &Path, icount: bool) -> Result<f64, String> {
+/// What `step_check` prints under QEMU.
+fn step_check(elf: &Path, icount: bool) -> Result<String, String> {
     let extra: &[&str] = if icount { &["-icount", "shift=0"] } else { &[] };
     let mut child = qemu(elf, "stdio", extra)?;
     let mut text = String::new();
@@ -167,6 +182,11 @@ fn ticks_per_step(elf: &Path, icount: bool) -> Result<f64, String> {
         .read_to_string(&mut text)
         .map_err(|e| e.to_string())?;
     let _ = child.wait();
+    Ok(text)
+}
+
+/// The `rk4_bench` line of `step_check`: SysTick ticks (25 MHz) per RK4 step.
+fn ticks_per_step(text: &str) -> Result<f64, String> {
     let w: Vec<&str> = text
         .lines()
         .find(|l| l.starts_with("rk4_bench "))
@@ -178,9 +198,10 @@ fn ticks_per_step(elf: &Path, icount: bool) -> Result<f64, String> {
 }
 
 /// Guest instructions per Beaver f32 RK4 step (`-icount shift=0`: a 25 MHz tick is 40 ns, one
-/// instruction per ns), and steps per second under QEMU.
-pub fn rk4(elf: &Path) -> Result<(f64, f64), String> {
-    let instructions = ticks_per_step(elf, true)? * 40.0;
-    let per_s = 25e6 / ticks_per_step(elf, false)?;
-    Ok((instructions, per_s))
+/// instruction per ns), steps per second under QEMU, and the program's stack peak (bytes).
+pub fn rk4(elf: &Path) -> Result<(f64, f64, f64), String> {
+    let instructions = ticks_per_step(&step_check(elf, true)?)? * 40.0;
+    let text = step_check(elf, false)?;
+    let per_s = 25e6 / ticks_per_step(&text)?;
+    Ok((instructions, per_s, figure(&text, "stack peak ").unwrap_or(f64::NAN)))
 }
