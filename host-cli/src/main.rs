@@ -33,6 +33,10 @@ struct Cli {
 enum Command {
     /// Run a Rhai script with the dasmat API (simulations, analyses, plots, batches).
     Run(commands::run::Args),
+    /// Fly the standard flight-computer-in-the-loop scenario (scripts/hil_udp_sil.rhai, built in)
+    /// against a flight computer over UDP, TCP or a serial line, in lockstep or real time.
+    #[command(allow_negative_numbers = true)]
+    Hil(commands::hil::Args),
     /// Run the flight computer's logic (autopilot and link session) as a UDP process: software
     /// in the loop, and the stand-in flight computer for tests and benchmarks.
     FcSil(commands::fc_sil::Args),
@@ -70,6 +74,7 @@ fn main() -> ExitCode {
         Command::Run(a) => commands::run::run(&a),
         Command::Merge(a) => commands::merge::run(&a),
         Command::FcSil(a) => commands::fc_sil::run(&a),
+        Command::Hil(a) => commands::hil::run(&a),
         Command::Replay(a) => commands::replay::run(&a),
         Command::Bench(a) => commands::bench::run(&a),
         Command::Signals(a) => commands::signals::run(&a),

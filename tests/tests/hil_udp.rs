@@ -239,3 +239,33 @@ fn linked_run_in_turbulence_replays_bit_for_bit() {
     );
     assert_replay_is_exact(&dir);
 }
+
+#[test]
+fn dasmat_hil_flies_the_standard_scenario_without_a_script() {
+    let (mut sil, addr) = start_sil(&["--tcp"]);
+    let dir = scratch_dir("dasmat_hil");
+    let (ok, out, err) = run_dasmat(&dir, &["hil", &addr, "--out", dir.to_str().unwrap(), "--quiet"]);
+    let _ = sil.wait();
+    assert!(ok, "{err}");
+    assert_eq!(
+        (stat(&out, "sent"), stat(&out, "lost"), stat(&out, "corrupt")),
+        (7000, 0, 0),
+        "{out}"
+    );
+    assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
+    assert_replay_is_exact(&dir);
+    // Bad flags are refused before anything starts.
+    let (ok, _, err) = run_dasmat(&dir, &["hil", &addr, "--timeout", "-1"]);
+    assert!(!ok && err.contains("--timeout must be positive"), "{err}");
+    let (ok, _, err) = run_dasmat(
+        &dir,
+        &[
+            "hil",
+            "/dev/dasmat-no-such-port",
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+    );
+    assert!(!ok && err.contains("cannot open /dev/dasmat-no-such-port"), "{err}");
+}

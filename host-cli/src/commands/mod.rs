@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod bench_firmware;
 pub mod fc_sil;
+pub mod hil;
 pub mod linearize;
 pub mod merge;
 pub mod modes;

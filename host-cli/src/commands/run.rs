@@ -112,23 +112,50 @@ pub fn run(a: &Args) -> Result<(), String> {
         .unwrap_or_else(|| ".".into());
     let stem = a.script.file_stem().and_then(|s| s.to_str()).unwrap_or("script");
     let out_dir = a.out.clone().unwrap_or_else(|| script_dir.join("out").join(stem));
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let ctx = context(
+        script_dir,
+        out_dir.clone(),
+        shard,
+        a.quiet,
+        a.max_operations,
+        a.wind.as_deref(),
+        a.turbulence.as_deref(),
+    )?;
+    script::run(&a.script, ctx.clone(), &a.args)?;
+    report_written(&ctx);
+    Ok(())
+}
+
+/// The scripts' context: folders, shard, progress bars, budget, and the wind and turbulence
+/// every simulation starts with (`--wind`, `--turbulence`).
+pub fn context(
+    script_dir: PathBuf,
+    out_dir: PathBuf,
+    shard: Option<(usize, usize)>,
+    quiet: bool,
+    max_operations: u64,
+    wind: Option<&str>,
+    turbulence: Option<&str>,
+) -> Result<Arc<Context>, String> {
     std::fs::create_dir_all(&out_dir)
         .map_err(|e| format!("--out {}: cannot create the folder: {e}", out_dir.display()))?;
-    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
-    let ctx = Arc::new(Context {
+    Ok(Arc::new(Context {
         script_dir,
-        out_dir: out_dir.clone(),
+        out_dir,
         shard,
-        progress: !a.quiet && std::io::stderr().is_terminal(),
-        max_operations: a.max_operations,
-        default_wind: a.wind.as_deref().map(parse_wind).transpose()?.unwrap_or(AnyWind::Zero),
-        default_turbulence: a.turbulence.as_deref().map(parse_turbulence).transpose()?,
+        progress: !quiet && std::io::stderr().is_terminal(),
+        max_operations,
+        default_wind: wind.map(parse_wind).transpose()?.unwrap_or(AnyWind::Zero),
+        default_turbulence: turbulence.map(parse_turbulence).transpose()?,
         written: Mutex::new(vec![]),
-    });
-    script::run(&a.script, ctx.clone(), &a.args)?;
+    }))
+}
+
+/// Says where the files went.
+pub fn report_written(ctx: &Context) {
     let written = ctx.written.lock().map(|w| w.clone()).unwrap_or_default();
     if !written.is_empty() {
-        eprintln!("wrote {} file(s) to {}", written.len(), out_dir.display());
+        eprintln!("wrote {} file(s) to {}", written.len(), ctx.out_dir.display());
     }
-    Ok(())
 }

@@ -130,16 +130,20 @@ pub fn engine(ctx: Arc<Context>) -> Engine {
 /// column.
 pub fn run(path: &Path, ctx: Arc<Context>, args: &[String]) -> Result<(), String> {
     let source = std::fs::read_to_string(path).map_err(|e| format!("cannot read script {}: {e}", path.display()))?;
+    run_source(&source, &path.display().to_string(), ctx, args)
+}
+
+/// Runs script text; `shown` names it in error messages.
+pub fn run_source(source: &str, shown: &str, ctx: Arc<Context>, args: &[String]) -> Result<(), String> {
     let engine = engine(ctx);
-    let shown = path.display().to_string();
     let ast = engine
-        .compile(&source)
+        .compile(source)
         .map_err(|e| format!("{shown}:{}: {}", position(e.position()), e.err_type()))?;
     let mut scope = Scope::new();
     let argv: rhai::Array = args.iter().map(|a| Dynamic::from(a.clone())).collect();
     scope.push_constant("ARGS", argv);
     engine.run_ast_with_scope(&mut scope, &ast).map_err(|e| {
-        let mut msg = describe(&shown, &e);
+        let mut msg = describe(shown, &e);
         if let EvalAltResult::ErrorFunctionNotFound(sig, _) = e.unwrap_inner() {
             let name = sig.split([' ', '(']).next().unwrap_or("");
             let mut names: Vec<String> = engine
