@@ -244,3 +244,37 @@ fn mavlink_bad_settings_and_an_absent_flight_computer_are_clear_errors() {
     let e = script(r#"sim.mavlink(#{ peer: "127.0.0.1:9", heartbeat_timeout: 0.5 });"#);
     assert!(e.contains("no HEARTBEAT from the flight computer in 0.5 s"), "{e}");
 }
+
+#[test]
+fn a_flight_computer_that_never_answers_is_freewheeled_then_counted_lost() {
+    let Some(py) = python_with(&["pymavlink"]) else { return };
+    let port = free_port();
+    let dir = scratch_dir("mavlink_silent");
+    // Heartbeats, but no HIL_ACTUATOR_CONTROLS at all.
+    let fc = start_client(
+        &py,
+        "mavlink_fc.py",
+        &[&format!("tcp:127.0.0.1:{port}"), "--drop-every", "1"],
+    );
+    std::fs::write(
+        dir.join("m.rhai"),
+        format!(
+            "let ac = aircraft(\"beaver\");\nlet sim = simulation(ac, ac.trim(#{{ tas: 45.0, altitude: 1828.8 }}));\nsim.mavlink(#{{ transport: \"tcp_server\", listen: \"127.0.0.1:{port}\", timeout: 0.02, heartbeat_timeout: 1.0 }});\nlet r = sim.run(2.0);\nprint(r.link_report());\n"
+        ),
+    )
+    .unwrap();
+    let (ok, out, err) = run_dasmat(&dir, &["run", "m.rhai", "--quiet"]);
+    let _ = finish_client(fc);
+    assert!(ok, "{err}");
+    println!("{out}");
+    let freewheel: u64 = out
+        .split(" freewheeling samples")
+        .next()
+        .and_then(|p| p.rsplit(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{out}"));
+    let (sent, lost) = (stat(&out, "sent"), stat(&out, "lost"));
+    // About a second of freewheeling (50 waits of 20 ms), then every unanswered sample is lost.
+    assert!((20..=60).contains(&freewheel), "{out}");
+    assert_eq!((stat(&out, "answered"), freewheel + lost), (0, sent), "{out}");
+}

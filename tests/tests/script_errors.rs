@@ -18,7 +18,25 @@ const TRIM: &str = "let ac = aircraft(\"beaver\");\nlet t = ac.trim(#{ tas: 45.0
 
 #[test]
 fn errors_name_file_line_column_and_suggest() {
-    let cases: [(&str, String, &str); 9] = [
+    let batch = |setup: &str| {
+        format!("{TRIM}let s = simulation(ac, t);\n{setup}\nlet b = batch(s);\nb.sweep(\"x0.theta\", [0.1, 0.2]);\nb.metric(\"max\", \"H\");\nb.run();\n")
+    };
+    let cases: [(&str, String, &str); 12] = [
+        (
+            "batch_link",
+            batch("s.link(#{ peer: \"127.0.0.1:9\" });"),
+            "batch: a flight computer on a link flies one run at a time",
+        ),
+        (
+            "batch_mavlink",
+            batch("s.mavlink(#{ peer: \"127.0.0.1:9\" });"),
+            "batch: a flight computer on a link flies one run at a time",
+        ),
+        (
+            "batch_flightgear",
+            batch("s.flightgear(#{ realtime: false });"),
+            "batch: FlightGear shows one run at a time",
+        ),
         (
             "unknown_signal",
             format!("{TRIM}let s = simulation(ac, t);\ns.record([\"alpa\"]);\n"),

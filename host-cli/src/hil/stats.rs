@@ -63,7 +63,7 @@ impl LinkStats {
     /// A one-paragraph report.
     pub fn report(&self) -> String {
         let mut s = format!(
-            "link: {} sent, {} answered, {} lost, {} late, {} corrupt, {} resynchronisations, {} restarts; round trip p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms",
+            "link: {} sent, {} answered, {} lost, {} late, {} corrupt, {} resynchronisations, {} restarts; ",
             self.sent,
             self.received,
             self.lost,
@@ -71,10 +71,17 @@ impl LinkStats {
             self.corrupt(),
             self.decoder.resyncs,
             self.restarts,
-            1e3 * self.latency(0.5),
-            1e3 * self.latency(0.99),
-            1e3 * self.latency(1.0)
         );
+        s += &if self.latencies.is_empty() {
+            "no round trips".to_string()
+        } else {
+            format!(
+                "round trip p50 {:.3} ms, p99 {:.3} ms, max {:.3} ms",
+                1e3 * self.latency(0.5),
+                1e3 * self.latency(0.99),
+                1e3 * self.latency(1.0)
+            )
+        };
         if self.injected_drops + self.injected_corruptions > 0 {
             s += &format!(
                 "; injected: {} sensor frames dropped, {} corrupted",

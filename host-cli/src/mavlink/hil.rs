@@ -5,7 +5,8 @@
 //! HIL_STATE_QUATERNION (the truth, at its own rate), HIL_GPS (at its rate) and HIL_SENSOR
 //! (always last, `id` 0: in lockstep its `time_usec` sets the flight computer's clock), and waits
 //! for one HIL_ACTUATOR_CONTROLS before the physics steps. Until the first actuator message the
-//! simulator freewheels (samples without an answer are not counted lost). Actuator channels map
+//! simulator freewheels (samples without an answer are not counted lost), for a bounded time.
+//! Actuator channels map
 //! to control deviations from the trim: `u = u_trim + scale · c`.
 
 use super::frame::{encode, Parser, Source};
@@ -43,6 +44,9 @@ pub struct MavlinkOptions {
     pub timeout: Duration,
     /// What to do when it does not come.
     pub on_timeout: TimeoutPolicy,
+    /// How long (wall clock) the simulator freewheels at the start while no actuator message
+    /// has come yet; after that, missing answers count as lost.
+    pub freewheel: Duration,
     /// Actuator channels.
     pub channels: Vec<Channel>,
     /// Site.
@@ -58,6 +62,7 @@ pub struct MavlinkController<T: Transport> {
     out: Vec<u8>,
     held: Vec<f64>,
     answered_once: bool,
+    started: Option<Instant>,
     next_gps: f64,
     next_state: f64,
     next_heartbeat: f64,
@@ -97,6 +102,7 @@ impl<T: Transport> MavlinkController<T> {
             out: Vec::with_capacity(512),
             held: vec![0.0; controls],
             answered_once: false,
+            started: None,
             next_gps: 0.0,
             next_state: 0.0,
             next_heartbeat: 0.0,
@@ -280,6 +286,7 @@ impl<T: Transport> ClosureController for MavlinkController<T> {
     }
     fn call(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
         let us = (t * 1e6).round() as u64;
+        let started = *self.started.get_or_insert_with(Instant::now);
         self.queue_sensors(t, outputs);
         let sent_at = Instant::now();
         self.flush()?;
@@ -312,7 +319,7 @@ impl<T: Transport> ClosureController for MavlinkController<T> {
                     }
                 }
             }
-            None if !self.answered_once => self.freewheel += 1,
+            None if !self.answered_once && started.elapsed() < self.opt.freewheel => self.freewheel += 1,
             None => {
                 self.stats.lost += 1;
                 if self.opt.on_timeout == TimeoutPolicy::Abort {

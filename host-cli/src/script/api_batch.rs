@@ -53,6 +53,14 @@ fn run_batch(ctx: &Context, b: &BatchH) -> R<BatchResultsH> {
     if b.sim.closure.is_some() {
         return fail("batch: runs in parallel need a native controller (built from blocks), not a script closure");
     }
+    if b.sim.link.is_some() || b.sim.mavlink.is_some() {
+        return fail(
+            "batch: a flight computer on a link flies one run at a time; run the cases in a loop with sim.run instead",
+        );
+    }
+    if b.sim.spec.stream.is_some() {
+        return fail("batch: FlightGear shows one run at a time; take sim.flightgear off the batch's simulation");
+    }
     if b.metrics.is_empty() {
         return fail("batch: add at least one metric, e.g. b.metric(\"max\", \"H\")");
     }

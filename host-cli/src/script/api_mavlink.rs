@@ -191,12 +191,17 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
         Some(x) => site(x, "mavlink site")?,
         None => Site::default(),
     };
+    let heartbeat_timeout = num_opt(m, "heartbeat_timeout", w)?.unwrap_or(10.0);
+    if !(heartbeat_timeout > 0.0 && heartbeat_timeout <= 600.0) {
+        return fail("mavlink: heartbeat_timeout must be between 0 and 600 s");
+    }
     let options = MavlinkOptions {
         period,
         gps_period,
         state_period,
         timeout: Duration::from_secs_f64(timeout),
         on_timeout,
+        freewheel: Duration::from_secs_f64(heartbeat_timeout),
         channels,
         site,
     };
@@ -213,7 +218,7 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
     Ok(MavlinkSpec {
         peer,
         options,
-        heartbeat_timeout: num_opt(m, "heartbeat_timeout", w)?.unwrap_or(10.0).max(0.1),
+        heartbeat_timeout,
     })
 }
 
