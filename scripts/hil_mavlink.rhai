@@ -9,7 +9,8 @@
 // PEER: udp:HOST:PORT (the flight computer listens there, e.g. pymavlink `udpin:`),
 // tcp-server:HOST:PORT (the simulator listens, as PX4 SITL's simulator does on port 4560),
 // tcp:HOST:PORT (the simulator connects), or a serial device (/dev/..., COMn) at 921600 baud.
-// A stand-in flight computer: tests/python/mavlink_fc.py (pymavlink).
+// A stand-in flight computer: tests/python/mavlink_fc.py (pymavlink). Every byte both ways is
+// recorded in hil_mavlink.hil; `dasmat replay` re-runs the flight from it.
 
 let peer = if ARGS.len() > 0 { ARGS[0] } else { "tcp-server:127.0.0.1:4560" };
 let seconds = if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 30.0 };
@@ -31,7 +32,7 @@ let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 let sim = simulation(ac, trim);
 sim.record(["theta", "phi", "psi", "q", "p", "H", "V", "deltae", "deltaa", "deltar"], 0.1);
-sim.mavlink(link + #{ period: 0.01, gps_period: 0.1, timeout: timeout, on_timeout: "hold" });
+sim.mavlink(link + #{ period: 0.01, gps_period: 0.1, timeout: timeout, on_timeout: "hold", record: "hil_mavlink.hil" });
 let res = sim.run(seconds);
 res.write_csv("hil_mavlink.csv");
 print(res.link_report());

@@ -53,24 +53,17 @@ pub fn run_hil_script_with(dir: &Path, flags: &[&str], args: &[&str], pin: bool)
     crate::outcome(&out)
 }
 
-/// `dasmat replay` of `dir/hil_udp.hil` must give back `dir/hil_udp.csv` byte for byte.
-pub fn assert_replay_is_exact(dir: &Path) {
+/// `dasmat replay` of `dir/STEM.hil` must give back `dir/STEM.csv` byte for byte.
+pub fn assert_replay_is_exact(dir: &Path, stem: &str) {
     let replay = dir.join("replay.csv");
-    let (ok, _, err) = crate::run_dasmat(
-        dir,
-        &[
-            "replay",
-            dir.join("hil_udp.hil").to_str().unwrap(),
-            "-o",
-            replay.to_str().unwrap(),
-        ],
-    );
+    let hil = dir.join(format!("{stem}.hil"));
+    let (ok, _, err) = crate::run_dasmat(dir, &["replay", hil.to_str().unwrap(), "-o", replay.to_str().unwrap()]);
     assert!(ok, "{err}");
     assert_eq!(
         std::fs::read(&replay).unwrap(),
-        std::fs::read(dir.join("hil_udp.csv")).unwrap(),
+        std::fs::read(dir.join(format!("{stem}.csv"))).unwrap(),
         "the replay of {} is not bit for bit",
-        dir.display()
+        hil.display()
     );
 }
 

@@ -219,7 +219,7 @@ fn firmware_flies_in_a_constant_wind_over_tcp_and_the_replay_is_exact() {
     let k40 = csv.column("t").iter().position(|&t| t >= 40.0).unwrap();
     let ye = csv.column("ye")[k40];
     assert!((ye - 320.0 + 26.5).abs() < 1.0, "ye {ye} m at 40 s");
-    assert_replay_is_exact(&dir);
+    assert_replay_is_exact(&dir, "hil_udp");
 }
 
 #[test]

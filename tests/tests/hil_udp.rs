@@ -24,7 +24,7 @@ fn lockstep_flight_with_the_stand_in_flight_computer_and_exact_replay() {
     );
     let csv = Csv::read(&dir.join("hil_udp.csv"));
     assert_holds_and_captures(&csv);
-    assert_replay_is_exact(&dir);
+    assert_replay_is_exact(&dir, "hil_udp");
 }
 
 #[test]
@@ -237,7 +237,7 @@ fn linked_run_in_turbulence_replays_bit_for_bit() {
         "bank {max_phi}°, height spread {} m",
         hmax - hmin
     );
-    assert_replay_is_exact(&dir);
+    assert_replay_is_exact(&dir, "hil_udp");
 }
 
 #[test]
@@ -253,7 +253,7 @@ fn dasmat_hil_flies_the_standard_scenario_without_a_script() {
         "{out}"
     );
     assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
-    assert_replay_is_exact(&dir);
+    assert_replay_is_exact(&dir, "hil_udp");
     // Bad flags are refused before anything starts.
     let (ok, _, err) = run_dasmat(&dir, &["hil", &addr, "--timeout", "-1"]);
     assert!(!ok && err.contains("--timeout must be positive"), "{err}");

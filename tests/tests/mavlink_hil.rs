@@ -5,7 +5,7 @@
 //! state, its loop (a pitch step, wings level) must be seen in the trajectory, and dropped
 //! answers must be counted and held.
 
-use dasmat_tests::hil::link_stat as stat;
+use dasmat_tests::hil::{assert_replay_is_exact, link_stat as stat};
 use dasmat_tests::interop::{finish_client, python_with, start_client};
 use dasmat_tests::qemu::free_port;
 use dasmat_tests::{program_answers, run_dasmat, scratch_dir, skip_or_fail, workspace_root, Csv};
@@ -136,6 +136,8 @@ fn pymavlink_flies_the_beaver_in_lockstep_over_tcp() {
         &Csv::read(&dir.join("hil_mavlink.csv")),
         s["theta_ref_deg"].as_f64().unwrap(),
     );
+    // Every byte both ways and every applied command were recorded: the replay is exact.
+    assert_replay_is_exact(&dir, "hil_mavlink");
 }
 
 #[test]

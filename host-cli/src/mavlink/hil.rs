@@ -11,6 +11,7 @@
 
 use super::frame::{encode, Parser, Source};
 use super::messages::{self as msg, HilActuatorControls, HilGps, HilSensor, HilStateQuaternion};
+use crate::hil::record::Recorder;
 use crate::hil::transport::Transport;
 use crate::hil::{LinkStats, TimeoutPolicy};
 use crate::sim::ClosureController;
@@ -76,6 +77,7 @@ pub struct MavlinkController<T: Transport> {
     pub peer: Option<msg::Heartbeat>,
     /// Statistics, as for the project's own link.
     pub stats: LinkStats,
+    recorder: Option<Recorder>,
 }
 
 const SELF: Source = Source {
@@ -92,8 +94,9 @@ fn deg_e7(rad: f64) -> i32 {
 }
 
 impl<T: Transport> MavlinkController<T> {
-    /// A controller over `transport`; `controls` is the number of the aircraft's controls.
-    pub fn new(transport: T, opt: MavlinkOptions, controls: usize) -> Self {
+    /// A controller over `transport`; `controls` is the number of the aircraft's controls;
+    /// `recorder` records every byte both ways and every applied command (`dasmat replay`).
+    pub fn new(transport: T, opt: MavlinkOptions, controls: usize, recorder: Option<Recorder>) -> Self {
         Self {
             transport,
             opt,
@@ -111,6 +114,15 @@ impl<T: Transport> MavlinkController<T> {
             not_lockstep: 0,
             peer: None,
             stats: LinkStats::default(),
+            recorder,
+        }
+    }
+
+    /// Ends the recording, if any.
+    pub fn end_recording(&mut self) -> Result<(), String> {
+        match self.recorder.as_mut() {
+            Some(r) => r.finish(),
+            None => Ok(()),
         }
     }
 
@@ -120,7 +132,10 @@ impl<T: Transport> MavlinkController<T> {
         self.seq = self.seq.wrapping_add(1);
     }
 
-    fn flush(&mut self) -> Result<(), String> {
+    fn flush(&mut self, time: f64) -> Result<(), String> {
+        if let Some(r) = self.recorder.as_mut() {
+            r.frame(0, time, &self.out)?;
+        }
         let r = self.transport.send(&self.out);
         self.out.clear();
         r.map_err(|e| format!("mavlink: send failed: {e}"))
@@ -130,11 +145,15 @@ impl<T: Transport> MavlinkController<T> {
     fn wait(
         &mut self,
         timeout: Duration,
+        time: f64,
         mut f: impl FnMut(&super::frame::Packet) -> bool,
     ) -> Result<Option<super::frame::Packet>, String> {
         let mut found = None;
-        let (parser, stats) = (&mut self.parser, &mut self.stats);
+        let (parser, stats, recorder) = (&mut self.parser, &mut self.stats, &mut self.recorder);
         crate::hil::transport::recv_until(&mut self.transport, timeout, "mavlink", |bytes| {
+            if let Some(r) = recorder.as_mut() {
+                r.frame(1, time, bytes)?;
+            }
             parser.feed(bytes, |p| {
                 if found.is_none() && f(&p) {
                     found = Some(p);
@@ -160,9 +179,9 @@ impl<T: Transport> MavlinkController<T> {
                 ..Default::default()
             };
             self.queue(msg::HEARTBEAT, &hb.encode());
-            self.flush()?;
+            self.flush(0.0)?;
             let wait = Duration::from_millis(300).min(patience.saturating_sub(start.elapsed()));
-            if let Some(p) = self.wait(wait, |p| p.msgid == msg::HEARTBEAT)? {
+            if let Some(p) = self.wait(wait, 0.0, |p| p.msgid == msg::HEARTBEAT)? {
                 self.peer = Some(msg::Heartbeat::decode(&p.payload));
                 return Ok(());
             }
@@ -289,9 +308,9 @@ impl<T: Transport> ClosureController for MavlinkController<T> {
         let started = *self.started.get_or_insert_with(Instant::now);
         self.queue_sensors(t, outputs);
         let sent_at = Instant::now();
-        self.flush()?;
+        self.flush(t)?;
         self.stats.sent += 1;
-        let got = self.wait(self.opt.timeout, |p| {
+        let got = self.wait(self.opt.timeout, t, |p| {
             p.msgid == msg::HIL_ACTUATOR_CONTROLS && {
                 // The answer to this sample (a flight computer that does not echo the time
                 // sends 0 or its own, later clock).
@@ -332,6 +351,9 @@ impl<T: Transport> ClosureController for MavlinkController<T> {
             }
         }
         dev.copy_from_slice(&self.held[..dev.len()]);
+        if let Some(r) = self.recorder.as_mut() {
+            r.applied((t / self.opt.period).round() as u64, dev)?;
+        }
         Ok(())
     }
 }

@@ -49,6 +49,33 @@ pub struct LinkSpec {
     pub handshake_timeout: f64,
 }
 
+/// The session recorder for `file`, if any: the run's header (aircraft, initial state, trim,
+/// step, control `period`, wind field, turbulence, recorded columns) first.
+pub fn recorder<A: Model<N, M>, const N: usize, const M: usize>(
+    ctx: &Context,
+    ac: &A,
+    spec: &SimSpec,
+    sim: &SimH,
+    period: f64,
+    file: Option<&str>,
+) -> Result<Option<crate::hil::record::Recorder>, String> {
+    use crate::hil::record::{Recorder, RunHeader};
+    let Some(f) = file else { return Ok(None) };
+    let header = RunHeader {
+        aircraft: ac.name().into(),
+        x0: spec.x0.clone(),
+        u0: spec.u0.clone(),
+        dt: spec.dt,
+        period,
+        wind: None,
+        wind_field: Some(spec.wind),
+        turbulence: spec.turbulence,
+        record: sim.record.clone(),
+        record_dt: sim.record_dt.max(spec.dt),
+    };
+    Recorder::create(&ctx.output_path(f)?, &header).map(Some)
+}
+
 /// A run with the flight computer on the link as the controller.
 pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
     ctx: &Context,
@@ -59,7 +86,6 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
     progress: &(dyn Fn(f64) + Sync),
     bar: &indicatif::ProgressBar,
 ) -> Result<(Recording, crate::hil::LinkStats), String> {
-    use crate::hil::record::{Recorder, RunHeader};
     use crate::hil::transport::{Serial, Tcp, Transport, Udp};
     use crate::hil::LinkController;
     if spec.controller.is_some() || !spec.inputs.is_empty() {
@@ -67,24 +93,7 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
             "link: with a flight computer in the loop the run has no other controller and no open-loop inputs".into(),
         );
     }
-    let recorder = match &link.record {
-        Some(f) => Some(Recorder::create(
-            &ctx.output_path(f)?,
-            &RunHeader {
-                aircraft: ac.name().into(),
-                x0: spec.x0.clone(),
-                u0: spec.u0.clone(),
-                dt: spec.dt,
-                period: link.options.period,
-                wind: None,
-                wind_field: Some(spec.wind),
-                turbulence: spec.turbulence,
-                record: sim.record.clone(),
-                record_dt: sim.record_dt.max(spec.dt),
-            },
-        )?),
-        None => None,
-    };
+    let recorder = recorder(ctx, ac, spec, sim, link.options.period, link.record.as_deref())?;
     let patience = std::time::Duration::from_secs_f64(link.handshake_timeout);
     let transport: Box<dyn Transport> = match &link.peer {
         Peer::Udp { bind, peer } => Box::new(Udp::new(bind, peer)?),

@@ -46,6 +46,8 @@ pub struct MavlinkSpec {
     pub options: MavlinkOptions,
     /// How long to wait for its HEARTBEAT (s).
     pub heartbeat_timeout: f64,
+    /// Recording file, if any (`dasmat replay` reads it).
+    pub record: Option<String>,
 }
 
 /// Bytes per second the simulator sends: HIL_SENSOR 77, HIL_GPS 51, HIL_STATE_QUATERNION 76 and
@@ -73,6 +75,7 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
             "channels",
             "site",
             "heartbeat_timeout",
+            "record",
         ],
         w,
     )?;
@@ -219,6 +222,7 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
         peer,
         options,
         heartbeat_timeout,
+        record: str_opt(m, "record", w)?,
     })
 }
 
@@ -255,8 +259,10 @@ pub fn site(x: &rhai::Dynamic, what: &str) -> R<Site> {
 
 /// A run with the MAVLink flight computer as the controller.
 pub fn run_mavlink<A: Model<N, M>, const N: usize, const M: usize>(
+    ctx: &super::Context,
     ac: &A,
     spec: &SimSpec,
+    sim: &SimH,
     mav: &MavlinkSpec,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<(Recording, LinkStats), String> {
@@ -273,9 +279,11 @@ pub fn run_mavlink<A: Model<N, M>, const N: usize, const M: usize>(
         MavPeer::TcpServer(a) => Box::new(Tcp::accept(a, patience)?),
         MavPeer::Serial { device, baud } => Box::new(Serial::new(device, *baud)?),
     };
-    let mut c = MavlinkController::new(transport, mav.options.clone(), M);
+    let recorder = super::api_link::recorder(ctx, ac, spec, sim, mav.options.period, mav.record.as_deref())?;
+    let mut c = MavlinkController::new(transport, mav.options.clone(), M, recorder);
     c.connect(patience)?;
     let rec = simulate(ac, spec, Some(&mut c), progress)?;
+    c.end_recording()?;
     Ok((rec, c.finish()))
 }
 

@@ -174,7 +174,7 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
             link_stats = Some(Arc::new(stats));
             rec
         } else if let Some(mav) = &sim.mavlink {
-            let (rec, stats) = lift(super::api_mavlink::run_mavlink(ac, &spec, mav, &progress))?;
+            let (rec, stats) = lift(super::api_mavlink::run_mavlink(ctx, ac, &spec, &sim, mav, &progress))?;
             link_stats = Some(Arc::new(stats));
             rec
         } else {
