@@ -54,7 +54,8 @@ cargo fmt --all -- --check
 
 step "cargo clippy -D warnings (workspace and firmware)"
 cargo clippy --workspace --all-targets -- -D warnings
-(cd firmware-example && cargo clippy --release -- -D warnings)
+(cd firmware-example && cargo clippy --release -- -D warnings \
+    && cargo clippy --release --features board-netduinoplus2 --target-dir target/netduinoplus2 -- -D warnings)
 
 step "dasmat-core builds for thumbv7em-none-eabihf (no_std, no allocator)"
 cargo build -p dasmat-core --release --target thumbv7em-none-eabihf

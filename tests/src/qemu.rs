@@ -52,19 +52,55 @@ pub fn cargo_build_firmware(target_dir: &str, extra: &[&str]) -> std::process::O
         .expect("run cargo")
 }
 
-/// Builds the firmware (release, once per test process) and returns the ELF of `bin`.
+/// The boards the firmware is built for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Board {
+    /// Arm MPS2+ AN386 (the default build).
+    Mps2An386,
+    /// Netduino Plus 2, STM32F405 (feature `board-netduinoplus2`).
+    NetduinoPlus2,
+}
+
+impl Board {
+    /// QEMU's machine name.
+    pub fn machine(self) -> &'static str {
+        match self {
+            Board::Mps2An386 => "mps2-an386",
+            Board::NetduinoPlus2 => "netduinoplus2",
+        }
+    }
+    /// Target folder (under firmware-example/) and cargo features of its build.
+    fn build(self) -> (&'static str, &'static [&'static str]) {
+        match self {
+            Board::Mps2An386 => ("target", &[]),
+            Board::NetduinoPlus2 => ("target/netduinoplus2", &["--features", "board-netduinoplus2"]),
+        }
+    }
+}
+
+/// Builds the firmware for the default board (release, once per test process) and returns the
+/// ELF of `bin`.
 pub fn firmware(bin: &str) -> PathBuf {
-    static BUILT: std::sync::OnceLock<()> = std::sync::OnceLock::new();
-    BUILT.get_or_init(|| {
-        let out = cargo_build_firmware("target", &[]);
+    firmware_for(Board::Mps2An386, bin)
+}
+
+/// Builds the firmware for `board` (release, once per test process) and returns the ELF of `bin`.
+pub fn firmware_for(board: Board, bin: &str) -> PathBuf {
+    static BUILT: std::sync::Mutex<Vec<Board>> = std::sync::Mutex::new(Vec::new());
+    let (dir, features) = board.build();
+    let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+    if !built.contains(&board) {
+        let out = cargo_build_firmware(dir, features);
         assert!(
             out.status.success(),
-            "firmware build failed:\n{}",
+            "firmware build for {board:?} failed:\n{}",
             String::from_utf8_lossy(&out.stderr)
         );
-    });
+        built.push(board);
+    }
     workspace_root()
-        .join("firmware-example/target")
+        .join("firmware-example")
+        .join(dir)
         .join(TARGET)
         .join("release")
         .join(bin)
@@ -114,9 +150,14 @@ pub struct Qemu {
 }
 
 impl Qemu {
-    /// Boots `elf` with UART0 on `serial`; `icount` adds `-icount shift=0` (one instruction per
-    /// nanosecond of guest time).
+    /// Boots `elf` on the MPS2 AN386 with UART0 on `serial`; `icount` adds `-icount shift=0`
+    /// (one instruction per nanosecond of guest time).
     pub fn boot(elf: &std::path::Path, serial: Serial, icount: bool) -> Qemu {
+        Self::boot_on(Board::Mps2An386, elf, serial, icount)
+    }
+
+    /// Boots `elf` on `board` (see [`Qemu::boot`]).
+    pub fn boot_on(board: Board, elf: &std::path::Path, serial: Serial, icount: bool) -> Qemu {
         static N: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
         let monitor = std::env::temp_dir().join(format!(
             "dasmat-qemu-{}-{}.sock",
@@ -130,7 +171,7 @@ impl Qemu {
             Serial::Stdio => "stdio".to_string(),
         };
         let mut cmd = pinned("qemu-system-arm");
-        cmd.args(["-M", "mps2-an386", "-display", "none", "-serial", &serial_arg])
+        cmd.args(["-M", board.machine(), "-display", "none", "-serial", &serial_arg])
             .arg("-monitor")
             .arg(format!("unix:{},server=on,wait=off", monitor.display()))
             .args(["-semihosting-config", "enable=on,target=native"]);

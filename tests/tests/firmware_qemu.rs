@@ -11,7 +11,9 @@ use dasmat_tests::hil::{
     assert_holds_and_captures, assert_replay_is_exact, link_stat as stat, run_hil_script, run_hil_script_with,
     start_sil,
 };
-use dasmat_tests::qemu::{cargo_build_firmware, firmware, firmware_available, free_port, Qemu, Serial};
+use dasmat_tests::qemu::{
+    cargo_build_firmware, firmware, firmware_available, firmware_for, free_port, Board, Qemu, Serial,
+};
 use dasmat_tests::{scratch_dir, Csv};
 use std::sync::Mutex;
 use std::time::Duration;
@@ -30,43 +32,43 @@ fn parse_bits(text: &str, key: &str) -> Vec<f32> {
         .collect()
 }
 
-/// The benchmark line of `step_check`: (steps, SysTick ticks at 25 MHz).
-fn rk4_bench(text: &str) -> (f64, f64) {
+/// The benchmark line of `step_check`: (steps, SysTick ticks, the core clock in Hz).
+fn rk4_bench(text: &str) -> (f64, f64, f64) {
     let w: Vec<&str> = text
         .lines()
         .find(|l| l.starts_with("rk4_bench "))
         .unwrap_or_else(|| panic!("no rk4_bench line in:\n{text}"))
         .split_whitespace()
         .collect();
-    (w[2].parse().unwrap(), w[4].parse().unwrap())
+    (w[2].parse().unwrap(), w[4].parse().unwrap(), w[6].parse().unwrap())
 }
 
-#[test]
-fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
-    if !firmware_available(true) {
-        return;
-    }
-    let (status, text) = Qemu::boot(&firmware("step_check"), Serial::Stdio, false).finish(Duration::from_secs(60));
+/// `step_check` on `board`: its f32 derivatives and RK4 step equal the host's bit for bit; its
+/// stack peak and, with `-icount`, its instructions per RK4 step are printed and bounded.
+fn step_check_on(board: Board) {
+    let elf = firmware_for(board, "step_check");
+    let (status, text) = Qemu::boot_on(board, &elf, Serial::Stdio, false).finish(Duration::from_secs(60));
     assert_eq!(status, Some(0), "firmware did not exit cleanly; it printed:\n{text}");
     assert!(text.contains("dasmat-firmware: ok"), "{text}");
-    // Under `-icount shift=0` a SysTick tick (25 MHz) is 40 guest instructions.
-    let (icount_status, icount_text) =
-        Qemu::boot(&firmware("step_check"), Serial::Stdio, true).finish(Duration::from_secs(60));
+    assert!(text.contains(&format!("({})", board.machine())), "{text}");
+    // Under `-icount shift=0` a guest nanosecond is one instruction: a SysTick tick at the
+    // core clock f is 1e9/f instructions (40 at 25 MHz).
+    let (icount_status, icount_text) = Qemu::boot_on(board, &elf, Serial::Stdio, true).finish(Duration::from_secs(60));
     assert_eq!(icount_status, Some(0), "{icount_text}");
     let peak: u32 = text
         .lines()
         .find_map(|l| l.strip_prefix("stack peak "))
         .and_then(|l| l.split_whitespace().next()?.parse().ok())
         .unwrap_or_else(|| panic!("no stack figure in {text}"));
-    println!("firmware: step_check stack peak {peak} bytes");
-    assert!((256..32_768).contains(&peak), "stack peak {peak} bytes");
-    let (steps, ticks) = rk4_bench(&text);
-    let (isteps, iticks) = rk4_bench(&icount_text);
-    let instructions = iticks * 40.0 / isteps;
+    let (steps, ticks, clock) = rk4_bench(&text);
+    let (isteps, iticks, _) = rk4_bench(&icount_text);
+    let instructions = iticks * 1e9 / clock / isteps;
     println!(
-        "firmware: Beaver f32 RK4 step = {instructions:.0} guest instructions (QEMU -icount shift=0); {:.0} steps/s under QEMU (wall-clock proxy)",
-        steps / (ticks / 25e6)
+        "firmware on {}: Beaver f32 RK4 step = {instructions:.0} guest instructions (QEMU -icount shift=0); {:.0} steps/s under QEMU (wall-clock proxy); step_check stack peak {peak} bytes",
+        board.machine(),
+        steps / (ticks / clock)
     );
+    assert!((256..32_768).contains(&peak), "stack peak {peak} bytes");
     // The model runs in hardware f32: software f64 would cost 17–28 times as many instructions
     // (about 130 k for a 12-state linear model alone).
     assert!(
@@ -117,6 +119,47 @@ fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
 }
 
 #[test]
+fn firmware_runs_the_beaver_in_qemu_bit_identical_to_the_host() {
+    if firmware_available(true) {
+        step_check_on(Board::Mps2An386);
+    }
+}
+
+#[test]
+fn the_alternative_board_netduinoplus2_runs_it_too_and_flies() {
+    if !firmware_available(true) {
+        return;
+    }
+    step_check_on(Board::NetduinoPlus2);
+    // The flight computer on the STM32F405's USART1 flies the same lockstep flight, bit for bit
+    // the same trajectory as on the MPS2 (same portable code, same f32 arithmetic).
+    let _one = FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    let elf = firmware_for(Board::NetduinoPlus2, "flight_computer");
+    let qemu = Qemu::boot_on(Board::NetduinoPlus2, &elf, Serial::Pty, false);
+    let dev = qemu.pty.clone().unwrap();
+    let dir = scratch_dir("firmware_hil_netduinoplus2");
+    let (ok, out, err) = run_hil_script_with(&dir, &[], &[&dev, "0.5"], true);
+    let (status, _) = qemu.finish(Duration::from_secs(10));
+    assert!(ok, "{err}");
+    println!(
+        "netduinoplus2 {}",
+        out.lines().find(|l| l.starts_with("link:")).unwrap_or("")
+    );
+    assert_eq!(
+        (
+            stat(&out, "sent"),
+            stat(&out, "answered"),
+            stat(&out, "lost"),
+            stat(&out, "corrupt")
+        ),
+        (7000, 7000, 0, 0),
+        "{out}"
+    );
+    assert_eq!(status, Some(0));
+    assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
+}
+
+#[test]
 fn no_panic_path_is_reachable_from_the_firmware() {
     if !firmware_available(false) {
         return;
@@ -125,15 +168,20 @@ fn no_panic_path_is_reachable_from_the_firmware() {
     // firmware binaries succeeds only if the optimiser proved every panic in the model, the
     // integrator, the link decoder, the flight-computer session and autopilot, and the
     // firmware unreachable.
-    let out = cargo_build_firmware(
-        "target/prove-no-panic",
-        &["--no-default-features", "--features", "prove-no-panic"],
-    );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "a panic is reachable (or the build failed):\n{err}"
-    );
+    for (dir, features) in [
+        ("target/prove-no-panic", "prove-no-panic"),
+        (
+            "target/prove-no-panic-netduinoplus2",
+            "prove-no-panic board-netduinoplus2",
+        ),
+    ] {
+        let out = cargo_build_firmware(dir, &["--no-default-features", "--features", features]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.success(),
+            "{features}: a panic is reachable (or the build failed):\n{err}"
+        );
+    }
 }
 
 #[test]

@@ -24,10 +24,10 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
     unsafe { dasmat_core_code_reachable_from_main_can_panic() }
 }
 
-/// Every interrupt without a handler of its own: UART0's receive interrupt is IRQ 0.
+/// Every interrupt without a handler of its own: the UART's receive interrupt among them.
 #[exception]
 unsafe fn DefaultHandler(irqn: i16) {
-    if irqn == 0 {
+    if irqn == uart::IRQ {
         uart::on_rx_interrupt();
     }
 }

@@ -4,9 +4,10 @@
 //! For now it evaluates the Beaver's derivatives and takes one RK4 step from FDC's 45 m/s,
 //! 6000 ft trim, printing the results with their f32 bit patterns so the host can compare them
 //! with its own f32 run bit for bit. Then it times `BENCH_STEPS` more RK4 steps with SysTick
-//! (the core clock, 25 MHz) and prints the total ticks: without `-icount` that is QEMU's
-//! wall-clock proxy for steps per second; with `-icount shift=0` one instruction is one
-//! nanosecond of guest time, so a tick is 40 instructions. Then it ends the emulation through
+//! (the core clock: 25 MHz on the MPS2 AN386, 168 MHz on the Netduino Plus 2) and prints the
+//! total ticks: without `-icount` that is QEMU's wall-clock proxy for steps per second; with
+//! `-icount shift=0` one instruction is one nanosecond of guest time, so a 25 MHz tick is 40
+//! instructions. Then it ends the emulation through
 //! semihosting.
 #![no_std]
 #![no_main]
@@ -17,7 +18,7 @@ use cortex_m_semihosting::debug;
 use dasmat_core::aircraft::beaver::{beaver, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
-use dasmat_firmware_example::{stack, uart};
+use dasmat_firmware_example::{board, stack, uart};
 #[cfg(feature = "panic-halt")]
 use panic_halt as _;
 
@@ -76,7 +77,12 @@ fn main() -> ! {
     stack::paint();
     let mut out = uart::Uart::uart0();
     let ac = beaver::<f32>();
-    let _ = writeln!(out, "dasmat-firmware: {} f32 model on Cortex-M4F", ac.name);
+    let _ = writeln!(
+        out,
+        "dasmat-firmware: {} f32 model on Cortex-M4F ({})",
+        ac.name,
+        board::NAME
+    );
     let mut f = |_t: f32, x: &[f32; NX]| ac.derivatives(x, &U0, &WindInput::CALM);
     match (f(0.0, &X0), rk4_step(&mut f, 0.0, &X0, 0.01)) {
         (Ok(xdot), Ok(x1)) => {
@@ -112,7 +118,11 @@ fn main() -> ! {
                     total += ticks(&mut step) as u64;
                 }
                 if !failed {
-                    let _ = writeln!(out, "rk4_bench steps {BENCH_STEPS} ticks {total} clock_hz 25000000");
+                    let _ = writeln!(
+                        out,
+                        "rk4_bench steps {BENCH_STEPS} ticks {total} clock_hz {}",
+                        board::CLOCK_HZ
+                    );
                 }
             }
             let _ = writeln!(out, "stack peak {} bytes", stack::peak());

@@ -185,8 +185,8 @@ fn step_check(elf: &Path, icount: bool) -> Result<String, String> {
     Ok(text)
 }
 
-/// The `rk4_bench` line of `step_check`: SysTick ticks (25 MHz) per RK4 step.
-fn ticks_per_step(text: &str) -> Result<f64, String> {
+/// The `rk4_bench` line of `step_check`: (SysTick ticks per RK4 step, the core clock in Hz).
+fn ticks_per_step(text: &str) -> Result<(f64, f64), String> {
     let w: Vec<&str> = text
         .lines()
         .find(|l| l.starts_with("rk4_bench "))
@@ -194,14 +194,17 @@ fn ticks_per_step(text: &str) -> Result<f64, String> {
         .split_whitespace()
         .collect();
     let num = |i: usize| w.get(i).and_then(|v| v.parse::<f64>().ok()).ok_or("bad rk4_bench line");
-    Ok(num(4)? / num(2)?)
+    Ok((num(4)? / num(2)?, num(6)?))
 }
 
-/// Guest instructions per Beaver f32 RK4 step (`-icount shift=0`: a 25 MHz tick is 40 ns, one
-/// instruction per ns), steps per second under QEMU, and the program's stack peak (bytes).
+/// Guest instructions per Beaver f32 RK4 step (`-icount shift=0`: one instruction per guest
+/// nanosecond; a 25 MHz tick is 40 of them), steps per second under QEMU, and the program's stack peak (bytes).
 pub fn rk4(elf: &Path) -> Result<(f64, f64, f64), String> {
-    let instructions = ticks_per_step(&step_check(elf, true)?)? * 40.0;
+    // A tick is 1e9/clock guest nanoseconds, each one instruction under -icount shift=0.
+    let (iticks, clock) = ticks_per_step(&step_check(elf, true)?)?;
+    let instructions = iticks * 1e9 / clock;
     let text = step_check(elf, false)?;
-    let per_s = 25e6 / ticks_per_step(&text)?;
+    let (ticks, clock) = ticks_per_step(&text)?;
+    let per_s = clock / ticks;
     Ok((instructions, per_s, figure(&text, "stack peak ").unwrap_or(f64::NAN)))
 }

@@ -1,14 +1,16 @@
 //! The CMSDK APB UART of the MPS2 boards (UART0 at 0x4000_4000): polled transmit, and receive
-//! either polled or by interrupt into a ring buffer.
+//! either polled or by interrupt into the ring buffer [`super::RX`].
 //!
 //! Registers: DATA +0x00; STATE +0x04 (bit 0 TX buffer full, bit 1 RX buffer full, bits 2–3
 //! overrun, write 1 to clear); CTRL +0x08 (bit 0 TX enable, bit 1 RX enable, bit 2 TX interrupt
 //! enable, bit 3 RX interrupt enable); INTSTATUS/INTCLEAR +0x0C (bit 0 TX, bit 1 RX); BAUDDIV
 //! +0x10 (≥ 16). UART0's receive interrupt is IRQ 0 of the NVIC.
 
-use core::cell::UnsafeCell;
+use super::RX;
 use core::ptr::{read_volatile, write_volatile};
-use core::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
+
+/// The receive interrupt's number (UART0 RX on the NVIC).
+pub const IRQ: i16 = 0;
 
 const UART0: usize = 0x4000_4000;
 const DATA: usize = 0x00;
@@ -63,7 +65,7 @@ impl Uart {
     }
 
     /// Enables the receiver with its interrupt: received bytes go to [`RX`], to be taken with
-    /// [`RxRing::pop`]. The handler is [`on_rx_interrupt`], to be called for IRQ 0.
+    /// [`super::RxRing::pop`]. The handler is [`on_rx_interrupt`], to be called for [`IRQ`].
     pub fn enable_rx_interrupt(&mut self) {
         // SAFETY: CTRL bits 0, 1 and 3 (TX, RX, RX interrupt); ISER0 bit 0 unmasks IRQ 0, whose
         // handler only touches the UART's receive side and the ring's producer end.
@@ -89,73 +91,6 @@ fn read_rx(base: usize) -> Option<u8> {
         }
     }
 }
-
-impl core::fmt::Write for Uart {
-    fn write_str(&mut self, s: &str) -> core::fmt::Result {
-        self.write_all(s.as_bytes());
-        Ok(())
-    }
-}
-
-/// Capacity of the receive ring (a power of two): four full link frames.
-const RING: usize = 1024;
-
-/// A single-producer (the interrupt), single-consumer (the main loop) byte ring.
-pub struct RxRing {
-    buf: UnsafeCell<[u8; RING]>,
-    head: AtomicUsize,
-    tail: AtomicUsize,
-    /// Bytes lost because the ring was full.
-    pub overflows: AtomicU32,
-}
-
-// SAFETY: `push` writes only the slot at `head` and is called only from the one interrupt;
-// `pop` reads only the slot at `tail` and is called only from the main loop; the atomics order
-// each slot's write before its read.
-unsafe impl Sync for RxRing {}
-
-impl RxRing {
-    const fn new() -> Self {
-        Self {
-            buf: UnsafeCell::new([0; RING]),
-            head: AtomicUsize::new(0),
-            tail: AtomicUsize::new(0),
-            overflows: AtomicU32::new(0),
-        }
-    }
-
-    fn push(&self, b: u8) {
-        let head = self.head.load(Ordering::Relaxed);
-        if head.wrapping_sub(self.tail.load(Ordering::Acquire)) >= RING {
-            self.overflows.fetch_add(1, Ordering::Relaxed);
-            return;
-        }
-        // SAFETY: only the producer writes, and only this slot, which the consumer has freed.
-        unsafe { (*self.buf.get())[head % RING] = b };
-        self.head.store(head.wrapping_add(1), Ordering::Release);
-    }
-
-    /// The oldest received byte, if any.
-    pub fn pop(&self) -> Option<u8> {
-        let tail = self.tail.load(Ordering::Relaxed);
-        if tail == self.head.load(Ordering::Acquire) {
-            return None;
-        }
-        // SAFETY: the producer published this slot (Release/Acquire on `head`) and will not
-        // touch it again until `tail` moves past it.
-        let b = unsafe { (*self.buf.get())[tail % RING] };
-        self.tail.store(tail.wrapping_add(1), Ordering::Release);
-        Some(b)
-    }
-
-    /// Whether nothing is waiting.
-    pub fn is_empty(&self) -> bool {
-        self.tail.load(Ordering::Relaxed) == self.head.load(Ordering::Acquire)
-    }
-}
-
-/// UART0's received bytes.
-pub static RX: RxRing = RxRing::new();
 
 /// The receive interrupt: acknowledges it, then moves the waiting bytes into [`RX`]. In that
 /// order: a byte that arrives after the acknowledgement raises the interrupt again, where
