@@ -112,6 +112,14 @@ fn timeout_abort_restart_stop_and_unreachable_peer() {
         let (ok, _, err) = settings(name, link);
         assert!(!ok && err.contains(want), "{name}: {err}");
     }
+    // A flight computer whose control laws run at another rate.
+    let (mut sil, addr) = start_sil(&["--period", "0.01"]);
+    let (ok, _, err) = run("period", src("on_timeout: \"hold\", period: 0.02", &addr));
+    let _ = sil.kill();
+    assert!(
+        !ok && err.contains("runs its control laws every 0.01 s") && err.contains("set the link's period to 0.01"),
+        "{err}"
+    );
     // A TCP flight computer that is not there.
     let (ok, _, err) = run("tcp_nobody", src("transport: \"tcp\"", "127.0.0.1:9"));
     assert!(!ok && err.contains("cannot connect to 127.0.0.1:9"), "{err}");

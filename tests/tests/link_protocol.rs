@@ -4,7 +4,7 @@
 
 use dasmat_core::link::{
     cobs_decode, cobs_encode, crc32c, encode, schema_hash, ActuatorFrame, Counters, Decoder, FrameError, Handshake,
-    Header, Message, SensorFrame, TimeSync, MAX_WIRE,
+    Header, Message, SensorFrame, TimeSync, MAX_WIRE, PROTOCOL_VERSION,
 };
 use dasmat_core::random::Rng;
 
@@ -49,9 +49,10 @@ fn samples(rng: &mut Rng) -> Vec<Message> {
     let f = |rng: &mut Rng| (rng.uniform() * 200.0 - 100.0) as f32;
     vec![
         Message::Handshake(Handshake {
-            version: 1,
+            version: PROTOCOL_VERSION,
             schema: schema_hash(),
             role: 1,
+            period: 0.02,
         }),
         Message::Sensor(SensorFrame {
             specific_force: [f(rng), f(rng), f(rng)],
@@ -235,4 +236,45 @@ fn oversized_input_is_counted_and_the_decoder_recovers() {
     wire[k] = 0;
     assert!(matches!(dec.feed(&wire[..=k], |_, _| {}), 1));
     assert_eq!(dec.counters.malformed, 1);
+}
+
+#[test]
+fn a_peer_of_another_protocol_version_is_understood_enough_to_be_refused() {
+    // A handshake of protocol 1 (6-byte payload: version, schema, role; no period), framed by
+    // hand: its mismatch must reach the simulator as a handshake, not as a malformed frame.
+    let mut body = vec![1u8, 1];
+    body.extend_from_slice(&7u32.to_le_bytes()); // session
+    body.extend_from_slice(&1u32.to_le_bytes()); // seq
+    body.extend_from_slice(&0u64.to_le_bytes()); // step
+    body.extend_from_slice(&0f64.to_le_bytes()); // time
+    body.push(1);
+    body.extend_from_slice(&0x1234_5678u32.to_le_bytes());
+    body.push(1);
+    let crc = crc32c(&body);
+    body.extend_from_slice(&crc.to_le_bytes());
+    let mut wire = [0u8; MAX_WIRE];
+    let n = cobs_encode(&body, &mut wire).unwrap();
+    let mut d = Decoder::new();
+    let mut got = vec![];
+    d.feed(&wire[..n], |_, m| got.push(m));
+    d.feed(&[0], |_, m| got.push(m));
+    assert_eq!(
+        got,
+        vec![Message::Handshake(Handshake {
+            version: 1,
+            schema: 0x1234_5678,
+            role: 1,
+            period: 0.0,
+        })]
+    );
+    // Its other messages are not understood: malformed.
+    body[1] = 2;
+    let crc = crc32c(&body[..body.len() - 4]);
+    let l = body.len();
+    body[l - 4..].copy_from_slice(&crc.to_le_bytes());
+    let n = cobs_encode(&body, &mut wire).unwrap();
+    let before = d.counters.malformed;
+    d.feed(&wire[..n], |_, _| panic!("accepted"));
+    d.feed(&[0], |_, _| panic!("accepted"));
+    assert_eq!(d.counters.malformed, before + 1);
 }

@@ -76,15 +76,21 @@ impl FcSession {
         encode(&h, m, out).unwrap_or(0)
     }
 
+    /// This side's handshake: protocol, schema, role and the autopilot's period.
+    fn handshake(&self) -> Message {
+        Message::Handshake(Handshake {
+            version: PROTOCOL_VERSION,
+            schema: schema_hash(),
+            role: 1,
+            period: self.dt,
+        })
+    }
+
     /// Handles one received message; the reply goes into `out`.
     pub fn on_message(&mut self, h: &Header, m: &Message, out: &mut [u8; MAX_WIRE]) -> Reply {
         let n = match m {
             Message::Handshake(_) => {
-                let reply = Message::Handshake(Handshake {
-                    version: PROTOCOL_VERSION,
-                    schema: schema_hash(),
-                    role: 1,
-                });
+                let reply = self.handshake();
                 self.send(h.step, h.time, &reply, out)
             }
             Message::Command(c) => {
@@ -123,11 +129,7 @@ impl FcSession {
                 // Not set up (just started or restarted): announce this session instead, so the
                 // simulator notices and sends the trim again.
                 None => {
-                    let reply = Message::Handshake(Handshake {
-                        version: PROTOCOL_VERSION,
-                        schema: schema_hash(),
-                        role: 1,
-                    });
+                    let reply = self.handshake();
                     self.send(h.step, h.time, &reply, out)
                 }
             },

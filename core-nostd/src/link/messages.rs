@@ -63,7 +63,7 @@ pub struct Counters {
 }
 
 /// A handshake: protocol version, schema hash and role.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Handshake {
     /// Protocol version.
     pub version: u8,
@@ -71,6 +71,10 @@ pub struct Handshake {
     pub schema: u32,
     /// 0: simulator, 1: flight computer.
     pub role: u8,
+    /// The sender's control period (s): the simulator's sampling period; the flight
+    /// computer's, for which its control laws are discretised. The simulator refuses a
+    /// flight computer whose period differs from its own.
+    pub period: f32,
 }
 
 /// Time synchronisation: the sender's clock when it sent, and the echo of the peer's.
@@ -218,6 +222,7 @@ pub(crate) fn write_payload(w: &mut Writer, m: &Message) {
             w.u8(h.version);
             w.u32(h.schema);
             w.u8(h.role);
+            w.f32(h.period);
         }
         Message::Sensor(s) => {
             w.f32s(&s.specific_force);
@@ -268,6 +273,27 @@ pub(crate) fn write_payload(w: &mut Writer, m: &Message) {
     }
 }
 
+/// Reads the handshake of a peer of any protocol version: version, schema hash and role (the
+/// fields every version starts with); the period when present, else 0.
+pub(crate) fn read_handshake_any_version(kind: u8, payload: &[u8]) -> Option<Message> {
+    if kind != 1 || payload.len() < 6 {
+        return None;
+    }
+    let mut r = Reader {
+        buf: payload,
+        at: 0,
+        ok: true,
+    };
+    let (version, schema, role) = (r.u8(), r.u32(), r.u8());
+    let period = if payload.len() >= 10 { r.f32() } else { 0.0 };
+    r.ok.then_some(Message::Handshake(Handshake {
+        version,
+        schema,
+        role,
+        period,
+    }))
+}
+
 /// Reads a payload of type `kind`; `None` for an unknown type, a wrong length or bad values.
 pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
     let mut r = Reader {
@@ -280,6 +306,7 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
             version: r.u8(),
             schema: r.u32(),
             role: r.u8(),
+            period: r.f32(),
         }),
         2 => {
             let specific_force = r.f32s::<3>();

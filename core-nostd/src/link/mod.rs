@@ -30,7 +30,7 @@ pub use messages::{ActuatorFrame, Command, Counters, Handshake, Message, SensorF
 use messages::{read_payload, write_payload, Writer};
 
 /// Protocol version.
-pub const PROTOCOL_VERSION: u8 = 1;
+pub const PROTOCOL_VERSION: u8 = 2;
 /// Header length (bytes).
 pub const HEADER_LEN: usize = 26;
 /// Largest payload (bytes).
@@ -42,7 +42,7 @@ pub const MAX_WIRE: usize = max_encoded_len(MAX_FRAME) + 1;
 
 /// The schema the message layouts follow; its CRC-32C is exchanged in the handshake so two
 /// sides built from different layouts refuse each other.
-pub const SCHEMA: &str = "v1 hdr:u8,u8,u32,u32,u64,f64 crc32c|1:u8,u32,u8|2:f32x3,f32x3,f32x7,f32x3,f32x3,f32x3|3:u64,u8,f32xN<=8|4:u32x7|5:f64,f64|6:u8,f32,u8,f32xN<=8";
+pub const SCHEMA: &str = "v2 hdr:u8,u8,u32,u32,u64,f64 crc32c|1:u8,u32,u8,f32|2:f32x3,f32x3,f32x7,f32x3,f32x3,f32x3|3:u64,u8,f32xN<=8|4:u32x7|5:f64,f64|6:u8,f32,u8,f32xN<=8";
 
 /// CRC-32C of [`SCHEMA`].
 pub fn schema_hash() -> u32 {
@@ -138,10 +138,19 @@ pub fn parse(raw: &[u8]) -> Result<(Header, Message), FrameError> {
         step: r.u64(),
         time: r.f64(),
     };
-    if version != PROTOCOL_VERSION || !r.ok {
+    if !r.ok {
         return Err(FrameError::Malformed);
     }
-    let msg = read_payload(kind, body.get(HEADER_LEN..).unwrap_or(&[])).ok_or(FrameError::Malformed)?;
+    let payload = body.get(HEADER_LEN..).unwrap_or(&[]);
+    if version != PROTOCOL_VERSION {
+        // A peer of another protocol version: only its handshake is understood (its first
+        // fields are the same in every version), so that the mismatch can be reported.
+        return match messages::read_handshake_any_version(kind, payload) {
+            Some(m) => Ok((header, m)),
+            None => Err(FrameError::Malformed),
+        };
+    }
+    let msg = read_payload(kind, payload).ok_or(FrameError::Malformed)?;
     Ok((header, msg))
 }
 

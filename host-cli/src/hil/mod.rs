@@ -259,6 +259,7 @@ impl<T: Transport> LinkController<T> {
                     version: PROTOCOL_VERSION,
                     schema: schema_hash(),
                     role: 0,
+                    period: self.opt.period as f32,
                 }),
             )?;
             let got = self.wait(Duration::from_millis(300), 0.0, |_, m| {
@@ -272,6 +273,15 @@ impl<T: Transport> LinkController<T> {
                         hs.schema,
                         PROTOCOL_VERSION,
                         schema_hash()
+                    ));
+                }
+                // The control laws are discretised for the flight computer's period: sampling
+                // at another one would run them at the wrong rate.
+                let ours = self.opt.period as f32;
+                if hs.period > 0.0 && (hs.period - ours).abs() > 1e-6 * ours {
+                    return Err(format!(
+                        "link: the flight computer runs its control laws every {} s, this run samples every {} s: set the link's period to {}",
+                        hs.period, ours, hs.period
                     ));
                 }
                 self.peer = Some(h.session);
