@@ -37,8 +37,9 @@ enum Command {
     /// against a flight computer over UDP, TCP or a serial line, in lockstep or real time.
     #[command(allow_negative_numbers = true)]
     Hil(commands::hil::Args),
-    /// Run the flight computer's logic (autopilot and link session) as a UDP process: software
-    /// in the loop, and the stand-in flight computer for tests and benchmarks.
+    /// Run the flight computer's logic (autopilot and link session) as a host process on UDP,
+    /// TCP or a pseudo-terminal: software in the loop, and the stand-in flight computer for
+    /// tests and benchmarks (with fault injection).
     FcSil(commands::fc_sil::Args),
     /// Re-run a recorded flight-computer-in-the-loop session against its recorded commands.
     Replay(commands::replay::Args),
