@@ -14,7 +14,7 @@ use dasmat_tests::hil::{
 use dasmat_tests::qemu::{
     cargo_build_firmware, firmware, firmware_available, firmware_for, free_port, Board, Qemu, Serial,
 };
-use dasmat_tests::{scratch_dir, Csv};
+use dasmat_tests::{run_dasmat, scratch_dir, Csv};
 use std::sync::Mutex;
 use std::time::Duration;
 
@@ -355,4 +355,23 @@ fn a_flight_computer_that_goes_away_mid_run_is_a_clear_error_not_a_hang() {
         "it took {:?}",
         pulled.elapsed()
     );
+    // Nothing is lost: the recording up to the failure replays with --partial (and without it
+    // the replay says how).
+    let hil = dir.join("hil_udp.hil");
+    let csv = dir.join("partial.csv");
+    let (ok, _, err) = run_dasmat(&dir, &["replay", hil.to_str().unwrap(), "-o", csv.to_str().unwrap()]);
+    assert!(!ok && err.contains("--partial"), "{err}");
+    let (ok, out, err) = run_dasmat(
+        &dir,
+        &[
+            "replay",
+            hil.to_str().unwrap(),
+            "-o",
+            csv.to_str().unwrap(),
+            "--partial",
+        ],
+    );
+    assert!(ok && out.contains("(partial recording)"), "{out}{err}");
+    let t = Csv::read(&csv).column("t");
+    assert!(t.len() > 10 && *t.last().unwrap() > 1.0, "{} rows", t.len());
 }

@@ -18,6 +18,10 @@ pub struct Args {
     /// CSV file for the replayed trajectory.
     #[arg(long, short, value_name = "FILE")]
     out: PathBuf,
+    /// Replay a recording that stops early (the run failed or was killed) up to its last
+    /// recorded command.
+    #[arg(long)]
+    partial: bool,
 }
 
 struct Replay {
@@ -45,7 +49,13 @@ impl ClosureController for Replay {
 
 /// Replays the recording.
 pub fn run(a: &Args) -> Result<(), String> {
-    let rec = read(&a.file)?;
+    let rec = read(&a.file, a.partial)?;
+    if rec.applied.is_empty() {
+        return Err(format!(
+            "{}: the recording holds no applied command to replay",
+            a.file.display()
+        ));
+    }
     let run = &rec.run;
     let any = aircraft::lookup(&run.aircraft)?;
     let n = rec.applied.len();
@@ -67,8 +77,9 @@ pub fn run(a: &Args) -> Result<(), String> {
     })?;
     result.write_csv(&a.out)?;
     println!(
-        "replayed {} control samples ({} frames sent, {} received) from {} into {}",
+        "replayed {} control samples{} ({} frames sent, {} received) from {} into {}",
         n,
+        if rec.complete { "" } else { " (partial recording)" },
         rec.frames.0,
         rec.frames.1,
         a.file.display(),

@@ -93,10 +93,13 @@ pub struct Recording {
     pub applied: Vec<Vec<f64>>,
     /// Frames sent and byte chunks received.
     pub frames: (usize, usize),
+    /// Whether the recording has its end mark (the run finished).
+    pub complete: bool,
 }
 
-/// Reads a recording, checking its structure.
-pub fn read(path: &Path) -> Result<Recording, String> {
+/// Reads a recording, checking its structure. With `partial`, a recording that stops early (the
+/// run failed, the process was killed) gives what it holds up to its last whole record.
+pub fn read(path: &Path, partial: bool) -> Result<Recording, String> {
     let p = path.display();
     let mut data = vec![];
     std::fs::File::open(path)
@@ -122,17 +125,19 @@ pub fn read(path: &Path) -> Result<Recording, String> {
         run,
         applied: vec![],
         frames: (0, 0),
+        complete: false,
     };
-    let mut ended = false;
     while at < data.len() {
-        if at + 11 > data.len() {
-            return Err(format!("{p}: truncated at byte {at}"));
-        }
-        let kind = data[at];
-        let len = u16::from_le_bytes([data[at + 9], data[at + 10]]) as usize;
-        let body = data
-            .get(at + 11..at + 11 + len)
-            .ok_or(format!("{p}: truncated record at byte {at}"))?;
+        let Some(body) = (at + 11 <= data.len())
+            .then(|| u16::from_le_bytes([data[at + 9], data[at + 10]]) as usize)
+            .and_then(|len| data.get(at + 11..at + 11 + len))
+        else {
+            if partial {
+                break;
+            }
+            return Err(format!("{p}: truncated record at byte {at}"));
+        };
+        let (kind, len) = (data[at], body.len());
         match kind {
             0 => rec.frames.0 += 1,
             1 => rec.frames.1 += 1,
@@ -141,13 +146,15 @@ pub fn read(path: &Path) -> Result<Recording, String> {
                     .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
                     .collect(),
             ),
-            3 => ended = true,
+            3 => rec.complete = true,
             k => return Err(format!("{p}: unknown record kind {k} at byte {at}")),
         }
         at += 11 + len;
     }
-    if !ended {
-        return Err(format!("{p}: the recording has no end mark (the run did not finish)"));
+    if !rec.complete && !partial {
+        return Err(format!(
+            "{p}: the recording has no end mark (the run did not finish); `dasmat replay --partial` replays what it holds"
+        ));
     }
     Ok(rec)
 }
