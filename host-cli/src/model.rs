@@ -3,7 +3,7 @@
 //! [`Model`] is implemented for every `dasmat-core` aircraft in f64; host code that runs a model
 //! (simulations, batches, files) is generic over it, so each aircraft type gets its own
 //! compiled loop with static dispatch. [`AnyAircraft`] holds one of the known aircraft; its
-//! [`dispatch!`] macro picks the type once per run, never per step.
+//! [`crate::dispatch!`] macro picks the type once per run, never per step.
 
 use dasmat_core::aero::Aerodynamics;
 use dasmat_core::atmosphere::{Atmosphere, SelectableAtmosphere};

@@ -110,7 +110,7 @@ pub fn firmware_for(board: Board, bin: &str) -> PathBuf {
 /// costs about 1.5 ms when both run on one core and about 10 ms when the wake-ups cross cores.
 const CORE: &str = "0";
 
-/// `program`, pinned to [`CORE`] with `taskset` when it is there.
+/// `program`, pinned to core 0 (with the simulator) with `taskset` when it is there.
 pub fn pinned(program: impl AsRef<std::ffi::OsStr>) -> Command {
     if have_program("taskset") {
         let mut c = Command::new("taskset");

@@ -67,7 +67,7 @@ pub struct Counters {
 pub struct Handshake {
     /// Protocol version.
     pub version: u8,
-    /// Hash of the message schema ([`super::SCHEMA_HASH`]).
+    /// Hash of the message schema ([`super::schema_hash`]).
     pub schema: u32,
     /// 0: simulator, 1: flight computer.
     pub role: u8,

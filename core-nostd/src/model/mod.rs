@@ -4,7 +4,7 @@
 //! atmosphere ([`Atmosphere`]), aerodynamics ([`Aerodynamics`]), propulsion ([`Propulsion`]) and
 //! mass ([`MassModel`]). Its state is `[S; N]`: the 12 rigid-body states of [`state`] followed by
 //! `N − 12` engine states; its control inputs are `[S; M]`, with meaning and limits given by the
-//! aircraft definition ([`ControlSpec`]). Wind enters as [`WindInput`].
+//! aircraft definition ([`ControlSpec`]). Wind enters as [`crate::wind::WindInput`].
 //!
 //! Equations (rigid body, constant mass per step, flat non-rotating earth): see
 //! [`Aircraft::evaluate`].

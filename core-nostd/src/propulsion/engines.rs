@@ -62,7 +62,7 @@ pub trait EngineModel<S: Scalar, const M: usize> {
     ) -> EngineOutput<S>;
 }
 
-/// Static thrust: T = δt · T_max (ρ/ρ0)^k, with δt = u[throttle_input] limited to [0, 1].
+/// Static thrust: T = δt · T_max (ρ/ρ0)^k, with δt = u\[throttle_input\] limited to [0, 1].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StaticThrust<S> {
     /// Control input holding the throttle setting (0..1).

@@ -46,7 +46,7 @@ fn norm2<S: Scalar>(r: &Vector<S>, n: usize) -> S {
 
 /// Solves the first `n` equations r(z) = 0 in the first `n` unknowns, from `z0`, until every
 /// |rᵢ| ≤ `tol`. `typical[j]` is the scale of unknown j; the Jacobian uses central differences
-/// with steps ε^(1/3)·max(|zⱼ|, typical[j]).
+/// with steps ε^(1/3)·max(|zⱼ|, typical\[j\]).
 ///
 /// Each iteration first tries the Newton step J δ = −r; if that does not reduce ‖r‖ (or J is
 /// singular), Levenberg–Marquardt steps (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀr with growing λ.

@@ -13,7 +13,7 @@ use std::sync::{Arc, Mutex};
 pub struct Args {
     /// The script (see docs/scripting.md and the examples in scripts/).
     script: PathBuf,
-    /// Output folder for everything the script writes (default: out/<script name>/ next to
+    /// Output folder for everything the script writes (default: `out/<script name>/` next to
     /// the script).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -69,7 +69,7 @@ pub fn parse_wind(s: &str) -> Result<AnyWind<f64>, String> {
     Ok(AnyWind::Constant(ConstantWind::from_direction(v, d.to_radians())))
 }
 
-/// Parses SEVERITY[:SEED].
+/// Parses `SEVERITY[:SEED]`.
 pub fn parse_turbulence(s: &str) -> Result<TurbulenceSpec, String> {
     let (sev, seed) = match s.split_once(':') {
         Some((a, b)) => (
