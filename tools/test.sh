@@ -57,6 +57,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 (cd firmware-example && cargo clippy --release -- -D warnings \
     && cargo clippy --release --features board-netduinoplus2 --target-dir target/netduinoplus2 -- -D warnings)
 
+step "cargo doc without warnings (broken links, unclosed tags)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
+
 step "dasmat-core builds for thumbv7em-none-eabihf (no_std, no allocator)"
 cargo build -p dasmat-core --release --target thumbv7em-none-eabihf
 

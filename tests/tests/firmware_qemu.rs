@@ -375,3 +375,47 @@ fn a_flight_computer_that_goes_away_mid_run_is_a_clear_error_not_a_hang() {
     let t = Csv::read(&csv).column("t");
     assert!(t.len() > 10 && *t.last().unwrap() > 1.0, "{} rows", t.len());
 }
+
+#[test]
+fn real_time_over_the_emulated_uart() {
+    if !firmware_available(true) {
+        return;
+    }
+    let _one = FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    let port = free_port();
+    let qemu = Qemu::boot(&firmware("flight_computer"), Serial::Tcp(port), false);
+    let dir = scratch_dir("firmware_realtime");
+    std::fs::write(
+        dir.join("rt.rhai"),
+        r#"
+let ac = aircraft("beaver");
+let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
+let sim = simulation(ac, trim);
+sim.link(#{ transport: "tcp", peer: ARGS[0], period: 0.02, mode: "realtime", timeout: 0.2 });
+let res = sim.run(5.0);
+print(res.link_report());
+"#,
+    )
+    .unwrap();
+    let start = std::time::Instant::now();
+    let out = dasmat_tests::qemu::pinned(dasmat_tests::dasmat_bin())
+        .current_dir(&dir)
+        .args(["run", "rt.rhai", "--quiet", "--", &format!("127.0.0.1:{port}")])
+        .output()
+        .unwrap();
+    let wall = start.elapsed().as_secs_f64();
+    let (ok, out, err) = dasmat_tests::outcome(&out);
+    let (status, _) = qemu.finish(Duration::from_secs(10));
+    assert!(ok, "{err}");
+    println!("{out}");
+    // 250 samples at 50 Hz by the wall clock: at least 4.98 s, and the emulated flight computer
+    // (1.6 ms round trips) answers every one within its 20 ms.
+    assert!(wall >= 4.95, "{wall} s");
+    assert_eq!(
+        (stat(&out, "sent"), stat(&out, "answered"), stat(&out, "lost")),
+        (250, 250, 0),
+        "{out}"
+    );
+    assert!(out.contains("real time: send jitter p50"), "{out}");
+    assert_eq!(status, Some(0));
+}
