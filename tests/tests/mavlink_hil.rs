@@ -280,3 +280,30 @@ fn a_flight_computer_that_never_answers_is_freewheeled_then_counted_lost() {
     assert!((20..=60).contains(&freewheel), "{out}");
     assert_eq!((stat(&out, "answered"), freewheel + lost), (0, sent), "{out}");
 }
+
+#[test]
+fn real_time_as_for_a_hitl_board() {
+    let Some(py) = python_with(&["pymavlink"]) else { return };
+    let port = free_port();
+    let dir = scratch_dir("mavlink_realtime");
+    let fc = start_client(&py, "mavlink_fc.py", &[&format!("tcp:127.0.0.1:{port}")]);
+    std::fs::write(
+        dir.join("m.rhai"),
+        format!(
+            "let ac = aircraft(\"beaver\");\nlet sim = simulation(ac, ac.trim(#{{ tas: 45.0, altitude: 1828.8 }}));\nsim.mavlink(#{{ transport: \"tcp_server\", listen: \"127.0.0.1:{port}\", mode: \"realtime\", period: 0.01 }});\nlet r = sim.run(2.0);\nprint(r.link_report());\n"
+        ),
+    )
+    .unwrap();
+    let start = std::time::Instant::now();
+    let (ok, out, err) = run_dasmat(&dir, &["run", "m.rhai", "--quiet"]);
+    let wall = start.elapsed().as_secs_f64();
+    let (fc_ok, fc_out, fc_err) = finish_client(fc);
+    assert!(ok, "{err}");
+    assert!(fc_ok, "{fc_out}\n{fc_err}");
+    println!("{out}");
+    // 200 samples at 100 Hz by the wall clock; the client answers each within the 10 ms.
+    assert_eq!(stat(&out, "sent"), 200, "{out}");
+    assert!(stat(&out, "answered") >= 195, "{out}");
+    assert!(out.contains("real time: send jitter p50"), "{out}");
+    assert!(wall >= 1.95, "{wall} s");
+}

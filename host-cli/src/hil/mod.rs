@@ -10,6 +10,7 @@
 //! everything and measures the round-trip latency; it can record every frame and every applied
 //! command, and `dasmat replay` (`crate::commands::replay`) re-runs a recorded session bit for bit.
 
+pub mod pacing;
 pub mod record;
 pub mod stats;
 pub mod transport;
@@ -123,8 +124,8 @@ pub struct LinkController<T: Transport> {
     held: Vec<f64>,
     /// Sensor frames offered to the transport (for fault injection).
     offered: u64,
-    /// Real time: the wall-clock instant of simulation time `epoch.1`.
-    epoch: Option<(Instant, f64)>,
+    /// Real time: the wall clock.
+    pacer: pacing::Pacer,
     /// Statistics.
     pub stats: LinkStats,
     recorder: Option<Recorder>,
@@ -164,7 +165,7 @@ impl<T: Transport> LinkController<T> {
             next: 0,
             held: vec![0.0; n],
             offered: 0,
-            epoch: None,
+            pacer: pacing::Pacer::default(),
             stats: LinkStats::default(),
             recorder,
             live: None,
@@ -362,34 +363,6 @@ impl<T: Transport> LinkController<T> {
         Ok(())
     }
 
-    /// Real time: sleeps until sample `t` is due; returns how long there is for its answer.
-    fn pace(&mut self, t: f64) -> Duration {
-        let (t0, s0) = *self.epoch.get_or_insert((Instant::now(), t));
-        let due = t0 + Duration::from_secs_f64((t - s0).max(0.0));
-        let next = due + Duration::from_secs_f64(self.opt.period);
-        // Sleep to within a millisecond of the start, then spin: sleeps overshoot.
-        loop {
-            let now = Instant::now();
-            if now >= due {
-                break;
-            }
-            let left = due - now;
-            if left > Duration::from_millis(1) {
-                std::thread::sleep(left - Duration::from_millis(1));
-            } else {
-                std::hint::spin_loop();
-            }
-        }
-        let now = Instant::now();
-        self.stats.jitter.push((now - due).as_secs_f64());
-        if now >= next {
-            self.stats.overruns += 1;
-        }
-        // The answer window closes a millisecond early: waking up costs about that.
-        next.saturating_duration_since(now + Duration::from_millis(1))
-            .min(self.opt.timeout)
-    }
-
     fn sample(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
         while self.next < self.schedule.len() && self.schedule[self.next].t <= t + 1e-9 {
             let c = self.schedule[self.next].command;
@@ -408,7 +381,7 @@ impl<T: Transport> LinkController<T> {
         let frame = sensor_frame(outputs);
         let timeout = match self.opt.pacing {
             Pacing::Lockstep => self.opt.timeout,
-            Pacing::RealTime => self.pace(t),
+            Pacing::RealTime => self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats),
         };
         let sent_at = Instant::now();
         self.send(step, t, &Message::Sensor(frame))?;
@@ -475,7 +448,7 @@ impl<T: Transport> ClosureController for LinkController<T> {
                         // A restarted flight computer knows nothing: trim, then the scenario's
                         // commands so far, in order.
                         self.connect(Duration::from_secs(10))?;
-                        self.epoch = None;
+                        self.pacer.restart();
                         for i in 0..self.next {
                             let c = self.schedule[i].command;
                             self.command(&c, t)?;

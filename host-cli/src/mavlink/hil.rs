@@ -11,9 +11,10 @@
 
 use super::frame::{encode, Parser, Source};
 use super::messages::{self as msg, HilActuatorControls, HilGps, HilSensor, HilStateQuaternion};
+use crate::hil::pacing::Pacer;
 use crate::hil::record::Recorder;
 use crate::hil::transport::Transport;
-use crate::hil::{LinkStats, TimeoutPolicy};
+use crate::hil::{LinkStats, Pacing, TimeoutPolicy};
 use crate::sim::ClosureController;
 use crate::site::{lat_lon, Site};
 use dasmat_core::frames::EulerAngles;
@@ -45,6 +46,9 @@ pub struct MavlinkOptions {
     pub timeout: Duration,
     /// What to do when it does not come.
     pub on_timeout: TimeoutPolicy,
+    /// Lockstep (PX4 SITL: one HIL_ACTUATOR_CONTROLS per HIL_SENSOR, matched by time) or real
+    /// time (PX4 HITL: samples paced by the wall clock, the newest actuator message applied).
+    pub pacing: Pacing,
     /// How long (wall clock) the simulator freewheels at the start while no actuator message
     /// has come yet; after that, missing answers count as lost.
     pub freewheel: Duration,
@@ -64,6 +68,7 @@ pub struct MavlinkController<T: Transport> {
     held: Vec<f64>,
     answered_once: bool,
     started: Option<Instant>,
+    pacer: Pacer,
     next_gps: f64,
     next_state: f64,
     next_heartbeat: f64,
@@ -106,6 +111,7 @@ impl<T: Transport> MavlinkController<T> {
             held: vec![0.0; controls],
             answered_once: false,
             started: None,
+            pacer: Pacer::default(),
             next_gps: 0.0,
             next_state: 0.0,
             next_heartbeat: 0.0,
@@ -142,10 +148,13 @@ impl<T: Transport> MavlinkController<T> {
     }
 
     /// Receives packets for up to `timeout`, handing each to `f` until it returns true.
+    /// Receives packets for up to `timeout`, handing each to `f` until it returns true; actuator
+    /// messages it does not take count as late when `count_late`.
     fn wait(
         &mut self,
         timeout: Duration,
         time: f64,
+        count_late: bool,
         mut f: impl FnMut(&super::frame::Packet) -> bool,
     ) -> Result<Option<super::frame::Packet>, String> {
         let mut found = None;
@@ -157,7 +166,7 @@ impl<T: Transport> MavlinkController<T> {
             parser.feed(bytes, |p| {
                 if found.is_none() && f(&p) {
                     found = Some(p);
-                } else if p.msgid == msg::HIL_ACTUATOR_CONTROLS {
+                } else if count_late && p.msgid == msg::HIL_ACTUATOR_CONTROLS {
                     stats.late += 1;
                 }
             });
@@ -181,7 +190,7 @@ impl<T: Transport> MavlinkController<T> {
             self.queue(msg::HEARTBEAT, &hb.encode());
             self.flush(0.0)?;
             let wait = Duration::from_millis(300).min(patience.saturating_sub(start.elapsed()));
-            if let Some(p) = self.wait(wait, 0.0, |p| p.msgid == msg::HEARTBEAT)? {
+            if let Some(p) = self.wait(wait, 0.0, false, |p| p.msgid == msg::HEARTBEAT)? {
                 self.peer = Some(msg::Heartbeat::decode(&p.payload));
                 return Ok(());
             }
@@ -306,16 +315,22 @@ impl<T: Transport> ClosureController for MavlinkController<T> {
     fn call(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
         let us = (t * 1e6).round() as u64;
         let started = *self.started.get_or_insert_with(Instant::now);
+        let lockstep = self.opt.pacing == Pacing::Lockstep;
+        let window = if lockstep {
+            self.opt.timeout
+        } else {
+            self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats)
+        };
         self.queue_sensors(t, outputs);
         let sent_at = Instant::now();
         self.flush(t)?;
         self.stats.sent += 1;
-        let got = self.wait(self.opt.timeout, t, |p| {
+        let got = self.wait(window, t, lockstep, |p| {
             p.msgid == msg::HIL_ACTUATOR_CONTROLS && {
-                // The answer to this sample (a flight computer that does not echo the time
-                // sends 0 or its own, later clock).
+                // In lockstep, the answer to this sample (a flight computer that does not echo
+                // the time sends 0 or its own, later clock); in real time, whatever comes.
                 let a = HilActuatorControls::decode(&p.payload);
-                a.time_usec >= us || a.time_usec == 0
+                !lockstep || a.time_usec >= us || a.time_usec == 0
             }
         })?;
         match got {

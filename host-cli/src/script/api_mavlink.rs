@@ -76,6 +76,7 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
             "site",
             "heartbeat_timeout",
             "record",
+            "mode",
         ],
         w,
     )?;
@@ -194,6 +195,15 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
         Some(x) => site(x, "mavlink site")?,
         None => Site::default(),
     };
+    let pacing = match str_opt(m, "mode", w)?.as_deref() {
+        None | Some("lockstep") => crate::hil::Pacing::Lockstep,
+        Some("realtime") => crate::hil::Pacing::RealTime,
+        Some(o) => {
+            return fail(format!(
+                "mavlink: mode must be \"lockstep\" or \"realtime\", got \"{o}\""
+            ))
+        }
+    };
     let heartbeat_timeout = num_opt(m, "heartbeat_timeout", w)?.unwrap_or(10.0);
     if !(heartbeat_timeout > 0.0 && heartbeat_timeout <= 600.0) {
         return fail("mavlink: heartbeat_timeout must be between 0 and 600 s");
@@ -204,6 +214,7 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
         state_period,
         timeout: Duration::from_secs_f64(timeout),
         on_timeout,
+        pacing,
         freewheel: Duration::from_secs_f64(heartbeat_timeout),
         channels,
         site,
