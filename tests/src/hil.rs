@@ -80,6 +80,22 @@ pub fn link_stat(out: &str, what: &str) -> u64 {
         .unwrap_or_else(|| panic!("{what} in {line}"))
 }
 
+/// The 140 s flight of `hil_udp_sil.rhai` had a clean link: 7000 sensor frames sent, all
+/// answered, none lost or corrupt. Prints the link line.
+pub fn assert_clean_link(out: &str) {
+    println!("{}", out.lines().find(|l| l.starts_with("link:")).unwrap_or(""));
+    assert_eq!(
+        (
+            link_stat(out, "sent"),
+            link_stat(out, "answered"),
+            link_stat(out, "lost"),
+            link_stat(out, "corrupt")
+        ),
+        (7000, 7000, 0, 0),
+        "{out}"
+    );
+}
+
 /// The flight of `hil_udp_sil.rhai` in `csv`: altitude held within 1 m of 1828.8 m before the
 /// commands at 40 s, then from 110 s on the +50 m and the 30° heading captured within 2 m and 2°.
 pub fn assert_holds_and_captures(csv: &Csv) {

@@ -8,8 +8,8 @@ use dasmat_core::aircraft::beaver::{beaver, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
 use dasmat_tests::hil::{
-    assert_holds_and_captures, assert_replay_is_exact, link_stat as stat, run_hil_script, run_hil_script_with,
-    start_sil,
+    assert_clean_link, assert_holds_and_captures, assert_replay_is_exact, link_stat as stat, run_hil_script,
+    run_hil_script_with, start_sil,
 };
 use dasmat_tests::qemu::{
     cargo_build_firmware, firmware, firmware_available, firmware_for, free_port, Board, Qemu, Serial,
@@ -141,20 +141,7 @@ fn the_alternative_board_netduinoplus2_runs_it_too_and_flies() {
     let (ok, out, err) = run_hil_script_with(&dir, &[], &[&dev, "0.5"], true);
     let (status, _) = qemu.finish(Duration::from_secs(10));
     assert!(ok, "{err}");
-    println!(
-        "netduinoplus2 {}",
-        out.lines().find(|l| l.starts_with("link:")).unwrap_or("")
-    );
-    assert_eq!(
-        (
-            stat(&out, "sent"),
-            stat(&out, "answered"),
-            stat(&out, "lost"),
-            stat(&out, "corrupt")
-        ),
-        (7000, 7000, 0, 0),
-        "{out}"
-    );
+    assert_clean_link(&out);
     assert_eq!(status, Some(0));
     assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
 }
@@ -247,17 +234,7 @@ fn firmware_flies_in_a_constant_wind_over_tcp_and_the_replay_is_exact() {
     let (ok, out, err) = run_hil_script_with(&dir, &["--wind", "8@270"], &[&peer, "0.5"], true);
     let (status, _) = qemu.finish(Duration::from_secs(10));
     assert!(ok, "{err}");
-    println!("{}", out.lines().find(|l| l.starts_with("link:")).unwrap_or(""));
-    assert_eq!(
-        (
-            stat(&out, "sent"),
-            stat(&out, "answered"),
-            stat(&out, "lost"),
-            stat(&out, "corrupt")
-        ),
-        (7000, 7000, 0, 0),
-        "{out}"
-    );
+    assert_clean_link(&out);
     assert_eq!(status, Some(0));
     let csv = Csv::read(&dir.join("hil_udp.csv"));
     assert_holds_and_captures(&csv);

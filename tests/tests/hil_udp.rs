@@ -5,8 +5,8 @@
 //! injected faults, and the timeout and restart policies.
 
 use dasmat_tests::hil::{
-    assert_holds_and_captures, assert_replay_is_exact, link_stat as stat, run_hil_script, run_hil_script_with,
-    start_sil,
+    assert_clean_link, assert_holds_and_captures, assert_replay_is_exact, link_stat as stat, run_hil_script,
+    run_hil_script_with, start_sil,
 };
 use dasmat_tests::{run_dasmat, scratch_dir, Csv};
 
@@ -17,11 +17,7 @@ fn lockstep_flight_with_the_stand_in_flight_computer_and_exact_replay() {
     let (ok, out, err) = run_hil_script(&dir, &[&addr]);
     let _ = sil.wait();
     assert!(ok, "{err}");
-    assert_eq!(
-        (stat(&out, "sent"), stat(&out, "lost"), stat(&out, "corrupt")),
-        (7000, 0, 0),
-        "{out}"
-    );
+    assert_clean_link(&out);
     let csv = Csv::read(&dir.join("hil_udp.csv"));
     assert_holds_and_captures(&csv);
     assert_replay_is_exact(&dir, "hil_udp");
@@ -139,11 +135,7 @@ fn lockstep_over_a_serial_pseudo_terminal() {
     }
     let _ = sil.wait();
     assert!(ok, "{err}");
-    assert_eq!(
-        (stat(&out, "sent"), stat(&out, "lost"), stat(&out, "corrupt")),
-        (7000, 0, 0),
-        "{out}"
-    );
+    assert_clean_link(&out);
     let csv = Csv::read(&dir.join("hil_udp.csv"));
     let h = csv.column("H");
     assert!((h[h.len() - 1] - 1878.8).abs() < 2.0);
@@ -162,16 +154,7 @@ fn lockstep_over_tcp() {
     let (ok, out, err) = run_hil_script(&dir, &[&addr]);
     let _ = sil.wait();
     assert!(ok, "{err}");
-    assert_eq!(
-        (
-            stat(&out, "sent"),
-            stat(&out, "answered"),
-            stat(&out, "lost"),
-            stat(&out, "corrupt")
-        ),
-        (7000, 7000, 0, 0),
-        "{out}"
-    );
+    assert_clean_link(&out);
     assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
 }
 
@@ -255,11 +238,7 @@ fn dasmat_hil_flies_the_standard_scenario_without_a_script() {
     let (ok, out, err) = run_dasmat(&dir, &["hil", &addr, "--out", dir.to_str().unwrap(), "--quiet"]);
     let _ = sil.wait();
     assert!(ok, "{err}");
-    assert_eq!(
-        (stat(&out, "sent"), stat(&out, "lost"), stat(&out, "corrupt")),
-        (7000, 0, 0),
-        "{out}"
-    );
+    assert_clean_link(&out);
     assert_holds_and_captures(&Csv::read(&dir.join("hil_udp.csv")));
     assert_replay_is_exact(&dir, "hil_udp");
     // Bad flags are refused before anything starts.
