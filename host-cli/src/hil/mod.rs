@@ -205,16 +205,16 @@ impl<T: Transport> LinkController<T> {
             .map_err(|e| format!("link: send failed: {e}"))
     }
 
-    /// Receives until `want` accepts a frame or `timeout` passes; returns that frame.
+    /// Receives until `want` accepts a frame or `deadline` passes; returns that frame.
     fn wait(
         &mut self,
-        timeout: Duration,
+        deadline: Instant,
         time: f64,
         mut want: impl FnMut(&Header, &Message) -> bool,
     ) -> Result<Option<(Header, Message)>, String> {
         let mut found = None;
         let (recorder, decoder, stats, peer) = (&mut self.recorder, &mut self.decoder, &mut self.stats, self.peer);
-        transport::recv_until(&mut self.transport, timeout, "link", |bytes| {
+        transport::recv_until(&mut self.transport, deadline, "link", |bytes| {
             if let Some(r) = recorder.as_mut() {
                 r.frame(1, time, bytes)?;
             }
@@ -263,7 +263,7 @@ impl<T: Transport> LinkController<T> {
                     period: self.opt.period as f32,
                 }),
             )?;
-            let got = self.wait(Duration::from_millis(300), 0.0, |_, m| {
+            let got = self.wait(Instant::now() + Duration::from_millis(300), 0.0, |_, m| {
                 matches!(m, Message::Handshake(_))
             })?;
             if let Some((h, Message::Handshake(hs))) = got {
@@ -309,7 +309,7 @@ impl<T: Transport> LinkController<T> {
             let kind = c.kind;
             if self
                 .wait(
-                    Duration::from_millis(300),
+                    Instant::now() + Duration::from_millis(300),
                     time,
                     |_, m| matches!(m, Message::Command(a) if a.kind == kind),
                 )?
@@ -355,7 +355,9 @@ impl<T: Transport> LinkController<T> {
             let mut c = self.stats.decoder;
             c.sent = self.seq.wrapping_add(1);
             self.send(0, time, &Message::Status(c))?;
-            let got = self.wait(Duration::from_millis(300), time, |_, m| matches!(m, Message::Status(_)))?;
+            let got = self.wait(Instant::now() + Duration::from_millis(300), time, |_, m| {
+                matches!(m, Message::Status(_))
+            })?;
             if got.is_some() {
                 return Ok(());
             }
@@ -379,14 +381,15 @@ impl<T: Transport> LinkController<T> {
             self.send(step, t, &Message::Status(c))?;
         }
         let frame = sensor_frame(outputs);
-        let timeout = match self.opt.pacing {
-            Pacing::Lockstep => self.opt.timeout,
-            Pacing::RealTime => self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats),
+        let deadline = match self.opt.pacing {
+            Pacing::Lockstep => None,
+            Pacing::RealTime => Some(self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats)),
         };
         let sent_at = Instant::now();
         self.send(step, t, &Message::Sensor(frame))?;
         self.stats.sent += 1;
-        let got = self.wait(timeout, t, |h, m| match m {
+        let deadline = deadline.unwrap_or_else(|| Instant::now() + self.opt.timeout);
+        let got = self.wait(deadline, t, |h, m| match m {
             Message::Actuator(a) => a.echo_step == step,
             // A handshake answering this very frame: the flight computer lost its set-up
             // (it restarted, even if its session id did not change).
@@ -411,7 +414,7 @@ impl<T: Transport> LinkController<T> {
                 if self.opt.on_timeout == TimeoutPolicy::Abort {
                     return Err(format!(
                         "link: no actuator frame for step {step} within {:.0} ms (timeout policy: abort); {}",
-                        1e3 * timeout.as_secs_f64(),
+                        1e3 * (deadline - sent_at).as_secs_f64(),
                         self.stats.report()
                     ));
                 }

@@ -18,10 +18,11 @@ impl Pacer {
     }
 
     /// Sleeps until the sample at simulation time `t` is due, records how late it is (jitter)
-    /// and whether its whole period had passed (overrun) in `stats`, and returns how long is
-    /// left for its answer: until the next sample, less a millisecond (waking up costs about
-    /// that), at most `timeout`.
-    pub fn wait(&mut self, t: f64, period: f64, timeout: Duration, stats: &mut LinkStats) -> Duration {
+    /// and whether its whole period had passed (overrun) in `stats`, and returns the instant its
+    /// answer must have come by: the next sample's, less a millisecond (waking up costs about
+    /// that), at most `timeout` from now. An instant, not a duration, so that a stall of this
+    /// thread before the wait cannot lengthen it.
+    pub fn wait(&mut self, t: f64, period: f64, timeout: Duration, stats: &mut LinkStats) -> Instant {
         let (t0, s0) = *self.epoch.get_or_insert((Instant::now(), t));
         let due = t0 + Duration::from_secs_f64((t - s0).max(0.0));
         let next = due + Duration::from_secs_f64(period);
@@ -43,7 +44,6 @@ impl Pacer {
         if now >= next {
             stats.overruns += 1;
         }
-        next.saturating_duration_since(now + Duration::from_millis(1))
-            .min(timeout)
+        (next - Duration::from_millis(1)).max(now).min(now + timeout)
     }
 }

@@ -13,16 +13,15 @@ pub trait Transport: Send {
     fn recv(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<Option<usize>>;
 }
 
-/// Receives whatever comes within `timeout`, handing each chunk to `take` until it returns
+/// Receives whatever comes before `deadline`, handing each chunk to `take` until it returns
 /// true (what it waited for came); false when the time ran out. `what` names the protocol in a
 /// receive error.
 pub fn recv_until<T: Transport + ?Sized>(
     transport: &mut T,
-    timeout: Duration,
+    deadline: std::time::Instant,
     what: &str,
     mut take: impl FnMut(&[u8]) -> Result<bool, String>,
 ) -> Result<bool, String> {
-    let deadline = std::time::Instant::now() + timeout;
     let mut buf = [0u8; 2048];
     loop {
         let now = std::time::Instant::now();

@@ -148,18 +148,18 @@ impl<T: Transport> MavlinkController<T> {
     }
 
     /// Receives packets for up to `timeout`, handing each to `f` until it returns true.
-    /// Receives packets for up to `timeout`, handing each to `f` until it returns true; actuator
+    /// Receives packets until `deadline`, handing each to `f` until it returns true; actuator
     /// messages it does not take count as late when `count_late`.
     fn wait(
         &mut self,
-        timeout: Duration,
+        deadline: Instant,
         time: f64,
         count_late: bool,
         mut f: impl FnMut(&super::frame::Packet) -> bool,
     ) -> Result<Option<super::frame::Packet>, String> {
         let mut found = None;
         let (parser, stats, recorder) = (&mut self.parser, &mut self.stats, &mut self.recorder);
-        crate::hil::transport::recv_until(&mut self.transport, timeout, "mavlink", |bytes| {
+        crate::hil::transport::recv_until(&mut self.transport, deadline, "mavlink", |bytes| {
             if let Some(r) = recorder.as_mut() {
                 r.frame(1, time, bytes)?;
             }
@@ -190,7 +190,7 @@ impl<T: Transport> MavlinkController<T> {
             self.queue(msg::HEARTBEAT, &hb.encode());
             self.flush(0.0)?;
             let wait = Duration::from_millis(300).min(patience.saturating_sub(start.elapsed()));
-            if let Some(p) = self.wait(wait, 0.0, false, |p| p.msgid == msg::HEARTBEAT)? {
+            if let Some(p) = self.wait(Instant::now() + wait, 0.0, false, |p| p.msgid == msg::HEARTBEAT)? {
                 self.peer = Some(msg::Heartbeat::decode(&p.payload));
                 return Ok(());
             }
@@ -316,16 +316,13 @@ impl<T: Transport> ClosureController for MavlinkController<T> {
         let us = (t * 1e6).round() as u64;
         let started = *self.started.get_or_insert_with(Instant::now);
         let lockstep = self.opt.pacing == Pacing::Lockstep;
-        let window = if lockstep {
-            self.opt.timeout
-        } else {
-            self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats)
-        };
+        let paced = (!lockstep).then(|| self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats));
         self.queue_sensors(t, outputs);
         let sent_at = Instant::now();
         self.flush(t)?;
         self.stats.sent += 1;
-        let got = self.wait(window, t, lockstep, |p| {
+        let deadline = paced.unwrap_or_else(|| Instant::now() + self.opt.timeout);
+        let got = self.wait(deadline, t, lockstep, |p| {
             p.msgid == msg::HIL_ACTUATOR_CONTROLS && {
                 // In lockstep, the answer to this sample (a flight computer that does not echo
                 // the time sends 0 or its own, later clock); in real time, whatever comes.
