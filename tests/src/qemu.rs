@@ -106,15 +106,29 @@ pub fn firmware_for(board: Board, bin: &str) -> PathBuf {
         .join(bin)
 }
 
-/// The core that QEMU and the simulator share. On this kind of machine a lockstep round trip
-/// costs about 1.5 ms when both run on one core and about 10 ms when the wake-ups cross cores.
-const CORE: &str = "0";
+/// The core that QEMU and the simulator share: the first this process may run on. On this
+/// kind of machine a lockstep round trip costs about 1.5 ms when both run on one core and about
+/// 10 ms when the wake-ups cross cores.
+fn core() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            let list = s
+                .lines()
+                .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))?
+                .trim()
+                .to_string();
+            list.split([',', '-']).next().map(str::to_string)
+        })
+        .filter(|c| c.parse::<u32>().is_ok())
+        .unwrap_or_else(|| "0".into())
+}
 
-/// `program`, pinned to core 0 (with the simulator) with `taskset` when it is there.
+/// `program`, pinned to the shared core (with the simulator) with `taskset` when it is there.
 pub fn pinned(program: impl AsRef<std::ffi::OsStr>) -> Command {
     if have_program("taskset") {
         let mut c = Command::new("taskset");
-        c.args(["-c", CORE]).arg(program);
+        c.args(["-c", &core()]).arg(program);
         c
     } else {
         Command::new(program)

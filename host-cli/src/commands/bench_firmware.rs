@@ -16,10 +16,27 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// The core QEMU and the simulator share.
-const CORE: usize = 0;
+/// The core QEMU and the simulator share: the first this process may run on.
+#[cfg(target_os = "linux")]
+fn core() -> usize {
+    // SAFETY: cpu_set_t is plain data; the call fills it with the calling thread's mask.
+    unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        if libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut set) == 0 {
+            if let Some(c) = (0..libc::CPU_SETSIZE as usize).find(|&c| libc::CPU_ISSET(c, &set)) {
+                return c;
+            }
+        }
+    }
+    0
+}
 
-/// Pins the calling thread to [`CORE`]; returns a guard that restores the previous affinity.
+#[cfg(not(target_os = "linux"))]
+fn core() -> usize {
+    0
+}
+
+/// Pins the calling thread to [`core`]; returns a guard that restores the previous affinity.
 #[cfg(target_os = "linux")]
 fn pin_self() -> impl Drop {
     struct Restore(Option<libc::cpu_set_t>);
@@ -39,7 +56,7 @@ fn pin_self() -> impl Drop {
             return Restore(None);
         }
         let mut one: libc::cpu_set_t = std::mem::zeroed();
-        libc::CPU_SET(CORE, &mut one);
+        libc::CPU_SET(core(), &mut one);
         libc::sched_setaffinity(0, size, &one);
         Restore(Some(old))
     }
@@ -62,7 +79,7 @@ fn qemu(elf: &Path, serial: &str, extra: &[&str]) -> Result<Child, String> {
         .is_ok_and(|o| o.status.success());
     let mut cmd = if taskset {
         let mut c = Command::new("taskset");
-        c.args(["-c", &CORE.to_string(), "qemu-system-arm"]);
+        c.args(["-c", &core().to_string(), "qemu-system-arm"]);
         c
     } else {
         Command::new("qemu-system-arm")
