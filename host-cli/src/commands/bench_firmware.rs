@@ -36,7 +36,7 @@ fn core() -> usize {
     0
 }
 
-/// Pins the calling thread to [`core`]; returns a guard that restores the previous affinity.
+/// Pins the calling thread to [`core()`]; returns a guard that restores the previous affinity.
 #[cfg(target_os = "linux")]
 fn pin_self() -> impl Drop {
     struct Restore(Option<libc::cpu_set_t>);
