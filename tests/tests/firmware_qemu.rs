@@ -281,6 +281,14 @@ fn firmware_flight_with_injected_faults_and_a_board_reset_completes_with_them_co
     let (drops, corruptions) = (injected(" sensor frames dropped"), injected(" corrupted"));
     assert!(drops >= 6 && corruptions >= 6, "{out}");
     assert_eq!(stat(&out, "restarts"), 1, "{out}");
+    // The reset board came back with a new session id (its boot counter survives a reset).
+    let ids: Vec<&str> = out
+        .split("flight computer sessions ")
+        .nth(1)
+        .and_then(|r| r.split(';').next())
+        .map(|r| r.split(" → ").map(str::trim).collect())
+        .unwrap_or_default();
+    assert!(ids.len() == 2 && ids[0] != ids[1], "{out}");
     // Every dropped or corrupted sensor frame went unanswered (the firmware discards a frame
     // whose CRC fails), and so did the frames sent while the board was rebooting.
     assert!(stat(&out, "lost") >= drops + corruptions, "{out}");

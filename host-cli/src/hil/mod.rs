@@ -286,6 +286,7 @@ impl<T: Transport> LinkController<T> {
                     ));
                 }
                 self.peer = Some(h.session);
+                self.stats.sessions.push(h.session);
                 break;
             }
         }

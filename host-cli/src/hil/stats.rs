@@ -30,6 +30,8 @@ pub struct LinkStats {
     pub jitter: Vec<f64>,
     /// Real time: samples that started after their whole period had passed.
     pub overruns: u64,
+    /// The flight computer's session ids, in the order met (one more after each restart).
+    pub sessions: Vec<u32>,
     /// Protocol-specific lines appended to the report (MAVLink counters, …).
     pub notes: Vec<String>,
 }
@@ -98,6 +100,10 @@ impl LinkStats {
                 p.oversize,
                 p.malformed
             );
+        }
+        if self.sessions.len() > 1 {
+            let ids: Vec<String> = self.sessions.iter().map(|s| format!("{s:08x}")).collect();
+            s += &format!("; flight computer sessions {}", ids.join(" → "));
         }
         if !self.jitter.is_empty() {
             s += &format!(
