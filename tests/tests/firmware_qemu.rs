@@ -4,7 +4,7 @@
 //! UART (a pseudo-terminal and TCP): calm air, constant wind, and injected faults with a board
 //! reset.
 
-use dasmat_core::aircraft::beaver::{beaver, NX};
+use dasmat_core::aircraft::beaver::{beaver, fdc_cruise_trim, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
 use dasmat_tests::hil::{
@@ -78,21 +78,7 @@ fn step_check_on(board: Board) {
 
     // The same computation on the host, in f32.
     let ac = beaver::<f32>();
-    let x0: [f32; NX] = [
-        45.0,
-        0.144_388_76,
-        -0.014_713_3,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.144_388_76,
-        0.0,
-        0.0,
-        0.0,
-        1828.8,
-    ];
-    let u0: [f32; 6] = [-0.042_522_08, 0.009_141_45, -0.045_971_38, 0.0, 1800.0, 21.071_626];
+    let (x0, u0) = fdc_cruise_trim::<f32>();
     let mut f = |_t: f32, x: &[f32; NX]| ac.derivatives(x, &u0, &WindInput::CALM);
     let xdot = f(0.0, &x0).unwrap();
     let x1 = rk4_step(&mut f, 0.0, &x0, 0.01).unwrap();

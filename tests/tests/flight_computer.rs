@@ -1,12 +1,11 @@
 //! The flight computer's portable logic (f32, as on the Cortex-M4F) flying the simulated Beaver
 //! in process: altitude hold, then altitude and heading select, in calm air and in wind.
 
-use dasmat_core::aircraft::beaver::{beaver, NU, NX};
+use dasmat_core::aircraft::beaver::{beaver, cruise_request, NU, NX};
 use dasmat_core::fc::{sensor_frame, Autopilot, Gains, PitchMode, RollMode};
 use dasmat_core::frames::{body_velocity, EulerAngles};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::math::Vec3;
-use dasmat_core::trim::TrimRequest;
 use dasmat_core::wind::{body_wind, ConstantWind, WindField, WindInput};
 
 struct Run {
@@ -19,14 +18,7 @@ struct Run {
 
 fn fly(wind: Option<ConstantWind<f64>>, seconds: f64) -> Run {
     let ac = beaver::<f64>();
-    let trim = ac
-        .trim(&TrimRequest::level(
-            45.0,
-            1828.8,
-            0.0,
-            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
-        ))
-        .unwrap();
+    let trim = ac.trim(&cruise_request()).unwrap();
     let trim_u: Vec<f32> = trim.u.iter().map(|v| *v as f32).collect();
     let mut ap = Autopilot::new(0.02, &trim_u, trim.x[7] as f32, Gains::default()).unwrap();
     let wind_at = |x: &[f64; NX]| match &wind {

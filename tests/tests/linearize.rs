@@ -1,23 +1,16 @@
 //! Linearization of the Beaver about its cruise trim and the modes of the result.
 
-use dasmat_core::aircraft::beaver::{beaver, NU, NX};
+use dasmat_core::aircraft::beaver::{beaver, cruise_request, NU, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::linearize::{LinearModel, LATERAL_STATES, LONGITUDINAL_STATES};
 use dasmat_core::math::Complex;
 use dasmat_core::modes::{analyse, ModeKind};
 use dasmat_core::outputs::SignalId;
-use dasmat_core::trim::{TrimRequest, TrimResult};
+use dasmat_core::trim::TrimResult;
 use dasmat_core::wind::WindInput;
 
 fn cruise() -> TrimResult<f64, NX, NU> {
-    beaver::<f64>()
-        .trim(&TrimRequest::level(
-            45.0,
-            1828.8,
-            0.0,
-            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
-        ))
-        .unwrap()
+    beaver::<f64>().trim(&cruise_request()).unwrap()
 }
 
 fn lin<const P: usize>(outputs: [SignalId; P], step: f64) -> LinearModel<f64, NX, NU, P> {

@@ -2,19 +2,11 @@
 //! and the signals agree with the states and with each other.
 
 use dasmat_core::aircraft::beaver::beaver;
+use dasmat_core::aircraft::beaver::fdc_cruise_trim;
 use dasmat_core::math::Vec3;
 use dasmat_core::outputs::{find, Group, SignalId as Id, COUNT, SIGNALS};
 use dasmat_core::wind::WindInput;
 use std::collections::HashSet;
-
-/// FDC's 45 m/s, 6000 ft trim (reference README).
-fn trim() -> ([f64; 12], [f64; 6]) {
-    let (a, b) = (0.14438876, -0.01471330);
-    (
-        [45.0, a, b, 0.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 1828.8],
-        [-0.04252208, 0.00914145, -0.04597138, 0.0, 1800.0, 21.071626],
-    )
-}
 
 #[test]
 fn catalogue_is_consistent() {
@@ -43,7 +35,7 @@ fn catalogue_is_consistent() {
 #[test]
 fn every_signal_is_computed_at_a_flight_condition() {
     let ac = beaver::<f64>();
-    let (mut x, u) = trim();
+    let (mut x, u) = fdc_cruise_trim();
     x[3] = 0.05;
     x[4] = -0.02;
     x[5] = 0.03;
@@ -85,7 +77,7 @@ fn every_signal_is_computed_at_a_flight_condition() {
 #[test]
 fn outputs_agree_with_the_state_and_each_other() {
     let ac = beaver::<f64>();
-    let (x, u) = trim();
+    let (x, u) = fdc_cruise_trim();
     let e = ac.evaluate(&x, &u, &WindInput::CALM).unwrap();
     let o = ac.observe(&x, &e);
     // Near-trim level flight: the body-z load factor is cos θ · g/g0 (the specific force
@@ -148,7 +140,7 @@ fn accelerometer_and_vanes_off_the_cg() {
     // Accelerometer 2 m forward (datum x aft → −2), vane 3 m forward on a boom, 1 m up.
     ac.sensors.accelerometer = Vec3::new(-2.0, 0.0, 0.0);
     ac.sensors.alpha_vane = Vec3::new(-3.0, 0.0, 1.0);
-    let (mut x, u) = trim();
+    let (mut x, u) = fdc_cruise_trim();
     x[4] = 0.1; // pitching up at 0.1 rad/s
     let e = ac.evaluate(&x, &u, &WindInput::CALM).unwrap();
     let o = ac.observe(&x, &e);
@@ -166,7 +158,7 @@ fn accelerometer_and_vanes_off_the_cg() {
 #[test]
 fn navigation_outputs() {
     let ac = beaver::<f64>();
-    let (mut x, u) = trim();
+    let (mut x, u) = fdc_cruise_trim();
     // 5 km before the glideslope antenna (runway heading north), on the 3° path, 100 m left.
     let gs = ac.nav.glideslope;
     x[9] = gs.x - 5000.0;

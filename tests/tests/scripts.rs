@@ -2,10 +2,9 @@
 //! value. The FDC open-loop example is compared bit for bit with the same run made directly on
 //! the core.
 
-use dasmat_core::aircraft::beaver::{beaver, NX};
+use dasmat_core::aircraft::beaver::{beaver, cruise_request, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::signals::{InputSignal, Signal};
-use dasmat_core::trim::TrimRequest;
 use dasmat_core::wind::WindInput;
 use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
@@ -84,14 +83,7 @@ fn fdc_open_loop_matches_a_direct_core_run_bit_for_bit() {
 
     // The same run on the core.
     let ac = beaver::<f64>();
-    let t = ac
-        .trim(&TrimRequest::level(
-            45.0,
-            1828.8,
-            0.0,
-            [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0],
-        ))
-        .unwrap();
+    let t = ac.trim(&cruise_request()).unwrap();
     let blk = Signal::Block {
         t0: 1.0,
         width: 2.0,

@@ -1,18 +1,11 @@
 //! Trim of the Beaver: FDC's reference trim, every trim type re-simulated, and infeasible
 //! requests rejected with the reason.
 
-use dasmat_core::aircraft::beaver::{beaver, Beaver, NU, NX};
+use dasmat_core::aircraft::beaver::{beaver, cruise_request, Beaver, NU, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::outputs::SignalId;
-use dasmat_core::trim::{Airspeed, FlightPath, RollAxis, TrimError, TrimKind, TrimRequest, TrimResult, Turn};
+use dasmat_core::trim::{Airspeed, FlightPath, RollAxis, TrimError, TrimKind, TrimResult, Turn};
 use dasmat_core::wind::WindInput;
-
-/// FDC's cruise configuration: flaps 0, 1800 RPM; trim guesses 0 rad and 20 "Hg.
-const CONTROLS: [f64; NU] = [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0];
-
-fn cruise() -> TrimRequest<f64, NU> {
-    TrimRequest::level(45.0, 1828.8, 0.0, CONTROLS)
-}
 
 /// Re-simulates a trim with RK4 (h = 0.01 s) for `seconds`, returning the state history at 1 s
 /// intervals.
@@ -38,7 +31,7 @@ fn max_dev(hist: &[[f64; NX]], i: usize, x0: f64) -> f64 {
 #[test]
 fn cruise_trim_matches_fdc() {
     let ac = beaver::<f64>();
-    let t = ac.trim(&cruise()).unwrap();
+    let t = ac.trim(&cruise_request()).unwrap();
     // FDC (cr4560.lin, Nelder–Mead, ~1e-6 rad tolerance).
     let fdc = [
         ("alpha", t.x[1], 0.14438876),
@@ -68,7 +61,7 @@ fn cruise_trim_matches_fdc() {
 #[test]
 fn level_flight_stays_level_for_60_s() {
     let ac = beaver::<f64>();
-    let t = ac.trim(&cruise()).unwrap();
+    let t = ac.trim(&cruise_request()).unwrap();
     let hist = resimulate(&ac, &t, 60.0);
     // Residuals of 1e-15 leave only the slow unstable height mode (time to double ~ 3000 s):
     // the state holds to far better than these bounds.
@@ -82,7 +75,7 @@ fn level_flight_stays_level_for_60_s() {
 #[test]
 fn climb_with_gamma_given_and_with_power_given() {
     let ac = beaver::<f64>();
-    let mut req = cruise();
+    let mut req = cruise_request();
     req.flight_path = FlightPath::Gamma(3f64.to_radians());
     let t = ac.trim(&req).unwrap();
     let hdot = ac.derivatives(&t.x, &t.u, &WindInput::CALM).unwrap()[11];
@@ -96,7 +89,7 @@ fn climb_with_gamma_given_and_with_power_given() {
     assert!((climbed / (60.0 * hdot) - 1.0).abs() < 0.02, "climbed {climbed} m");
     assert!(max_dev(&hist, 0, 45.0) < 0.5 && hist.last().unwrap()[0] > 45.0);
     // Power given: the same pz gives back the same γ.
-    let mut req2 = cruise();
+    let mut req2 = cruise_request();
     req2.flight_path = FlightPath::Power(t.u[5]);
     let t2 = ac.trim(&req2).unwrap();
     assert!((t2.gamma - 3f64.to_radians()).abs() < 1e-9, "gamma {}", t2.gamma);
@@ -106,7 +99,7 @@ fn climb_with_gamma_given_and_with_power_given() {
 #[test]
 fn coordinated_turn_holds_turn_rate_and_altitude() {
     let ac = beaver::<f64>();
-    let mut req = cruise();
+    let mut req = cruise_request();
     req.kind = TrimKind::Turn {
         turn: Turn::Rate(0.1),
         sideslip: None,
@@ -131,7 +124,7 @@ fn coordinated_turn_holds_turn_rate_and_altitude() {
 #[test]
 fn turn_by_radius_at_given_sideslip() {
     let ac = beaver::<f64>();
-    let mut req = cruise();
+    let mut req = cruise_request();
     req.kind = TrimKind::Turn {
         turn: Turn::Radius(-400.0),
         sideslip: Some(0.02),
@@ -178,7 +171,7 @@ fn pull_up_and_rolls_are_exact_instantaneous_trims() {
         ),
     ];
     for (kind, rate_state, rate) in cases {
-        let mut req = cruise();
+        let mut req = cruise_request();
         req.kind = kind;
         let t = ac.trim(&req).unwrap();
         for i in 0..6 {
@@ -190,7 +183,7 @@ fn pull_up_and_rolls_are_exact_instantaneous_trims() {
         let dev = max_dev(&hist, rate_state, rate);
         assert!(dev < 0.05 * rate, "{kind:?}: rate deviates {dev}");
     }
-    let mut req = cruise();
+    let mut req = cruise_request();
     req.kind = TrimKind::Roll {
         p: 0.1,
         axis: RollAxis::Stability,
@@ -203,14 +196,14 @@ fn pull_up_and_rolls_are_exact_instantaneous_trims() {
 #[test]
 fn airspeed_kinds_convert() {
     let ac = beaver::<f64>();
-    let tas = ac.trim(&cruise()).unwrap();
+    let tas = ac.trim(&cruise_request()).unwrap();
     let o = ac.observe(&tas.x, &ac.evaluate(&tas.x, &tas.u, &WindInput::CALM).unwrap());
     for (kind, v) in [
         (Airspeed::Eas(o.get(SignalId::Veas)), 45.0),
         (Airspeed::Cas(o.get(SignalId::Vcas)), 45.0),
         (Airspeed::Mach(o.get(SignalId::Mach)), 45.0),
     ] {
-        let mut req = cruise();
+        let mut req = cruise_request();
         req.airspeed = kind;
         let t = ac.trim(&req).unwrap();
         assert!((t.x[0] - v).abs() < 1e-9, "{kind:?}: V {}", t.x[0]);
@@ -220,14 +213,14 @@ fn airspeed_kinds_convert() {
 #[test]
 fn infeasible_requests_are_clear_errors() {
     let ac = beaver::<f64>();
-    let mut slow = cruise();
+    let mut slow = cruise_request();
     slow.airspeed = Airspeed::Tas(30.0);
     let e = ac.trim(&slow).unwrap_err();
     assert!(matches!(e, TrimError::OutsideEnvelope { .. }), "{e}");
     assert!(e.to_string().contains("airspeed below range"));
     // At the envelope's slowest speed, a descent (less slipstream lift) needs α beyond the
     // data's 15°: below stall speed for that condition.
-    let mut descent = cruise();
+    let mut descent = cruise_request();
     descent.airspeed = Airspeed::Tas(35.0);
     descent.flight_path = FlightPath::Gamma(-0.05);
     match ac.trim(&descent).unwrap_err() {
@@ -237,43 +230,43 @@ fn infeasible_requests_are_clear_errors() {
         e => panic!("expected stall, got {e}"),
     }
     // A steep climb needs more rudder than there is.
-    let mut steep = cruise();
+    let mut steep = cruise_request();
     steep.flight_path = FlightPath::Gamma(0.3);
     match ac.trim(&steep).unwrap_err() {
         TrimError::ControlLimit { name, .. } => assert_eq!(name, "deltar"),
         e => panic!("expected a control-limit error, got {e}"),
     }
-    let mut bad = cruise();
+    let mut bad = cruise_request();
     bad.altitude = f64::NAN;
     assert!(matches!(ac.trim(&bad), Err(TrimError::BadRequest(_))));
-    let mut bad = cruise();
+    let mut bad = cruise_request();
     bad.airspeed = Airspeed::Tas(-45.0);
     assert_eq!(ac.trim(&bad), Err(TrimError::Airspeed));
-    let mut bad = cruise();
+    let mut bad = cruise_request();
     bad.kind = TrimKind::Turn {
         turn: Turn::Radius(0.0),
         sideslip: None,
     };
     assert!(matches!(ac.trim(&bad), Err(TrimError::BadRequest(_))));
-    let mut bad = cruise();
+    let mut bad = cruise_request();
     bad.altitude = 9000.0;
     assert!(matches!(ac.trim(&bad), Err(TrimError::OutsideEnvelope { .. })));
-    let mut bad = cruise();
+    let mut bad = cruise_request();
     bad.max_iterations = 1;
     assert!(matches!(
         ac.trim(&bad),
         Err(TrimError::NotConverged { iterations: 1, .. })
     ));
     // Too tight for f64: converges as far as rounding allows, then says so.
-    let mut bad = cruise();
+    let mut bad = cruise_request();
     bad.tolerance = 1e-30;
     assert!(matches!(ac.trim(&bad), Err(TrimError::NotConverged { .. })));
 }
 
 #[test]
 fn f32_trim_converges_close_to_f64() {
-    let t64 = beaver::<f64>().trim(&cruise()).unwrap();
-    let req32 = TrimRequest::level(45.0f32, 1828.8, 0.0, CONTROLS.map(|v| v as f32));
+    let t64 = beaver::<f64>().trim(&cruise_request()).unwrap();
+    let req32 = cruise_request::<f32>();
     let t32 = beaver::<f32>().trim(&req32).unwrap();
     assert!((t32.x[1] as f64 - t64.x[1]).abs() < 1e-4 && (t32.u[5] as f64 - t64.u[5]).abs() < 1e-2);
 }

@@ -15,7 +15,7 @@
 use core::fmt::Write;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::debug;
-use dasmat_core::aircraft::beaver::{beaver, NX};
+use dasmat_core::aircraft::beaver::{beaver, fdc_cruise_trim, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
 use dasmat_firmware_example::{board, stack, uart};
@@ -32,23 +32,6 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
     // SAFETY: never called when the link succeeds; the link fails if it could be.
     unsafe { dasmat_core_code_reachable_from_main_can_panic() }
 }
-
-/// FDC's trim at 45 m/s, 1828.8 m (reference README), as f32.
-const X0: [f32; NX] = [
-    45.0,
-    0.144_388_76,
-    -0.014_713_3,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.144_388_76,
-    0.0,
-    0.0,
-    0.0,
-    1828.8,
-];
-const U0: [f32; 6] = [-0.042_522_08, 0.009_141_45, -0.045_971_38, 0.0, 1800.0, 21.071_626];
 
 /// RK4 steps timed for the benchmark line.
 const BENCH_STEPS: u32 = 200;
@@ -83,8 +66,10 @@ fn main() -> ! {
         ac.name,
         board::NAME
     );
-    let mut f = |_t: f32, x: &[f32; NX]| ac.derivatives(x, &U0, &WindInput::CALM);
-    match (f(0.0, &X0), rk4_step(&mut f, 0.0, &X0, 0.01)) {
+    // FDC's published cruise trim, as f32: the host test computes from the same numbers.
+    let (x0, u0) = fdc_cruise_trim::<f32>();
+    let mut f = |_t: f32, x: &[f32; NX]| ac.derivatives(x, &u0, &WindInput::CALM);
+    match (f(0.0, &x0), rk4_step(&mut f, 0.0, &x0, 0.01)) {
         (Ok(xdot), Ok(x1)) => {
             for (name, v) in [("xdot", &xdot), ("x1", &x1)] {
                 let _ = write!(out, "{name}");

@@ -3,9 +3,8 @@
 //! Each figure is the best of several timed repetitions (the least disturbed by the machine's
 //! other work), of a loop long enough (≥ 0.2 s) for the clock to be exact.
 
-use dasmat_core::aircraft::beaver::{beaver, Beaver, NU, NX};
+use dasmat_core::aircraft::beaver::{beaver, cruise_request, fdc_cruise_trim, Beaver, NU, NX};
 use dasmat_core::integrators::rk4_step;
-use dasmat_core::trim::TrimRequest;
 use dasmat_core::wind::WindInput;
 use dasmat_core::Scalar;
 use std::hint::black_box;
@@ -80,16 +79,8 @@ fn rate(seconds: f64, mut work: impl FnMut(u64)) -> f64 {
     best
 }
 
-/// FDC's 45 m/s, 6000 ft cruise trim: the operating point of the figures.
-fn cruise<S: Scalar>() -> ([S; NX], [S; NU]) {
-    let (a, b) = (0.14438876, -0.01471330);
-    let x = [45.0, a, b, 0.0, 0.0, 0.0, 0.0, a, 0.0, 0.0, 0.0, 1828.8].map(S::c);
-    let u = [-0.04252208, 0.00914145, -0.04597138, 0.0, 1800.0, 21.071626].map(S::c);
-    (x, u)
-}
-
 fn derivative_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
-    let (x, u) = cruise::<S>();
+    let (x, u) = fdc_cruise_trim::<S>();
     rate(seconds, |n| {
         let mut acc = S::ZERO;
         for i in 0..n {
@@ -105,7 +96,7 @@ fn derivative_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
 }
 
 fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
-    let (x0, u) = cruise::<S>();
+    let (x0, u) = fdc_cruise_trim::<S>();
     let h = S::c(0.01);
     rate(seconds, |n| {
         let mut x = black_box(x0);
@@ -124,12 +115,7 @@ fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
     })
 }
 
-/// The benchmarks' operating point: level flight at 45 m/s, 1828.8 m, 1800 RPM.
-pub fn cruise_request() -> TrimRequest<f64, NU> {
-    TrimRequest::level(45.0, 1828.8, 0.0, [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0])
-}
-
-/// The Beaver trimmed at [`cruise_request`].
+/// The Beaver trimmed at FDC's cruise ([`cruise_request`]).
 pub fn cruise_trim(ac: &Beaver<f64>) -> Result<dasmat_core::trim::TrimResult<f64, NX, NU>, String> {
     ac.trim(&cruise_request()).map_err(|e| e.to_string())
 }
@@ -147,7 +133,7 @@ fn trim_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
 /// Microseconds per linearization (A 12×12, B 12×6 and the 12×6 wind-input matrix) about the
 /// cruise trim.
 fn linearize_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
-    let (x, u) = cruise::<f64>();
+    let (x, u) = fdc_cruise_trim::<f64>();
     1e6 / rate(seconds, |n| {
         for _ in 0..n {
             black_box(ac.linearize(black_box(&x), &u, []).ok());

@@ -93,6 +93,28 @@ pub const MASS: f64 = 2288.231;
 /// Moments and product of inertia Ix, Iy, Iz, Jxz (kg m²); Jxy = Jyz = 0.
 pub const INERTIA: [f64; 4] = [5368.39, 6928.93, 11158.75, 117.64];
 
+/// FDC's reference cruise: level flight at 45 m/s true airspeed and 1828.8 m (6000 ft) at
+/// 1800 RPM (the manifold pressure, 20 "Hg here, is the trim's first guess): the operating
+/// point of the reference data, the examples and the benchmarks.
+pub fn cruise_request<S: Scalar>() -> crate::trim::TrimRequest<S, NU> {
+    crate::trim::TrimRequest::level(
+        S::c(45.0),
+        S::c(1828.8),
+        S::ZERO,
+        [0.0, 0.0, 0.0, 0.0, 1800.0, 20.0].map(S::c),
+    )
+}
+
+/// FDC's published trim at [`cruise_request`] (reference README), state x and inputs u: the
+/// starting point of runs that must not depend on this project's own trim (the firmware's
+/// bit-for-bit check, the model benchmarks).
+pub fn fdc_cruise_trim<S: Scalar>() -> ([S; NX], [S; NU]) {
+    let (alpha, beta) = (0.144_388_76, -0.014_713_3);
+    let x = [45.0, alpha, beta, 0.0, 0.0, 0.0, 0.0, alpha, 0.0, 0.0, 0.0, 1828.8].map(S::c);
+    let u = [-0.042_522_08, 0.009_141_45, -0.045_971_38, 0.0, 1800.0, 21.071_626].map(S::c);
+    (x, u)
+}
+
 /// The FDC Beaver in scalar type `S`.
 ///
 /// Control limits are this project's nominal values (FDC imposes none in the model):
