@@ -10,19 +10,6 @@ use cortex_m_semihosting::debug;
 use dasmat_core::fc::{FcSession, Gains, Reply};
 use dasmat_core::link::MAX_WIRE;
 use dasmat_firmware_example::{boot, stack, uart};
-#[cfg(feature = "panic-halt")]
-use panic_halt as _;
-
-#[cfg(all(feature = "prove-no-panic", not(feature = "panic-halt")))]
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    extern "C" {
-        /// Deliberately undefined: referencing it makes any reachable panic a link error.
-        fn dasmat_core_code_reachable_from_main_can_panic() -> !;
-    }
-    // SAFETY: never called when the link succeeds; the link fails if it could be.
-    unsafe { dasmat_core_code_reachable_from_main_can_panic() }
-}
 
 /// Every interrupt without a handler of its own: the UART's receive interrupt among them.
 #[exception]

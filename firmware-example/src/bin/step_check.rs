@@ -19,19 +19,6 @@ use dasmat_core::aircraft::beaver::{beaver, fdc_cruise_trim, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
 use dasmat_firmware_example::{board, stack, uart};
-#[cfg(feature = "panic-halt")]
-use panic_halt as _;
-
-#[cfg(all(feature = "prove-no-panic", not(feature = "panic-halt")))]
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    extern "C" {
-        /// Deliberately undefined: referencing it makes any reachable panic a link error.
-        fn dasmat_core_code_reachable_from_main_can_panic() -> !;
-    }
-    // SAFETY: never called when the link succeeds; the link fails if it could be.
-    unsafe { dasmat_core_code_reachable_from_main_can_panic() }
-}
 
 /// RK4 steps timed for the benchmark line.
 const BENCH_STEPS: u32 = 200;
