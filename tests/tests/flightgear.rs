@@ -9,12 +9,29 @@ use serde_json::Value;
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Command, Stdio};
 
+/// Runs `scripts/flightgear_view.rhai -- 127.0.0.1:PORT VERSION ARGS` with its files in `dir`.
+fn run_view(dir: &std::path::Path, port: u16, version: u32, args: &[&str]) -> (bool, String, String) {
+    let script = workspace_root().join("scripts/flightgear_view.rhai");
+    let (peer, version) = (format!("127.0.0.1:{port}"), version.to_string());
+    let mut all = vec![
+        "run",
+        script.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        ".",
+        "--",
+        &peer,
+        &version,
+    ];
+    all.extend_from_slice(args);
+    run_dasmat(dir, &all)
+}
+
 fn check_version(version: u32, bytes: usize) {
     let Some(py) = python_with(&["flightgear_python"]) else {
         return;
     };
     let dir = scratch_dir(&format!("flightgear_v{version}"));
-    let script = workspace_root().join("scripts/flightgear_view.rhai");
     let port = free_port();
     let mut listener = Command::new(&py)
         .arg(workspace_root().join("tests/python/fg_listen.py"))
@@ -26,21 +43,7 @@ fn check_version(version: u32, bytes: usize) {
     let mut ready = String::new();
     out.read_line(&mut ready).unwrap();
     assert_eq!(ready.trim(), "ready");
-    let (ok, _, err) = run_dasmat(
-        &dir,
-        &[
-            "run",
-            script.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            ".",
-            "--",
-            &format!("127.0.0.1:{port}"),
-            &version.to_string(),
-            "5",
-            "fast",
-        ],
-    );
+    let (ok, _, err) = run_view(&dir, port, version, &["5", "fast"]);
     assert!(ok, "{err}");
     let mut json = String::new();
     out.read_to_string(&mut json).unwrap();
@@ -139,23 +142,9 @@ fn flightgear_bad_settings_are_clear_errors() {
 fn the_view_is_paced_by_the_wall_clock() {
     // Nothing needs to listen: FlightGear takes the latest datagram whenever it comes up.
     let dir = scratch_dir("flightgear_paced");
-    let script = workspace_root().join("scripts/flightgear_view.rhai");
-    let port = free_port().to_string();
+    let port = free_port();
     let start = std::time::Instant::now();
-    let (ok, out, err) = run_dasmat(
-        &dir,
-        &[
-            "run",
-            script.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            ".",
-            "--",
-            &format!("127.0.0.1:{port}"),
-            "24",
-            "1",
-        ],
-    );
+    let (ok, out, err) = run_view(&dir, port, 24, &["1"]);
     assert!(ok, "{err}");
     assert!(out.contains("sent 26 net_fdm v24 packets"), "{out}");
     // 1 s of simulated time shown in real time takes at least the second.

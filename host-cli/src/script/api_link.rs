@@ -3,7 +3,7 @@
 //! the link's report.
 
 use super::api_sim::{ResultsH, SimH};
-use super::convert::{fail, num_opt, only_keys, str_opt, R};
+use super::convert::{choice, fail, num_opt, only_keys, str_opt, R};
 use super::Context;
 use crate::model::Model;
 use crate::sim::record::Recording;
@@ -118,6 +118,28 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
     Ok((rec, lc.stats.clone()))
 }
 
+/// `on_timeout`: "hold" (default) or "abort".
+pub fn timeout_policy(m: &Map, what: &str) -> R<crate::hil::TimeoutPolicy> {
+    use crate::hil::TimeoutPolicy;
+    choice(
+        m,
+        "on_timeout",
+        what,
+        &[("hold", TimeoutPolicy::Hold), ("abort", TimeoutPolicy::Abort)],
+    )
+}
+
+/// `mode`: "lockstep" (default) or "realtime".
+pub fn pacing(m: &Map, what: &str) -> R<crate::hil::Pacing> {
+    use crate::hil::Pacing;
+    choice(
+        m,
+        "mode",
+        what,
+        &[("lockstep", Pacing::Lockstep), ("realtime", Pacing::RealTime)],
+    )
+}
+
 /// A sensor frame's length on the wire (COBS and delimiter included).
 pub fn sensor_wire_bytes() -> usize {
     use dasmat_core::link::{encode, Header, Message, MAX_WIRE};
@@ -126,7 +148,7 @@ pub fn sensor_wire_bytes() -> usize {
 }
 
 fn link_spec(m: &Map) -> R<LinkSpec> {
-    use crate::hil::{Faults, LinkOptions, Pacing, RestartPolicy, Scheduled, TimeoutPolicy};
+    use crate::hil::{Faults, LinkOptions, RestartPolicy, Scheduled};
     use dasmat_core::fc::session::command;
     use dasmat_core::link::Command;
     let w = "link";
@@ -181,21 +203,14 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
     if !(period > 0.0 && timeout > 0.0 && timeout <= 60.0) {
         return fail("link: period must be positive and timeout between 0 and 60 s");
     }
-    let on_timeout = match str_opt(m, "on_timeout", w)?.as_deref() {
-        None | Some("hold") => TimeoutPolicy::Hold,
-        Some("abort") => TimeoutPolicy::Abort,
-        Some(o) => return fail(format!("link: on_timeout must be \"hold\" or \"abort\", got \"{o}\"")),
-    };
-    let on_restart = match str_opt(m, "on_restart", w)?.as_deref() {
-        None | Some("resync") => RestartPolicy::Resync,
-        Some("stop") => RestartPolicy::Stop,
-        Some(o) => return fail(format!("link: on_restart must be \"resync\" or \"stop\", got \"{o}\"")),
-    };
-    let pacing = match str_opt(m, "mode", w)?.as_deref() {
-        None | Some("lockstep") => Pacing::Lockstep,
-        Some("realtime") => Pacing::RealTime,
-        Some(o) => return fail(format!("link: mode must be \"lockstep\" or \"realtime\", got \"{o}\"")),
-    };
+    let on_timeout = timeout_policy(m, w)?;
+    let on_restart = choice(
+        m,
+        "on_restart",
+        w,
+        &[("resync", RestartPolicy::Resync), ("stop", RestartPolicy::Stop)],
+    )?;
+    let pacing = pacing(m, w)?;
     let mut faults = Faults::default();
     if let Some(f) = m.get("faults") {
         let f = f

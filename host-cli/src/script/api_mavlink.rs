@@ -5,7 +5,7 @@
 use super::api_sim::SimH;
 use super::convert::{fail, num_opt, numbers, only_keys, str_opt, R};
 use crate::hil::transport::{Serial, Tcp, Transport, Udp};
-use crate::hil::{LinkStats, TimeoutPolicy};
+use crate::hil::LinkStats;
 use crate::mavlink::hil::{Channel, MavlinkController, MavlinkOptions};
 use crate::model::Model;
 use crate::sim::record::Recording;
@@ -124,15 +124,7 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
     if !(timeout > 0.0 && timeout <= 60.0) {
         return fail("mavlink: timeout must be between 0 and 60 s");
     }
-    let on_timeout = match str_opt(m, "on_timeout", w)?.as_deref() {
-        None | Some("hold") => TimeoutPolicy::Hold,
-        Some("abort") => TimeoutPolicy::Abort,
-        Some(o) => {
-            return fail(format!(
-                "mavlink: on_timeout must be \"hold\" or \"abort\", got \"{o}\""
-            ))
-        }
-    };
+    let on_timeout = super::api_link::timeout_policy(m, w)?;
     let names: Vec<String> = s.ac.controls().iter().map(|c| c.name.to_string()).collect();
     let index = |name: &str| -> R<usize> {
         names.iter().position(|n| n == name).map_or_else(
@@ -195,15 +187,7 @@ fn mavlink_spec(s: &SimH, m: &Map) -> R<MavlinkSpec> {
         Some(x) => site(x, "mavlink site")?,
         None => Site::default(),
     };
-    let pacing = match str_opt(m, "mode", w)?.as_deref() {
-        None | Some("lockstep") => crate::hil::Pacing::Lockstep,
-        Some("realtime") => crate::hil::Pacing::RealTime,
-        Some(o) => {
-            return fail(format!(
-                "mavlink: mode must be \"lockstep\" or \"realtime\", got \"{o}\""
-            ))
-        }
-    };
+    let pacing = super::api_link::pacing(m, w)?;
     let heartbeat_timeout = num_opt(m, "heartbeat_timeout", w)?.unwrap_or(10.0);
     if !(heartbeat_timeout > 0.0 && heartbeat_timeout <= 600.0) {
         return fail("mavlink: heartbeat_timeout must be between 0 and 600 s");

@@ -104,6 +104,26 @@ pub fn str_opt(m: &Map, key: &str, what: &str) -> R<Option<String>> {
         .transpose()
 }
 
+/// One of a few named values: `key` absent gives the first; an unknown name is an error that
+/// lists them (`{what}: {key} must be "a", "b" or "c", got "x"`).
+pub fn choice<T: Copy>(m: &Map, key: &str, what: &str, options: &[(&str, T)]) -> R<T> {
+    let Some(given) = str_opt(m, key, what)? else {
+        return match options.first() {
+            Some(o) => Ok(o.1),
+            None => fail(format!("{what}: {key} has no options")),
+        };
+    };
+    if let Some(o) = options.iter().find(|o| o.0 == given) {
+        return Ok(o.1);
+    }
+    let names: Vec<String> = options.iter().map(|o| format!("\"{}\"", o.0)).collect();
+    let list = match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => names.concat(),
+    };
+    fail(format!("{what}: {key} must be {list}, got \"{given}\""))
+}
+
 /// Numbers into a Rhai array.
 pub fn array(v: &[f64]) -> Array {
     v.iter().map(|x| Dynamic::from_float(*x)).collect()
