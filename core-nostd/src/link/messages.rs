@@ -213,6 +213,18 @@ impl Reader<'_> {
     pub fn f32s<const K: usize>(&mut self) -> [f32; K] {
         core::array::from_fn(|_| self.f32())
     }
+    /// A count n, then n values (the rest zero); `None` when n exceeds [`MAX_ACTUATORS`].
+    pub fn counted_f32s(&mut self) -> Option<(u8, [f32; MAX_ACTUATORS])> {
+        let count = self.u8();
+        if count as usize > MAX_ACTUATORS {
+            return None;
+        }
+        let mut v = [0.0; MAX_ACTUATORS];
+        for x in v.iter_mut().take(count as usize) {
+            *x = self.f32();
+        }
+        Some((count, v))
+    }
 }
 
 /// Writes a message's payload.
@@ -329,14 +341,7 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
         }
         3 => {
             let echo_step = r.u64();
-            let count = r.u8();
-            if count as usize > MAX_ACTUATORS {
-                return None;
-            }
-            let mut commands = [0.0; MAX_ACTUATORS];
-            for c in commands.iter_mut().take(count as usize) {
-                *c = r.f32();
-            }
+            let (count, commands) = r.counted_f32s()?;
             Message::Actuator(ActuatorFrame {
                 echo_step,
                 count,
@@ -360,14 +365,8 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
             echo: r.f64(),
         }),
         6 => {
-            let (kind, value, count) = (r.u8(), r.f32(), r.u8());
-            if count as usize > MAX_ACTUATORS {
-                return None;
-            }
-            let mut values = [0.0; MAX_ACTUATORS];
-            for v in values.iter_mut().take(count as usize) {
-                *v = r.f32();
-            }
+            let (kind, value) = (r.u8(), r.f32());
+            let (count, values) = r.counted_f32s()?;
             Message::Command(Command {
                 kind,
                 value,
