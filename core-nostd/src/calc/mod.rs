@@ -121,6 +121,13 @@ pub enum Op {
     /// accumulated in order from the first product (a polynomial's column in one operation).
     /// `Dot(dst, first, count)`.
     Dot(u16, u16, u16),
+    /// dst ← c₀ + Σₖ aₖ·cₖ: a sum of registers times constants, the form of a polynomial's
+    /// column, over the `count` (register aₖ, constant cₖ) terms from `first` of
+    /// [`Program::terms`], accumulated in order from the first. With `bias` ≠ 0 the first
+    /// term is the constant c₀ alone (its register is not read). The same bits as [`Op::Dot`]
+    /// over the same products, without the constants in registers.
+    /// `DotK(dst, first, count, bias)`.
+    DotK(u16, u16, u16, u16),
 }
 
 /// Why a program was refused by [`Program::validate`].
@@ -177,6 +184,8 @@ pub struct Program<'a, S> {
     pub tables: &'a [TableDef],
     /// Register pairs of the [`Op::Dot`] operations.
     pub pairs: &'a [(u16, u16)],
+    /// (register, constant) terms of the [`Op::DotK`] operations.
+    pub terms: &'a [(u16, S)],
     /// Bit k set: the program reads input register k (k < 32), so the caller must compute it;
     /// the inputs it does not read may be left unset.
     pub uses: u32,
@@ -195,6 +204,7 @@ impl<S: Scalar> Program<'_, S> {
             breakpoints: &[],
             tables: &[],
             pairs: &[],
+            terms: &[],
             uses: 0,
         }
     }
@@ -268,6 +278,15 @@ impl<S: Scalar> Program<'_, S> {
                     .get(first as usize..first as usize + count as usize)
                     .ok_or(ProgramError::Missing { op: i })?;
                 if pairs.iter().any(|&(a, b)| a as usize >= regs || b as usize >= regs) {
+                    return Err(ProgramError::Register { op: i });
+                }
+            }
+            if let Op::DotK(_, first, count, _) = *op {
+                let terms = self
+                    .terms
+                    .get(first as usize..first as usize + count as usize)
+                    .ok_or(ProgramError::Missing { op: i })?;
+                if terms.iter().any(|&(a, _)| a as usize >= regs) {
                     return Err(ProgramError::Register { op: i });
                 }
             }
@@ -439,6 +458,20 @@ impl<S: Scalar> Program<'_, S> {
                 }
                 (d, acc)
             }
+            Op::DotK(d, first, count, bias) => {
+                let terms = self
+                    .terms
+                    .get(first as usize..first as usize + count as usize)
+                    .unwrap_or(&[]);
+                let mut acc = S::ZERO;
+                if let Some((&(a, c), rest)) = terms.split_first() {
+                    acc = if bias != 0 { c } else { g(r, a) * c };
+                    for &(a, c) in rest {
+                        acc = g(r, a) * c + acc;
+                    }
+                }
+                (d, acc)
+            }
         };
         r[dst as usize & (C - 1)] = v;
     }
@@ -485,7 +518,7 @@ impl Op {
             Op::MulAdd(d, a, b, c) | Op::Select(d, a, b, c) => (d, Srcs::three(a, b, c), None),
             Op::Locate(d, a, set) => (d, Srcs::one(a), Some(set)),
             Op::Table(d, t) => (d, Srcs::none(), Some(t)),
-            Op::Dot(d, _, _) => (d, Srcs::none(), None),
+            Op::Dot(d, _, _) | Op::DotK(d, _, _, _) => (d, Srcs::none(), None),
         }
     }
 }

@@ -18,8 +18,8 @@ use dasmat_core::propulsion::{ProgramEngine, ProgramPropulsion};
 pub const NX: usize = 12;
 /// Number of controls.
 pub const NU: usize = 4;
-/// Register-file capacity: the size class of the larger program (123 registers).
-pub const REGISTERS: usize = dasmat_core::calc::register_class(123);
+/// Register-file capacity: the size class of the larger program (64 registers).
+pub const REGISTERS: usize = dasmat_core::calc::register_class(64);
 /// The aircraft's type.
 pub type Model = Aircraft<
     f32,
@@ -32,32 +32,31 @@ pub type Model = Aircraft<
 >;
 
 static AERO_OPS: [Op; 72] = [
-    Op::Mul(26, 22, 102), Op::Max(27, 26, 103), Op::Min(28, 27, 104), Op::Locate(29, 28, 0),
-    Op::Mul(31, 1, 102), Op::Max(32, 31, 105), Op::Min(33, 32, 106), Op::Locate(34, 33, 1),
-    Op::Table(36, 0), Op::Mul(37, 0, 109), Op::Max(38, 37, 110), Op::Mul(39, 108, 38),
-    Op::Div(40, 4, 39), Op::Mul(41, 107, 40), Op::Table(42, 1), Op::MulAdd(43, 41, 42, 36),
-    Op::Mul(44, 2, 102), Op::Mul(45, 23, 102), Op::Div(46, 45, 113), Op::Mul(47, 24, 102),
-    Op::Div(48, 47, 115), Op::Dot(49, 0, 3), Op::Div(50, 115, 39), Op::Table(51, 2),
-    Op::Mul(52, 51, 3), Op::Table(53, 3), Op::MulAdd(54, 53, 5, 52), Op::MulAdd(55, 50, 54, 49),
-    Op::Table(56, 4), Op::Div(57, 117, 118), Op::Div(58, 44, 57), Op::Mul(59, 58, 58),
-    Op::Neg(60, 59), Op::Add(61, 116, 60), Op::Mul(62, 56, 61), Op::Div(63, 26, 120),
-    Op::MulAdd(64, 119, 63, 62), Op::Table(65, 5), Op::MulAdd(66, 41, 65, 64), Op::Abs(67, 44),
-    Op::Max(68, 67, 121), Op::Min(69, 68, 115), Op::Locate(70, 69, 2), Op::Table(72, 6),
-    Op::Lt(73, 44, 121), Op::Neg(74, 72), Op::Select(75, 73, 74, 72), Op::Max(76, 44, 122),
-    Op::Min(77, 76, 115), Op::Locate(78, 77, 3), Op::Table(80, 7), Op::Table(81, 8),
-    Op::Dot(82, 3, 3), Op::Table(83, 9), Op::Mul(84, 83, 3), Op::Table(85, 10),
-    Op::MulAdd(86, 85, 5, 84), Op::MulAdd(87, 50, 86, 82), Op::Table(88, 11), Op::Table(89, 12),
-    Op::MulAdd(90, 41, 89, 88), Op::Table(91, 13), Op::Neg(92, 91), Op::Select(93, 73, 92, 91),
-    Op::Table(94, 14), Op::Table(95, 15), Op::Dot(96, 6, 3), Op::Table(97, 16),
-    Op::Mul(98, 97, 3), Op::Table(99, 17), Op::MulAdd(100, 99, 5, 98), Op::MulAdd(101, 50, 100, 96),
+    Op::Mul(26, 22, 46), Op::Max(27, 26, 47), Op::Min(28, 27, 48), Op::Locate(29, 28, 0),
+    Op::Mul(27, 1, 46), Op::Max(28, 27, 49), Op::Min(27, 28, 50), Op::Locate(31, 27, 1),
+    Op::Table(27, 0), Op::Mul(28, 0, 53), Op::Max(33, 28, 54), Op::Mul(28, 52, 33),
+    Op::Div(33, 4, 28), Op::Mul(34, 51, 33), Op::Table(33, 1), Op::MulAdd(35, 34, 33, 27),
+    Op::Mul(27, 2, 46), Op::Mul(33, 23, 46), Op::Div(36, 33, 55), Op::Mul(33, 24, 46),
+    Op::Div(37, 33, 56), Op::DotK(33, 0, 3, 0), Op::Div(38, 56, 28), Op::Table(28, 2),
+    Op::Mul(39, 28, 3), Op::Table(28, 3), Op::MulAdd(40, 28, 5, 39), Op::MulAdd(28, 38, 40, 33),
+    Op::Table(33, 4), Op::Div(39, 58, 59), Op::Div(40, 27, 39), Op::Mul(39, 40, 40),
+    Op::Neg(40, 39), Op::Add(39, 57, 40), Op::Mul(40, 33, 39), Op::Div(33, 26, 61),
+    Op::MulAdd(26, 60, 33, 40), Op::Table(33, 5), Op::MulAdd(39, 34, 33, 26), Op::Abs(26, 27),
+    Op::Max(33, 26, 62), Op::Min(26, 33, 56), Op::Locate(41, 26, 2), Op::Table(26, 6),
+    Op::Lt(33, 27, 62), Op::Neg(40, 26), Op::Select(43, 33, 40, 26), Op::Max(26, 27, 63),
+    Op::Min(27, 26, 56), Op::Locate(44, 27, 3), Op::Table(26, 7), Op::Table(27, 8),
+    Op::Dot(40, 0, 3), Op::Table(26, 9), Op::Mul(27, 26, 3), Op::Table(26, 10),
+    Op::MulAdd(43, 26, 5, 27), Op::MulAdd(26, 38, 43, 40), Op::Table(27, 11), Op::Table(40, 12),
+    Op::MulAdd(43, 34, 40, 27), Op::Table(27, 13), Op::Neg(34, 27), Op::Select(40, 33, 34, 27),
+    Op::Table(27, 14), Op::Table(33, 15), Op::Dot(34, 3, 3), Op::Table(27, 16),
+    Op::Mul(33, 27, 3), Op::Table(27, 17), Op::MulAdd(36, 27, 5, 33), Op::MulAdd(27, 38, 36, 34),
 ];
-static AERO_CONSTANTS: [f32; 21] = [
+static AERO_CONSTANTS: [f32; 18] = [
     57.29577951308232f64 as f32, -24.0f64 as f32, 24.0f64 as f32, -10.0f64 as f32,
     45.0f64 as f32, 11.32f64 as f32, 2.0f64 as f32, 3.280839895013123f64 as f32,
-    0.1f64 as f32, -0.02f64 as f32, 0.021f64 as f32, 20.0f64 as f32,
-    0.086f64 as f32, 30.0f64 as f32, 1.0f64 as f32, 180.0f64 as f32,
-    3.14159265f64 as f32, -0.19f64 as f32, 25.0f64 as f32, 0.0f64 as f32,
-    -30.0f64 as f32,
+    0.1f64 as f32, 20.0f64 as f32, 30.0f64 as f32, 1.0f64 as f32,
+    180.0f64 as f32, 3.14159265f64 as f32, -0.19f64 as f32, 25.0f64 as f32,
+    0.0f64 as f32, -30.0f64 as f32,
 ];
 static AERO_NUMBERS: [f32; 775] = [
     -24.0f64 as f32, -12.0f64 as f32, 0.0f64 as f32, 12.0f64 as f32,
@@ -259,38 +258,41 @@ static AERO_BREAKPOINTS: [BreakpointSet; 4] = [
     BreakpointSet { offset: 0, len: 5, extrapolate: Extrapolate::Neither }, BreakpointSet { offset: 5, len: 12, extrapolate: Extrapolate::Neither }, BreakpointSet { offset: 137, len: 7, extrapolate: Extrapolate::Neither }, BreakpointSet { offset: 228, len: 7, extrapolate: Extrapolate::Neither },
 ];
 static AERO_TABLES: [TableDef; 18] = [
-    TableDef { dims: 2, located: [29, 34, 0, 0, 0, 0], lengths: [5, 12, 0, 0, 0, 0], values: 17 }, TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 77 }, TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 89 }, TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 101 },
-    TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 113 }, TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 125 }, TableDef { dims: 2, located: [70, 34, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 144 }, TableDef { dims: 2, located: [78, 34, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 235 },
-    TableDef { dims: 2, located: [78, 34, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 319 }, TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 403 }, TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 415 }, TableDef { dims: 2, located: [29, 34, 0, 0, 0, 0], lengths: [5, 12, 0, 0, 0, 0], values: 427 },
-    TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 487 }, TableDef { dims: 2, located: [70, 34, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 499 }, TableDef { dims: 2, located: [78, 34, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 583 }, TableDef { dims: 2, located: [78, 34, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 667 },
-    TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 751 }, TableDef { dims: 1, located: [34, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 763 },
+    TableDef { dims: 2, located: [29, 31, 0, 0, 0, 0], lengths: [5, 12, 0, 0, 0, 0], values: 17 }, TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 77 }, TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 89 }, TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 101 },
+    TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 113 }, TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 125 }, TableDef { dims: 2, located: [41, 31, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 144 }, TableDef { dims: 2, located: [44, 31, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 235 },
+    TableDef { dims: 2, located: [44, 31, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 319 }, TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 403 }, TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 415 }, TableDef { dims: 2, located: [29, 31, 0, 0, 0, 0], lengths: [5, 12, 0, 0, 0, 0], values: 427 },
+    TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 487 }, TableDef { dims: 2, located: [41, 31, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 499 }, TableDef { dims: 2, located: [44, 31, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 583 }, TableDef { dims: 2, located: [44, 31, 0, 0, 0, 0], lengths: [7, 12, 0, 0, 0, 0], values: 667 },
+    TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 751 }, TableDef { dims: 1, located: [31, 0, 0, 0, 0, 0], lengths: [12, 0, 0, 0, 0, 0], values: 763 },
 ];
-static AERO_PAIRS: [(u16, u16); 9] = [
-    (111, 44), (112, 46), (114, 48), (75, 116),
-    (80, 46), (81, 48), (93, 116), (94, 46),
-    (95, 48),
+static AERO_PAIRS: [(u16, u16); 6] = [
+    (43, 57), (26, 36), (27, 37), (40, 57),
+    (27, 36), (33, 37),
+];
+static AERO_TERMS: [(u16, f32); 3] = [
+    (27, -0.02f64 as f32), (36, 0.021f64 as f32), (37, 0.086f64 as f32),
 ];
 const AERO: Program<'static, f32> = Program {
     ops: &AERO_OPS,
     inputs: 26,
     constants: &AERO_CONSTANTS,
-    first_constant: 102,
-    registers: 123,
+    first_constant: 46,
+    registers: 64,
     numbers: &AERO_NUMBERS,
     breakpoints: &AERO_BREAKPOINTS,
     tables: &AERO_TABLES,
     pairs: &AERO_PAIRS,
+    terms: &AERO_TERMS,
     uses: 0x1c0003f,
 };
 
 static PROP_OPS: [Op; 26] = [
-    Op::Max(26, 9, 54), Op::Min(27, 26, 55), Op::Locate(28, 27, 0), Op::Mul(30, 12, 56),
-    Op::Max(31, 30, 54), Op::Min(32, 31, 57), Op::Locate(33, 32, 1), Op::Table(35, 0),
-    Op::Mul(36, 25, 58), Op::Sub(37, 36, 59), Op::Table(38, 1), Op::Sub(39, 38, 35),
-    Op::Mul(40, 37, 39), Op::Sub(41, 58, 59), Op::Div(42, 40, 41), Op::Add(43, 35, 42),
-    Op::Lt(44, 36, 59), Op::Table(45, 2), Op::Sub(46, 35, 45), Op::Mul(47, 36, 46),
-    Op::Div(48, 47, 59), Op::Add(49, 45, 48), Op::Select(50, 44, 49, 43), Op::Mul(51, 50, 60),
-    Op::Mul(52, 54, 60), Op::Mul(53, 54, 61),
+    Op::Max(26, 9, 36), Op::Min(27, 26, 37), Op::Locate(28, 27, 0), Op::Mul(26, 12, 38),
+    Op::Max(27, 26, 36), Op::Min(26, 27, 39), Op::Locate(30, 26, 1), Op::Table(26, 0),
+    Op::Mul(27, 25, 40), Op::Sub(32, 27, 41), Op::Table(33, 1), Op::Sub(34, 33, 26),
+    Op::Mul(33, 32, 34), Op::Sub(32, 40, 41), Op::Div(34, 33, 32), Op::Add(32, 26, 34),
+    Op::Lt(33, 27, 41), Op::Table(34, 2), Op::Sub(35, 26, 34), Op::Mul(26, 27, 35),
+    Op::Div(27, 26, 41), Op::Add(26, 34, 27), Op::Select(27, 33, 26, 32), Op::Mul(26, 27, 42),
+    Op::Mul(27, 36, 42), Op::Mul(32, 36, 43),
 ];
 static PROP_CONSTANTS: [f32; 8] = [
     0.0f64 as f32, 1.0f64 as f32, 3.280839895013123f64 as f32, 50000.0f64 as f32,
@@ -332,20 +334,23 @@ static PROP_BREAKPOINTS: [BreakpointSet; 2] = [
     BreakpointSet { offset: 0, len: 6, extrapolate: Extrapolate::Neither }, BreakpointSet { offset: 6, len: 6, extrapolate: Extrapolate::Neither },
 ];
 static PROP_TABLES: [TableDef; 3] = [
-    TableDef { dims: 2, located: [28, 33, 0, 0, 0, 0], lengths: [6, 6, 0, 0, 0, 0], values: 12 }, TableDef { dims: 2, located: [28, 33, 0, 0, 0, 0], lengths: [6, 6, 0, 0, 0, 0], values: 48 }, TableDef { dims: 2, located: [28, 33, 0, 0, 0, 0], lengths: [6, 6, 0, 0, 0, 0], values: 84 },
+    TableDef { dims: 2, located: [28, 30, 0, 0, 0, 0], lengths: [6, 6, 0, 0, 0, 0], values: 12 }, TableDef { dims: 2, located: [28, 30, 0, 0, 0, 0], lengths: [6, 6, 0, 0, 0, 0], values: 48 }, TableDef { dims: 2, located: [28, 30, 0, 0, 0, 0], lengths: [6, 6, 0, 0, 0, 0], values: 84 },
 ];
 static PROP_PAIRS: [(u16, u16); 0] = [
+];
+static PROP_TERMS: [(u16, f32); 0] = [
 ];
 const PROP: Program<'static, f32> = Program {
     ops: &PROP_OPS,
     inputs: 26,
     constants: &PROP_CONSTANTS,
-    first_constant: 54,
-    registers: 62,
+    first_constant: 36,
+    registers: 44,
     numbers: &PROP_NUMBERS,
     breakpoints: &PROP_BREAKPOINTS,
     tables: &PROP_TABLES,
     pairs: &PROP_PAIRS,
+    terms: &PROP_TERMS,
     uses: 0x2001200,
 };
 
@@ -364,7 +369,7 @@ pub fn aircraft() -> Model {
         atmosphere: SelectableAtmosphere::isa(),
         aerodynamics: ProgramAero {
             program: AERO,
-            outputs: [43, 55, 66, 87, 90, 101, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535],
+            outputs: [35, 28, 39, 26, 43, 27, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535, 65535],
             axes: CoefficientAxes::Body,
             reference_point: Vec3::new(0.0f64 as f32, 0.0f64 as f32, 0.0f64 as f32),
             span: 9.144f64 as f32,
@@ -373,8 +378,8 @@ pub fn aircraft() -> Model {
         propulsion: ProgramPropulsion {
             program: PROP,
             engines: &ENGINES,
-            force: [51, 52, 52],
-            moment: [53, 53, 53],
+            force: [26, 27, 27],
+            moment: [32, 32, 32],
             reference_point: Vec3::new(0.0f64 as f32, 0.0f64 as f32, 0.0f64 as f32),
             coefficients: [65535, 65535, 65535, 65535, 65535, 65535],
             thrust_coefficient: 65535,

@@ -14,7 +14,7 @@
 //! quaternions), the wind fields and Dryden turbulence, random, the input signals (basic, table,
 //! sum), the control blocks, the link (COBS, CRC-32C, encode, parse, the decoder), the flight
 //! computer's autopilot and session, the signal catalogue, and the calc evaluator (`Program`:
-//! validate, run, with_registers; Op::Table in 1, 2 and 3 dimensions, Op::Locate, Op::Dot and the
+//! validate, run, with_registers; Op::Table in 1, 2 and 3 dimensions, Op::Locate, Op::Dot, Op::DotK and the
 //! arithmetic) through `ProgramAero` and `ProgramPropulsion` in an `Aircraft`; the aerodynamic
 //! library (polynomial, Table1 and table models, their sum, AeroVar, Monomial, Coeffs6), the
 //! propulsion library (engine sets of static, first-order and feed-through engines, the Beaver's
@@ -74,7 +74,7 @@ fn out<T>(v: T) {
 const INPUTS: u16 = 29;
 const REGISTERS: usize = register_class(64);
 
-static AERO_OPS: [Op; 16] = [
+static AERO_OPS: [Op; 17] = [
     Op::Locate(40, 1, 0),
     Op::Locate(42, 2, 1),
     Op::Locate(44, 12, 2),
@@ -91,6 +91,7 @@ static AERO_OPS: [Op; 16] = [
     Op::Gt(56, 1, 34),
     Op::Select(57, 56, 55, 49),
     Op::MulAdd(58, 3, 32, 54),
+    Op::DotK(59, 0, 3, 1),
 ];
 static AERO_CONSTANTS: [f32; 6] = [-0.6, -12.0, -0.1, 2.0, 0.0, 0.05];
 static NUMBERS: [f32; 28] = [
@@ -141,6 +142,7 @@ static TABLES: [TableDef; 3] = [
     },
 ];
 static PAIRS: [(u16, u16); 2] = [(1, 30), (7, 29)];
+static TERMS: [(u16, f32); 3] = [(0, 0.1), (1, -2.0), (2, 0.25)];
 
 static PROP_OPS: [Op; 6] = [
     Op::Mul(40, 28, 29),
@@ -163,6 +165,7 @@ fn aero_program() -> Program<'static, f32> {
         breakpoints: bb(&BREAKPOINTS[..]),
         tables: bb(&TABLES[..]),
         pairs: bb(&PAIRS[..]),
+        terms: bb(&TERMS[..]),
         uses: bb(0xffff_ffff),
     }
 }
@@ -178,6 +181,7 @@ fn prop_program() -> Program<'static, f32> {
         breakpoints: &[],
         tables: &[],
         pairs: &[],
+        terms: &[],
         uses: bb(0xffff_ffff),
     }
 }

@@ -49,6 +49,12 @@ pub fn leak_as<S: Scalar>(p: &super::compile::OwnedProgram) -> Program<'static, 
         breakpoints: p.breakpoints.clone().leak(),
         tables: p.tables.clone().leak(),
         pairs: p.pairs.clone().leak(),
+        terms: p
+            .terms
+            .iter()
+            .map(|&(r, x)| (r, S::c(x)))
+            .collect::<Vec<(u16, S)>>()
+            .leak(),
         uses: p.uses,
     }
 }

@@ -80,7 +80,13 @@ fn program(out: &mut String, prefix: &str, p: &OwnedProgram) {
     );
     let _ = writeln!(
         out,
-        "const {prefix}: Program<'static, f32> = Program {{\n    ops: &{prefix}_OPS,\n    inputs: {},\n    constants: &{prefix}_CONSTANTS,\n    first_constant: {},\n    registers: {},\n    numbers: &{prefix}_NUMBERS,\n    breakpoints: &{prefix}_BREAKPOINTS,\n    tables: &{prefix}_TABLES,\n    pairs: &{prefix}_PAIRS,\n    uses: {:#x},\n}};\n",
+        "static {prefix}_TERMS: [(u16, f32); {}] = [{}];",
+        p.terms.len(),
+        list(&p.terms, |&(r, c)| format!("({r}, {})", f(c)))
+    );
+    let _ = writeln!(
+        out,
+        "const {prefix}: Program<'static, f32> = Program {{\n    ops: &{prefix}_OPS,\n    inputs: {},\n    constants: &{prefix}_CONSTANTS,\n    first_constant: {},\n    registers: {},\n    numbers: &{prefix}_NUMBERS,\n    breakpoints: &{prefix}_BREAKPOINTS,\n    tables: &{prefix}_TABLES,\n    pairs: &{prefix}_PAIRS,\n    terms: &{prefix}_TERMS,\n    uses: {:#x},\n}};\n",
         p.inputs, p.first_constant, p.registers, p.uses
     );
 }

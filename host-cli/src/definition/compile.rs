@@ -36,6 +36,8 @@ pub struct OwnedProgram {
     pub tables: Vec<TableDef>,
     /// Operand pairs of the [`Op::Dot`] operations.
     pub pairs: Vec<(u16, u16)>,
+    /// Terms of the [`Op::DotK`] operations.
+    pub terms: Vec<(u16, f64)>,
     /// The input registers (< 32) the program reads, as bits.
     pub uses: u32,
 }
@@ -53,6 +55,7 @@ impl OwnedProgram {
             breakpoints: &self.breakpoints,
             tables: &self.tables,
             pairs: &self.pairs,
+            terms: &self.terms,
             uses: self.uses,
         }
     }
@@ -106,6 +109,7 @@ pub struct Compiler<'a> {
     kinds: Vec<fn(&[u16; 4]) -> Op>,
     cse: HashMap<(core::mem::Discriminant<Op>, [u32; 3]), u32>,
     pairs: Vec<(u32, u32)>,
+    terms: Vec<(u32, f64)>,
     dot_of: HashMap<Vec<(u32, u32)>, u32>,
     tables_of: HashMap<(usize, [u32; MAX_DIMS]), u32>,
     uses: u32,
@@ -159,6 +163,7 @@ impl<'a> Compiler<'a> {
             kinds: vec![],
             cse: HashMap::new(),
             pairs: vec![],
+            terms: vec![],
             dot_of: HashMap::new(),
             tables_of: HashMap::new(),
             uses: 0,
@@ -228,6 +233,57 @@ impl<'a> Compiler<'a> {
         );
         self.dot_of.insert(pairs, d);
         d
+    }
+
+    /// A sum of register × constant products, with a constant first term (`bias`, a term
+    /// without a product, written `c` or `c·1`), as one [`Op::DotK`] whose constants stay in
+    /// the number store instead of taking registers; `None` when the sum is not of that form
+    /// (then [`Compiler::dot`] computes it, with the same bits).
+    fn dot_k(&mut self, pairs: &[(u32, u32)]) -> Option<u32> {
+        let is_const = |r: u32| (CONST_TAG..1 << 31).contains(&r);
+        let value = |c: &Self, r: u32| c.consts[(r - CONST_TAG) as usize];
+        let (mut bias, mut rest) = (None, pairs);
+        if let Some((&(a, b), tail)) = pairs.split_first() {
+            if is_const(a) && is_const(b) {
+                // c·1 (or 1·c) is c exactly, in every precision.
+                bias = match (value(self, a), value(self, b)) {
+                    (x, 1.0) | (1.0, x) => Some(x),
+                    _ => return None,
+                };
+                rest = tail;
+            }
+        }
+        let mut terms = Vec::with_capacity(rest.len());
+        for &(a, b) in rest {
+            match (is_const(a), is_const(b)) {
+                // x·c and c·x are the same product (multiplication commutes exactly).
+                (false, true) => terms.push((a, value(self, b))),
+                (true, false) => terms.push((b, value(self, a))),
+                _ => return None,
+            }
+        }
+        if terms.is_empty() {
+            return None;
+        }
+        let key: Vec<(u32, u32)> = pairs.to_vec();
+        if let Some(&d) = self.dot_of.get(&key) {
+            return Some(d);
+        }
+        let first = self.terms.len() as u32;
+        if let Some(c) = bias {
+            // The bias term: its register is never read.
+            self.terms.push((0, c));
+        }
+        self.terms.extend(terms.iter().copied());
+        let count = self.terms.len() as u32 - first;
+        let d = self.temp();
+        self.emit(
+            |r| Op::DotK(r[0], r[1], r[2], r[3]),
+            d,
+            [first | 1 << 31, count | 1 << 31, u32::from(bias.is_some()) | 1 << 31],
+        );
+        self.dot_of.insert(key, d);
+        Some(d)
     }
 
     /// True for a sum of at least three terms of which at least two are products.
@@ -363,7 +419,10 @@ impl<'a> Compiler<'a> {
                 if failed {
                     return None;
                 }
-                self.dot(pairs)
+                match self.dot_k(&pairs) {
+                    Some(d) => d,
+                    None => self.dot(pairs),
+                }
             }
             Expr::Bin(Binary::Add, a, b) if matches!(**b, Expr::Bin(Binary::Mul, ..)) => {
                 let Expr::Bin(_, x, y) = &**b else { return None };
@@ -529,12 +588,123 @@ impl<'a> Compiler<'a> {
         Some(dst)
     }
 
+    /// Registers for the temporaries, reused once a value is dead (its last reader has run):
+    /// each temporary's register (from `n_inputs`), and how many there are. The results and
+    /// the breakpoint lookups (read by the tables, and two registers wide) keep theirs.
+    fn allocate_temps(&self, results: &[Option<u32>]) -> (Vec<u32>, u32) {
+        const PINNED: usize = usize::MAX;
+        let n = self.temps as usize;
+        let temp = |r: u32| {
+            (self.n_inputs..self.n_inputs + self.temps)
+                .contains(&r)
+                .then(|| (r - self.n_inputs) as usize)
+        };
+        let kind = |i: usize| core::mem::discriminant(&self.kinds[i](&[0; 4]));
+        let (dot, dot_k, locate) = (
+            core::mem::discriminant(&Op::Dot(0, 0, 0)),
+            core::mem::discriminant(&Op::DotK(0, 0, 0, 0)),
+            core::mem::discriminant(&Op::Locate(0, 0, 0)),
+        );
+        // The registers each operation reads.
+        let reads = |i: usize| -> Vec<u32> {
+            let o = &self.ops[i];
+            let k = kind(i);
+            let (first, count) = ((o[1] & !(1 << 31)) as usize, (o[2] & !(1 << 31)) as usize);
+            if k == dot {
+                self.pairs[first..first + count]
+                    .iter()
+                    .flat_map(|&(a, b)| [a, b])
+                    .collect()
+            } else if k == dot_k {
+                let bias = usize::from(o[3] & !(1 << 31) != 0);
+                self.terms[first + bias..first + count]
+                    .iter()
+                    .map(|&(a, _)| a)
+                    .collect()
+            } else {
+                o[1..4].iter().copied().filter(|r| r & (1 << 31) == 0).collect()
+            }
+        };
+        let mut last = vec![None::<usize>; n];
+        for i in 0..self.ops.len() {
+            for t in reads(i).into_iter().filter_map(temp) {
+                if last[t] != Some(PINNED) {
+                    last[t] = Some(i);
+                }
+            }
+            if kind(i) == locate {
+                for t in [self.ops[i][0], self.ops[i][0] + 1].into_iter().filter_map(temp) {
+                    last[t] = Some(PINNED);
+                }
+            }
+        }
+        for t in results.iter().flatten().copied().filter_map(temp) {
+            last[t] = Some(PINNED);
+        }
+        let mut reg = vec![u32::MAX; n];
+        let (mut free, mut used) = (std::collections::BTreeSet::new(), 0u32);
+        for i in 0..self.ops.len() {
+            let d = self.ops[i][0];
+            if let Some(t) = temp(d) {
+                if kind(i) == locate {
+                    // Two consecutive registers, never shared.
+                    reg[t] = self.n_inputs + used;
+                    if let Some(t1) = temp(d + 1) {
+                        reg[t1] = self.n_inputs + used + 1;
+                    }
+                    used += 2;
+                } else {
+                    reg[t] = free.pop_first().unwrap_or_else(|| {
+                        used += 1;
+                        self.n_inputs + used - 1
+                    });
+                }
+                if last[t].is_none() {
+                    // Never read: its register is free again at once.
+                    free.insert(reg[t]);
+                }
+            }
+            let mut dead: Vec<usize> = reads(i)
+                .into_iter()
+                .filter_map(temp)
+                .filter(|&t| last[t] == Some(i))
+                .collect();
+            dead.dedup();
+            for t in dead {
+                if reg[t] != u32::MAX {
+                    free.insert(reg[t]);
+                }
+            }
+        }
+        (reg, used)
+    }
+
     /// Finishes: the program, and the final registers of `results` (registers this compiler
     /// returned, or [`dasmat_core::calc::NONE`]).
     pub fn finish(self, results: &[Option<u32>]) -> Result<(OwnedProgram, Vec<u16>), Problems> {
+        let (temp_reg, n_temps) = self.allocate_temps(results);
         let mut problems = self.problems;
-        let first_constant = self.n_inputs + self.temps;
-        let registers = first_constant + self.consts.len() as u32;
+        let first_constant = self.n_inputs + n_temps;
+        // Only the constants a register operand names take a register (those of the
+        // `DotK` sums live in the number store).
+        let is_const = |r: u32| (CONST_TAG..1 << 31).contains(&r);
+        let mut referenced = vec![false; self.consts.len()];
+        let operands = self.ops.iter().flat_map(|o| o[1..4].iter().copied());
+        let pair_operands = self.pairs.iter().flat_map(|&(a, b)| [a, b]);
+        for r in operands.chain(pair_operands).chain(results.iter().flatten().copied()) {
+            if is_const(r) {
+                referenced[(r - CONST_TAG) as usize] = true;
+            }
+        }
+        let mut const_reg = vec![0u32; self.consts.len()];
+        let mut constants = vec![];
+        for (k, &v) in self.consts.iter().enumerate() {
+            if referenced[k] {
+                const_reg[k] = first_constant + constants.len() as u32;
+                constants.push(v);
+            }
+        }
+        let registers = first_constant + constants.len() as u32;
         if registers as usize > MAX_REGISTERS {
             problems.push(
                 &Loc::default(),
@@ -549,11 +719,19 @@ impl<'a> Compiler<'a> {
             if r & (1 << 31) != 0 {
                 (r & !(1 << 31)) as u16
             } else if r >= CONST_TAG {
-                (first_constant + (r - CONST_TAG)) as u16
+                const_reg[(r - CONST_TAG) as usize] as u16
+            } else if r >= self.n_inputs {
+                temp_reg[(r - self.n_inputs) as usize] as u16
             } else {
                 r as u16
             }
         };
+        let mut tables = self.tabledefs;
+        for t in &mut tables {
+            for l in t.located.iter_mut().take(t.dims as usize) {
+                *l = map(*l as u32);
+            }
+        }
         let ops = self
             .ops
             .iter()
@@ -565,13 +743,14 @@ impl<'a> Compiler<'a> {
             OwnedProgram {
                 ops,
                 inputs: self.n_inputs as u16,
-                constants: self.consts,
+                constants,
                 first_constant: first_constant as u16,
                 registers: registers as u16,
                 numbers: self.numbers,
                 breakpoints: self.breakpoints,
-                tables: self.tabledefs,
+                tables,
                 pairs: self.pairs.iter().map(|&(a, b)| (map(a), map(b))).collect(),
+                terms: self.terms.iter().map(|&(a, c)| (map(a), c)).collect(),
                 uses: self.uses,
             },
             out,
