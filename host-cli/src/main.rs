@@ -33,6 +33,7 @@ mod plot;
 mod script;
 mod sim;
 mod site;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -83,6 +84,9 @@ enum Command {
     /// Aircraft definition files: check one (every problem, its DAVE-ML static shots, a
     /// summary), list the built-in ones, compile one for a flight computer.
     Aircraft(commands::aircraft::Args),
+    /// Write one self-contained HTML page that replays a run, a `.hil` recording or a batch:
+    /// a 3-D view, flight instruments, synchronised plots, play, pause, speed, a time slider.
+    View(commands::view::Args),
 }
 
 /// The heap, counted (for the scripts' memory budget).
@@ -100,6 +104,7 @@ fn main() -> ExitCode {
         Command::FcSil(a) => commands::fc_sil::run(&a),
         Command::Hil(a) => commands::hil::run(&a),
         Command::Replay(a) => commands::replay::run(&a),
+        Command::View(a) => commands::view::run(&a),
         Command::Bench(a) => commands::bench::run(&a),
         Command::Signals(a) => commands::signals::run(&a),
         Command::Trim(a) => commands::trim::run(&a),

@@ -12,3 +12,4 @@ pub mod replay;
 pub mod run;
 pub mod signals;
 pub mod trim;
+pub mod view;

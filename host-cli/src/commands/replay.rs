@@ -3,7 +3,7 @@
 
 use crate::aircraft;
 use crate::dispatch;
-use crate::hil::record::{read, ReadOptions};
+use crate::hil::record::{read, ReadOptions, Recording};
 use crate::script::api_sim_columns;
 use crate::sim::{simulate, ClosureController, SimSpec};
 use dasmat_core::outputs::Outputs;
@@ -71,10 +71,32 @@ pub fn run(a: &Args) -> Result<(), String> {
             a.file.display()
         ));
     }
+    replay_recording(&rec, Some(a.out.clone()))?;
+    println!(
+        "replayed {} control samples{} ({} frames sent, {} received) from {} into {}",
+        rec.applied.len(),
+        match (rec.complete, &rec.damage) {
+            (true, _) => "",
+            (false, None) => " (partial recording)",
+            (false, Some(_)) => " (partial recording, up to its damage)",
+        },
+        rec.frames.0,
+        rec.frames.1,
+        a.file.display(),
+        a.out.display()
+    );
+    Ok(())
+}
+
+/// Re-runs a read recording against its applied commands (the path `dasmat replay` and
+/// `dasmat view` share): the samples are streamed to `stream_to` when given (memory that does
+/// not grow with the recording; the returned recording then keeps only the last sample), else
+/// kept in the returned recording.
+pub fn replay_recording(rec: &Recording, stream_to: Option<PathBuf>) -> Result<crate::sim::record::Recording, String> {
     let run = &rec.run;
     let any = aircraft::lookup(&run.aircraft)?;
     let n = rec.applied.len();
-    let result = dispatch!(&any, ac => {
+    dispatch!(&any, ac => {
         let ac = ac.as_ref();
         let mut spec = SimSpec::new(run.x0.clone(), run.u0.clone());
         spec.dt = run.dt;
@@ -87,24 +109,8 @@ pub fn run(a: &Args) -> Result<(), String> {
         spec.turbulence = run.turbulence;
         spec.record = api_sim_columns(ac, &run.record)?;
         spec.record_every = crate::sim::whole_steps(run.record_dt, run.dt, "the recording interval")?.max(1);
-        // Streamed to the file as it goes: the memory does not grow with the recording.
-        spec.stream_to = Some(a.out.clone());
+        spec.stream_to = stream_to;
         let mut r = Replay { period: run.period, applied: rec.applied.clone(), next: 0 };
         simulate(ac, &spec, Some(&mut r), &|_| {})
-    })?;
-    drop(result);
-    println!(
-        "replayed {} control samples{} ({} frames sent, {} received) from {} into {}",
-        n,
-        match (rec.complete, &rec.damage) {
-            (true, _) => "",
-            (false, None) => " (partial recording)",
-            (false, Some(_)) => " (partial recording, up to its damage)",
-        },
-        rec.frames.0,
-        rec.frames.1,
-        a.file.display(),
-        a.out.display()
-    );
-    Ok(())
+    })
 }
