@@ -44,12 +44,17 @@ fn main() {
         println!("cargo:rerun-if-changed=view");
         code.push_str("/// False: the libraries were not found at build time.\npub const AVAILABLE: bool = false;\n");
         for (name, _) in LIBS {
-            code.push_str(&format!("/// Not installed at build time.\npub const {name}: &str = \"\";\n"));
+            code.push_str(&format!(
+                "/// Not installed at build time.\npub const {name}: &str = \"\";\n"
+            ));
         }
     }
     std::fs::write(out.join("view_libs.rs"), code).expect("OUT_DIR is writable");
 }
 
 fn abs(p: &Path) -> String {
-    p.canonicalize().unwrap_or_else(|_| p.to_path_buf()).display().to_string()
+    p.canonicalize()
+        .unwrap_or_else(|_| p.to_path_buf())
+        .display()
+        .to_string()
 }

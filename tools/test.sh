@@ -5,7 +5,9 @@
 # Needs: a Rust toolchain from rustup and Python 3 with venv. Installs: the thumbv7em-none-eabihf
 # target and llvm-tools (rustup); qemu-system-arm and socat (apt-get, when run as root); a Python
 # virtual environment target/interop-venv with pymavlink, pyserial and flightgear-python (pip),
-# the real protocol clients of the interop tests. Tests that need a program that could not be
+# the real protocol clients of the interop tests; the npm packages of host-cli/view (the
+# libraries dasmat view embeds) and tests/js (playwright-core), and chromium (apt-get, as root)
+# for the view's tests. Tests that need a program that could not be
 # installed skip with a printed reason; under CI (CI=true) they fail instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,6 +49,25 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import pymavlink, ser
         echo "python3 with venv not found: the interop tests will skip (or fail under CI)"
     fi
 fi
+
+step "dasmat view: JavaScript libraries (npm ci in host-cli/view), the test driver (tests/js), Chromium"
+if command -v npm >/dev/null 2>&1; then
+    (cd host-cli/view && npm ci --no-audit --no-fund --silent) \
+        || echo "npm ci failed in host-cli/view: dasmat view will say how to install its libraries"
+    (cd tests/js && npm ci --no-audit --no-fund --silent) \
+        || echo "npm ci failed in tests/js: the view tests will skip (or fail under CI)"
+else
+    echo "npm not found: dasmat view is built without its libraries; the view tests will skip (or fail under CI)"
+fi
+if ! command -v chromium >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+    else
+        echo "chromium missing and cannot be installed here (needs root and apt-get): the view tests will skip (or fail under CI)"
+    fi
+fi
+command -v chromium >/dev/null 2>&1 && chromium --version 2>/dev/null | head -n 1
 
 step "cargo fmt --check"
 cargo fmt --all -- --check

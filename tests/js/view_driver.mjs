@@ -38,8 +38,10 @@ try {
   result.state = await page.evaluate(() => {
     const v = window.dasmatView;
     const r = document.getElementById("pfd").getBoundingClientRect();
+    const c = document.getElementById("scene").getBoundingClientRect();
     return { error: v.error, ready: v.ready, loadMs: v.loadMs, samples: v.samples, drawn: v.drawn, webgl: v.webgl,
       runs: v.runs, signals: v.signals, adi: v.adi, pfd: { x: r.x, y: r.y, w: r.width, h: r.height },
+      scene: { x: c.x, y: c.y, w: c.width, h: c.height },
       plots: document.querySelectorAll(".plot").length };
   });
   if (plan.camera) await page.evaluate((m) => window.dasmatView.camera(m), plan.camera);

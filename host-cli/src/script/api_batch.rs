@@ -22,6 +22,7 @@ pub struct BatchH {
     monte_carlo: Option<(usize, u64)>,
     draws: Vec<(String, Draw)>,
     metrics: Vec<(Statistic, String)>,
+    runs_to: Option<String>,
 }
 
 /// Batch results.
@@ -102,7 +103,11 @@ fn run_batch(ctx: &Context, b: &BatchH) -> R<BatchResultsH> {
         if sweep.is_some() && monte_carlo.is_some() {
             return fail("batch: a batch is either a sweep or a Monte Carlo run, not both");
         }
-        let spec = BatchSpec { base, sweep, monte_carlo, metrics };
+        let runs_to = match &b.runs_to {
+            Some(d) => Some(lift(ctx.output_path(d))?),
+            None => None,
+        };
+        let spec = BatchSpec { base, sweep, monte_carlo, metrics, runs_to };
         let mine = match ctx.shard {
             Some((k, n)) => (0..spec.jobs()).filter(|j| j % n == k - 1).count(),
             None => spec.jobs(),
@@ -136,6 +141,10 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>, script: String) {
         monte_carlo: None,
         draws: vec![],
         metrics: vec![],
+        runs_to: None,
+    });
+    e.register_fn("record_runs", |b: &mut BatchH, folder: &str| {
+        b.runs_to = Some(folder.to_string());
     });
     e.register_fn("sweep", |b: &mut BatchH, key: &str, values: Dynamic| -> R<()> {
         let v = numbers(&values, "sweep: values")?;

@@ -121,6 +121,9 @@ pub struct BatchSpec {
     pub monte_carlo: Option<MonteCarlo>,
     /// Statistics: (statistic, column index in the base run's record).
     pub metrics: Vec<(Statistic, usize)>,
+    /// A folder for each job's trajectory, `job-NNNNN.csv` (the CSV of `r.write_csv`), for
+    /// `dasmat view`; None keeps only the metrics.
+    pub runs_to: Option<std::path::PathBuf>,
 }
 
 /// One job's row.
@@ -234,6 +237,10 @@ impl BatchSpec {
             .map(|&j| {
                 let (spec, params) = self.job(j);
                 let result: Result<Recording, String> = simulate(ac, &spec, None, &|_| {});
+                let result = match (result, &self.runs_to) {
+                    (Ok(rec), Some(dir)) => rec.write_csv(&dir.join(format!("job-{j:05}.csv"))).map(|_| rec),
+                    (r, _) => r,
+                };
                 let (metrics, status) = match result {
                     Ok(rec) => (
                         self.metrics.iter().map(|(s, c)| s.of(&rec.data[*c])).collect(),

@@ -29,7 +29,10 @@ pub struct Run {
 impl Run {
     /// The column by name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names.iter().position(|n| n == name).map(|c| self.data[c].as_slice())
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|c| self.data[c].as_slice())
     }
 }
 
@@ -114,7 +117,10 @@ enum Item {
 }
 
 fn read_file(path: &Path, hil: HilOptions) -> Result<Item, String> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     if name.ends_with(".hil") || name.ends_with(".hil.partial") {
         return read_hil(path, hil).map(|r| Item::Run(Box::new(r)));
     }
@@ -175,7 +181,9 @@ fn read_hil(path: &Path, o: HilOptions) -> Result<Run, String> {
 }
 
 fn file_label(path: &Path) -> String {
-    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 /// Splits one CSV line into cells (RFC 4180 quotes: `"a,b"`, `""` for a quote).
@@ -233,7 +241,10 @@ fn parse_text(text: &str, path: &Path) -> Result<Item, String> {
         ));
     }
     if header.len() < 2 {
-        return Err(format!("{}:1: the file has a time column and nothing else to view", path.display()));
+        return Err(format!(
+            "{}:1: the file has a time column and nothing else to view",
+            path.display()
+        ));
     }
     let (names, units): (Vec<String>, Vec<String>) = header[1..].iter().map(|c| name_unit(c)).unzip();
     // A last line without its newline is a cut row of a run killed while writing (a streamed
@@ -254,7 +265,11 @@ fn parse_text(text: &str, path: &Path) -> Result<Item, String> {
     for &(no, line) in &lines[1..] {
         let row = parse_row(line, header.len()).map_err(|e| format!("{}:{no}: {e}", path.display()))?;
         if !row[0].is_finite() {
-            return Err(format!("{}:{no}: the time `{}` is not a finite number", path.display(), row[0]));
+            return Err(format!(
+                "{}:{no}: the time `{}` is not a finite number",
+                path.display(),
+                row[0]
+            ));
         }
         if let Some(&prev) = time.last() {
             if row[0] < prev {
@@ -369,8 +384,11 @@ mod tests {
 
     #[test]
     fn batch_table() {
-        let Item::Table(t) = parse_text("job,x0.phi,max:H,status\n0,0.1,1000,\"ok\"\n3,0.2,990,\"ok\"\n", Path::new("b.csv")).unwrap()
-        else {
+        let Item::Table(t) = parse_text(
+            "job,x0.phi,max:H,status\n0,0.1,1000,\"ok\"\n3,0.2,990,\"ok\"\n",
+            Path::new("b.csv"),
+        )
+        .unwrap() else {
             panic!("not a table")
         };
         assert_eq!(t.columns, ["x0.phi", "max:H", "status"]);

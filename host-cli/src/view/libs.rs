@@ -22,7 +22,10 @@ pub fn versions() -> Vec<String> {
     let mut out = vec![];
     if let Some(p) = v.get("packages").and_then(|p| p.as_object()) {
         for (k, e) in p {
-            if let (Some(name), Some(ver)) = (k.strip_prefix("node_modules/"), e.get("version").and_then(|x| x.as_str())) {
+            if let (Some(name), Some(ver)) = (
+                k.strip_prefix("node_modules/"),
+                e.get("version").and_then(|x| x.as_str()),
+            ) {
                 out.push(format!("{name}@{ver}"));
             }
         }

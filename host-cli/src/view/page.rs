@@ -77,7 +77,11 @@ fn runway() -> Value {
     let nav = NavigationAids::<f64>::default();
     let (s, c) = nav.runway_heading.sin_cos();
     let setback = 300.0;
-    let threshold = [nav.glideslope.x - setback * c, nav.glideslope.y - setback * s, nav.glideslope.z];
+    let threshold = [
+        nav.glideslope.x - setback * c,
+        nav.glideslope.y - setback * s,
+        nav.glideslope.z,
+    ];
     let length = ((nav.localizer.x - threshold[0]).powi(2) + (nav.localizer.y - threshold[1]).powi(2)).sqrt();
     json!({
         "threshold": threshold,
@@ -95,7 +99,10 @@ fn run_json(r: &Run, signals: &[String], buckets: usize) -> Value {
     let mut plots = serde_json::Map::new();
     for s in signals {
         if let Some(c) = r.column(s) {
-            plots.insert(s.clone(), json!(encode::u32s(&decimate::indices(r.time.len(), &[c], buckets))));
+            plots.insert(
+                s.clone(),
+                json!(encode::u32s(&decimate::indices(r.time.len(), &[c], buckets))),
+            );
         }
     }
     json!({
