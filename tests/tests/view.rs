@@ -131,34 +131,39 @@ fn near(c: [i32; 3], hex: &str) -> bool {
     c.iter().zip(want).all(|(a, b)| (a - b).abs() <= 30)
 }
 
-/// The pitch the screenshot's attitude indicator shows (deg): the sky-to-ground edge along the
-/// column 105 px right of its centre, with the roll φ (deg) taken out:
-/// y − cy = −dx tan φ + k θ / cos φ.
+/// The pitch the screenshot's attitude indicator shows (deg): the sky-to-ground edge along a
+/// column dx px beside its centre, with the roll φ (deg) taken out: y − cy = −dx tan φ +
+/// k θ / cos φ. The first of the columns dx = ±105, ±62 px (clear of the pitch ladder, inside
+/// the dial; ±62 px reaches ±19° but crosses the aircraft symbol) where the edge is clean.
 fn pitch_from_screenshot(report: &Value, shot: &Shot, roll_deg: f64) -> f64 {
     let s = &report["state"];
     let (adi, pfd) = (&s["adi"], &s["pfd"]);
     let (cx, cy, r, k) = (num(adi, "cx"), num(adi, "cy"), num(adi, "r"), num(adi, "pxPerDeg"));
-    let dx = 105.0;
-    let x = (num(pfd, "x") + cx + dx).round() as usize;
-    let (top, bottom) = (
-        (num(pfd, "y") + cy - r + 25.0) as usize,
-        (num(pfd, "y") + cy + r - 25.0) as usize,
-    );
     let sky = adi["skyColor"].as_str().unwrap();
     let ground = adi["groundColor"].as_str().unwrap();
-    let last_sky = (top..bottom).filter(|&y| near(shot.rgb(x, y), sky)).max();
-    let first_ground = (top..bottom).filter(|&y| near(shot.rgb(x, y), ground)).min();
-    let (Some(a), Some(b)) = (last_sky, first_ground) else {
-        panic!("no horizon found in the column x = {x} (sky {last_sky:?}, ground {first_ground:?})")
-    };
-    assert!(
-        a < b && b - a <= 6,
-        "sky until {a}, ground from {b}: no single horizon edge"
-    );
-    // The edge: the middle of the white horizon line between them (+0.5: pixel centres).
-    let y = (a + b) as f64 / 2.0 + 0.5 - num(pfd, "y") - cy;
     let phi = roll_deg.to_radians();
-    (y + dx * phi.tan()) * phi.cos() / k
+    let mut tried = vec![];
+    for dx in [105.0, -105.0, 62.0, -62.0_f64] {
+        let x = (num(pfd, "x") + cx + dx).round() as usize;
+        let half = (r * r - dx * dx).sqrt() - 4.0;
+        let (top, bottom) = (
+            (num(pfd, "y") + cy - half) as usize,
+            (num(pfd, "y") + cy + half) as usize,
+        );
+        let last_sky = (top..bottom).filter(|&y| near(shot.rgb(x, y), sky)).max();
+        let first_ground = (top..bottom).filter(|&y| near(shot.rgb(x, y), ground)).min();
+        tried.push((dx, last_sky, first_ground));
+        let (Some(a), Some(b)) = (last_sky, first_ground) else {
+            continue;
+        };
+        if a >= b || b - a > 6 {
+            continue;
+        }
+        // The edge: the middle of the white horizon line between them (+0.5: pixel centres).
+        let y = (a + b) as f64 / 2.0 + 0.5 - num(pfd, "y") - cy;
+        return (y + dx * phi.tan()) * phi.cos() / k;
+    }
+    panic!("no clean horizon edge in the attitude indicator (dx, last sky row, first ground row): {tried:?}")
 }
 
 /// FDC's open-loop example (3° blocks on all three surfaces): at given times the attitude
@@ -298,10 +303,10 @@ fn approach_shows_ils_deviations_and_the_runway() {
     std::fs::write(
         dir.join("approach.rhai"),
         r#"let ac = aircraft("beaver");
-let op = ac.trim(#{ tas: 45.0, altitude: 250.0, gamma: deg(-3.0), heading: 0.0, controls: #{ n: 1800.0 } });
+let op = ac.trim(#{ tas: 45.0, altitude: 185.0, gamma: deg(-3.0), heading: 0.0, controls: #{ n: 1800.0 } });
 op.set("xe", -3000.0);
 op.set("ye", 40.0);
-op.set("H", 250.0);
+op.set("H", 185.0);
 let sim = simulation(ac, op);
 sim.record(["V", "Vc", "Hdot", "theta", "phi", "psi", "H", "xe", "ye", "loc_dev", "gs_dev", "deltae"], 0.1);
 let r = sim.run(40.0);

@@ -637,6 +637,19 @@ function makeScene(THREE, canvas, runs, runway, view) {
 // Plots (uPlot): one per chosen signal, angles in degrees, drawn through the decimated
 // samples, with the current time as a line.
 
+// The y range of a plot: the data's, padded; a constant (or nearly constant) signal gets a
+// small span around its value instead of a zero or round-off one.
+function yRange(u, min, max) {
+  if (!isFinite(min) || !isFinite(max)) return [0, 1];
+  const mag = Math.max(Math.abs(min), Math.abs(max));
+  const span = max - min;
+  if (span <= mag * 1e-6 || span < 1e-9) {
+    const c = (min + max) / 2, h = mag * 1e-3 + 1e-3;
+    return [c - h, c + h];
+  }
+  return [min - span * 0.05, max + span * 0.05];
+}
+
 function makePlots(box, signals) {
   let plots = [];
   let pickCb = function () {};
@@ -648,8 +661,9 @@ function makePlots(box, signals) {
       const c = run.cols[name];
       if (!c) return;
       const idx = run.draw.plots[name];
-      const xs = new Float64Array(idx.length), ys = new Float64Array(idx.length);
-      idx.forEach(function (k, i) { xs[i] = run.t[k]; ys[i] = shown(c.unit, c.v[k]); });
+      const xs = new Float64Array(idx.length), ys = new Array(idx.length);
+      // A NaN sample is a gap (null for uPlot).
+      idx.forEach(function (k, i) { xs[i] = run.t[k]; const y = shown(c.unit, c.v[k]); ys[i] = isFinite(y) ? y : null; });
       const div = document.createElement("div");
       div.className = "plot";
       box.appendChild(div);
@@ -658,7 +672,7 @@ function makePlots(box, signals) {
         width: width, height: 130,
         cursor: { sync: { key: "dasmat" }, drag: { x: false, y: false } },
         legend: { show: true },
-        scales: { x: { time: false } },
+        scales: { x: { time: false }, y: { range: yRange } },
         axes: [{ label: "t [s]" }, { label: label, size: 70 }],
         series: [{ label: "t [s]" }, { label: label, stroke: "#1f5fbf", width: 1.5 }],
       }, [xs, ys], div);
