@@ -669,11 +669,11 @@ function makePlots(box, signals) {
       box.appendChild(div);
       const label = name + (c.unit ? " [" + shownUnit(c.unit) + "]" : "");
       const u = new uPlot({
-        width: width, height: 130,
+        width: width, height: 120,
         cursor: { sync: { key: "dasmat" }, drag: { x: false, y: false } },
-        legend: { show: true },
+        legend: { show: false },
         scales: { x: { time: false }, y: { range: yRange } },
-        axes: [{ label: "t [s]" }, { label: label, size: 70 }],
+        axes: [{}, { label: label, size: 70 }],
         series: [{ label: "t [s]" }, { label: label, stroke: "#1f5fbf", width: 1.5 }],
       }, [xs, ys], div);
       const now = document.createElement("div");
