@@ -89,6 +89,12 @@ pub fn run(a: &Args) -> Result<(), String> {
     )?;
     crate::files::write_text(&out, &page)?;
     let samples: usize = runs.iter().map(|r| r.time.len()).sum();
+    if page.len() > 200_000_000 {
+        eprintln!(
+            "note: the page is {:.0} MB; a browser opens it slowly: record less often or fewer signals for viewing",
+            page.len() as f64 / 1e6
+        );
+    }
     println!(
         "wrote {} ({:.1} MB): {} run{}, {} samples",
         out.display(),
