@@ -249,6 +249,13 @@ fn open_loop_run_instruments_show_the_csv() {
         );
         assert_eq!(i["loc_dots"], Value::Null, "no ILS deviations in this run");
         // The 3-D view's aircraft: where and how the CSV has it.
+        let surfaces = &step["scene"]["surfaces_rad"];
+        for name in ["deltae", "deltaa", "deltar"] {
+            assert!(
+                (num(surfaces, name) - at(&csv, name, t)).abs() < 1e-9,
+                "t {t}: the 3-D {name}"
+            );
+        }
         let pos = &step["scene"]["position_m"];
         for (n, name) in ["xe", "ye", "H"].iter().enumerate() {
             assert!(
@@ -353,6 +360,32 @@ r.write_csv("approach.csv");
             i["airspeed_m_s"]
         );
     }
+    // Deviations recorded in dots (`loc_dev_dots`, `gs_dev_dots`) are shown as they are; the
+    // runway can be switched off.
+    let mut dots = String::from("t [s],theta [rad],loc_dev_dots [-],gs_dev_dots [-]\n");
+    for k in 0..=100 {
+        let t = f64::from(k) * 0.1;
+        dots.push_str(&format!("{t:?},0.05,{:?},{:?}\n", 0.1 * t - 0.3, 1.5 - 0.2 * t));
+    }
+    std::fs::write(dir.join("dots.csv"), dots).unwrap();
+    view(&dir, &["dots.csv", "-o", "dots.html"]);
+    view(&dir, &["dots.csv", "-o", "plain.html", "--no-runway"]);
+    assert!(std::fs::read_to_string(dir.join("dots.html"))
+        .unwrap()
+        .contains("\"runway\":{"));
+    assert!(std::fs::read_to_string(dir.join("plain.html"))
+        .unwrap()
+        .contains("\"runway\":null"));
+    let report = drive(
+        &chromium,
+        &dir.join("dots.html"),
+        &dir,
+        json!({ "steps": [{ "t": 7.25, "screenshot": false }] }),
+    );
+    let i = &report["steps"][0]["instruments"];
+    assert_eq!(i["ils_source"], "dots");
+    assert!((num(i, "loc_dots") - (0.1 * 7.25 - 0.3)).abs() < 1e-9, "{i}");
+    assert!((num(i, "gs_dots") - (1.5 - 0.2 * 7.25)).abs() < 1e-9, "{i}");
 }
 
 /// A `.hil` recording is viewed through the replay's code path: the page's samples are the
