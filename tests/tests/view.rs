@@ -249,6 +249,13 @@ fn open_loop_run_instruments_show_the_csv() {
         );
         assert_eq!(i["loc_dots"], Value::Null, "no ILS deviations in this run");
         // The 3-D view's aircraft: where and how the CSV has it.
+        let euler = &step["scene"]["euler_rad"];
+        for (n, name) in ["psi", "theta", "phi"].iter().enumerate() {
+            assert!(
+                (euler[n].as_f64().unwrap() - at(&csv, name, t)).abs() < 1e-9,
+                "t {t}: the 3-D {name}"
+            );
+        }
         let surfaces = &step["scene"]["surfaces_rad"];
         for name in ["deltae", "deltaa", "deltar"] {
             assert!(
