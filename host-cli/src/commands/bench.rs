@@ -244,6 +244,7 @@ fn script_steps_per_s(seconds: f64, closure: bool) -> Result<f64, String> {
             default_wind: dasmat_core::wind::AnyWind::Zero,
             default_turbulence: None,
             written: std::sync::Mutex::new(vec![]),
+            runs: std::sync::Mutex::new(None),
         });
         let t = Instant::now();
         crate::script::run(&path, ctx, &[])?;

@@ -32,6 +32,8 @@ pub struct Args {
     /// Print the decoupled longitudinal and lateral models too.
     #[arg(long)]
     decoupled: bool,
+    #[command(flatten)]
+    mat: super::mat_out::MatOut,
 }
 
 fn parse_outputs(names: &[String]) -> Result<Vec<SignalId>, String> {
@@ -70,13 +72,23 @@ fn print_matrix(name: &str, rows: &[String], cols: &[String], m: &[Vec<f64>]) {
 pub fn run(a: &Args) -> Result<(), String> {
     let name = match &a.from {
         // The file names its aircraft (and the definition file of one loaded from a file).
-        Some(path) => {
-            let op = crate::files::read_json::<OperatingPoint>(path, crate::files::operating_point::FORMAT)?;
-            match op.aircraft_file {
-                Some(f) if std::path::Path::new(&f).is_file() => f,
-                _ => op.aircraft,
+        Some(path) => match crate::files::extension(path).as_str() {
+            // FDC's files hold the Beaver (or the aircraft given with --aircraft).
+            "tri" => a.condition.aircraft.clone(),
+            "mat" => crate::files::mat::layout::text_or(
+                &crate::files::mat::read(path)?,
+                "aircraft",
+                &a.condition.aircraft,
+                &path.display().to_string(),
+            )?,
+            _ => {
+                let op = crate::files::read_json::<OperatingPoint>(path, crate::files::operating_point::FORMAT)?;
+                match op.aircraft_file {
+                    Some(f) if std::path::Path::new(&f).is_file() => f,
+                    _ => op.aircraft,
+                }
             }
-        }
+        },
         None => a.condition.aircraft.clone(),
     };
     let any = aircraft::lookup(&name)?;
@@ -84,6 +96,7 @@ pub fn run(a: &Args) -> Result<(), String> {
 }
 
 fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) -> Result<(), String> {
+    a.mat.validate("lin")?;
     let (x, u, condition) = match &a.from {
         Some(path) => {
             let op = OperatingPoint::load(path, ac)?;
@@ -130,6 +143,13 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
         write_json(path, &file)?;
         saved.push(format!("\nsaved the linear model to {}", path.display()));
     }
+    if let Some(path) = a.mat.write_linear_model(&file)? {
+        saved.push(format!(
+            "saved the linear model to {} (MATLAB: load {})",
+            path.display(),
+            path.display()
+        ));
+    }
     if let Some(dir) = &a.csv_dir {
         let mut written = file.write_csv_matrices(dir)?;
         for (name, a6, b2, st, inp) in [
@@ -148,6 +168,12 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
                 write_csv(&path, &header, &body)?;
                 written.push(path);
             }
+        }
+        if outputs.is_empty() {
+            saved.push(
+                "C.csv and D.csv have no rows: no --outputs were given (e.g. --outputs nz,alpha; `dasmat signals` lists them)"
+                    .into(),
+            );
         }
         saved.push(format!(
             "wrote {}",

@@ -6,6 +6,7 @@ pub mod bench_firmware;
 pub mod fc_sil;
 pub mod hil;
 pub mod linearize;
+pub mod mat_out;
 pub mod merge;
 pub mod modes;
 pub mod replay;

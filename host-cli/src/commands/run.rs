@@ -40,6 +40,10 @@ pub struct Args {
     /// optionally with a seed, e.g. --turbulence moderate:7.
     #[arg(long, value_name = "SEVERITY[:SEED]")]
     turbulence: Option<String>,
+    /// Also write every simulation's results to this MATLAB MAT-file: `run1`, `run2`, … (one
+    /// row per sample, time first), with `run1_names` and `run1_units`.
+    #[command(flatten)]
+    mat: super::mat_out::MatOut,
     /// Arguments for the script, available as the array ARGS.
     #[arg(last = true)]
     args: Vec<String>,
@@ -135,7 +139,16 @@ pub fn run(a: &Args) -> Result<(), String> {
         a.wind.as_deref(),
         a.turbulence.as_deref(),
     )?;
-    let result = script::run(&a.script, ctx.clone(), &a.args);
+    a.mat.validate("")?;
+    if a.mat.mat.is_some() {
+        if let Ok(mut runs) = ctx.runs.lock() {
+            *runs = Some(vec![]);
+        }
+    }
+    let mut result = script::run(&a.script, ctx.clone(), &a.args);
+    if result.is_ok() {
+        result = write_runs(a, &ctx);
+    }
     // Also after a failure: what was written (and only that) is there.
     report_written(&ctx);
     result
@@ -163,7 +176,41 @@ pub fn context(
         default_wind: wind.map(parse_wind).transpose()?.unwrap_or(AnyWind::Zero),
         default_turbulence: turbulence.map(parse_turbulence).transpose()?,
         written: Mutex::new(vec![]),
+        runs: Mutex::new(None),
     }))
+}
+
+/// `--mat`: the script's runs as `run1`, `run2`, … (those that streamed their samples to a
+/// file are left out, and said so).
+fn write_runs(a: &Args, ctx: &Context) -> Result<(), String> {
+    let runs = ctx
+        .runs
+        .lock()
+        .map(|r| r.clone().unwrap_or_default())
+        .unwrap_or_default();
+    if a.mat.mat.is_none() {
+        return Ok(());
+    }
+    if runs.is_empty() {
+        return Err("--mat: the script ran no simulation, so there is nothing to write".into());
+    }
+    let mut vars = vec![];
+    for (k, r) in runs.iter().enumerate() {
+        let name = format!("run{}", k + 1);
+        match crate::files::mat::layout::recording_vars(r, &name) {
+            Ok(v) => vars.extend(v),
+            Err(e) => eprintln!("--mat: {name} is left out: {e}"),
+        }
+    }
+    if let Some(path) = a.mat.write_vars(&vars)? {
+        eprintln!(
+            "wrote {} run(s) to {} (MATLAB: load {}; run1(:, 1) is the time)",
+            runs.len(),
+            path.display(),
+            path.display()
+        );
+    }
+    Ok(())
 }
 
 /// Says where the files went.

@@ -93,6 +93,8 @@ pub struct Args {
     /// CSV file for --sweep (default: print the CSV).
     #[arg(long, value_name = "FILE", requires = "sweep")]
     csv: Option<PathBuf>,
+    #[command(flatten)]
+    mat: super::mat_out::MatOut,
 }
 
 /// Parses a control setting `NAME=VALUE[deg]` against the aircraft's controls.
@@ -306,17 +308,30 @@ pub fn run(a: &Args) -> Result<(), String> {
 
 fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) -> Result<(), String> {
     let req = a.condition.request(ac)?;
+    a.mat.validate("tri")?;
+    if a.sweep.is_some() && a.mat.mat.is_some() {
+        return Err("--mat writes one operating point: use it without --sweep (the sweep's table is --csv)".into());
+    }
     if let Some(spec) = &a.sweep {
         return sweep(ac, &req, spec, a.csv.as_deref());
     }
     let t = ac.trim(&req).map_err(|e| format!("trim failed: {e}"))?;
     // The file first: a reader of stdout that goes away (`| head -1`) must not cost it.
+    let op = OperatingPoint::from_trim(ac, &t, describe(&req));
     if let Some(path) = &a.out {
-        write_json(path, &OperatingPoint::from_trim(ac, &t, describe(&req)))?;
+        write_json(path, &op)?;
     }
+    let mat = a.mat.write_operating_point(&op)?;
     report(ac, &req, &t);
     if let Some(path) = &a.out {
         println!("\nsaved the operating point to {}", path.display());
+    }
+    if let Some(path) = mat {
+        println!(
+            "saved the operating point to {} (MATLAB: load {})",
+            path.display(),
+            path.display()
+        );
     }
     Ok(())
 }

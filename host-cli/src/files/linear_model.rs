@@ -152,8 +152,21 @@ impl LinearModelFile {
     }
 
     /// Reads a linear-model file and checks its shape.
+    /// A `.mat` file (level 4 or 5) and an FDC 1.3 `.lin` file are read by their extension;
+    /// anything else as JSON.
     pub fn load(path: &Path) -> Result<Self, String> {
-        let l: Self = super::read_json(path, FORMAT)?;
+        let shown = path.display().to_string();
+        let l: Self = match super::extension(path).as_str() {
+            "mat" => super::mat::layout::linear_model_from(&super::mat::read(path)?, &shown)?,
+            "lin" => super::fdc::read_lin(path)?,
+            _ => super::read_json(path, FORMAT)?,
+        };
+        l.verify(path)
+    }
+
+    /// Checks a read linear model's shapes and values and recomputes its modes.
+    pub fn verify(self, path: &Path) -> Result<Self, String> {
+        let l = self;
         let p = path.display();
         if l.version != VERSION {
             return Err(format!(

@@ -1,7 +1,9 @@
 //! Files the host reads and writes: operating points (trims) and linear models, as JSON with a
 //! documented schema (`docs/file-formats.md`), linear models also as CSV matrices.
 
+pub mod fdc;
 pub mod linear_model;
+pub mod mat;
 pub mod operating_point;
 
 use std::io::Write;
@@ -92,4 +94,11 @@ pub fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result
 /// A float in full precision (round-trips exactly).
 pub fn num(v: f64) -> String {
     format!("{v:?}")
+}
+
+/// A path's extension in lower case (empty when none).
+pub fn extension(path: &Path) -> String {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default()
 }

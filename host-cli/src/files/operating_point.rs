@@ -84,8 +84,22 @@ impl OperatingPoint {
     }
 
     /// Reads and checks a file: format, version, aircraft, vector sizes and names, finite values.
+    /// A `.mat` file (level 4 or 5, `docs/file-formats.md`, *MAT-files*) and an FDC 1.3 `.tri`
+    /// file are read by their extension; anything else as JSON.
     pub fn load<A: Model<N, M>, const N: usize, const M: usize>(path: &Path, ac: &A) -> Result<Self, String> {
-        let op: Self = super::read_json(path, FORMAT)?;
+        let shown = path.display().to_string();
+        let op: Self = match super::extension(path).as_str() {
+            "mat" => super::mat::layout::operating_point_from(&super::mat::read(path)?, &shown)?,
+            "tri" => super::fdc::read_tri(path, ac)?,
+            _ => super::read_json(path, FORMAT)?,
+        };
+        op.verify(path, ac)
+    }
+
+    /// Checks a read operating point against `ac` (see [`OperatingPoint::load`]) and
+    /// recomputes its derivatives.
+    pub fn verify<A: Model<N, M>, const N: usize, const M: usize>(self, path: &Path, ac: &A) -> Result<Self, String> {
+        let op = self;
         let p = path.display();
         if op.version != VERSION {
             return Err(format!(

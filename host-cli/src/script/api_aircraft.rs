@@ -481,21 +481,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_get("residual", |op: &mut OpPoint| op.file.max_residual);
     e.register_get("iterations", |op: &mut OpPoint| op.file.iterations as i64);
     e.register_get("gamma", |op: &mut OpPoint| op.file.gamma);
-    e.register_fn("to_string", |op: &mut OpPoint| {
-        let xs: Vec<String> = op
-            .states
-            .iter()
-            .zip(&op.x)
-            .map(|(n, v)| format!("{n} = {v:.6}"))
-            .collect();
-        let us: Vec<String> = op
-            .controls
-            .iter()
-            .zip(&op.u)
-            .map(|(n, v)| format!("{n} = {v:.6}"))
-            .collect();
-        format!("{} operating point: {}; {}", op.aircraft, xs.join(", "), us.join(", "))
-    });
+    e.register_fn("to_string", |op: &mut OpPoint| op_text(op));
     let c = ctx.clone();
     e.register_fn("save", move |op: &mut OpPoint, file: &str| -> R<()> {
         lift(c.write_file(file, |p| write_json(p, &op.file)))
@@ -560,4 +546,25 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         }
         Ok(())
     });
+}
+
+/// `print(op)`: every state and control with its unit, and angles also in degrees, as
+/// `dasmat trim` prints them: `alpha = 0.144389 rad (8.2729 deg)`.
+pub fn op_text(op: &OpPoint) -> String {
+    fn one(name: &str, v: f64, unit: &str) -> String {
+        match unit {
+            "rad" => format!("{name} = {v:.6} rad ({:.4} deg)", v.to_degrees()),
+            "rad/s" => format!("{name} = {v:.6} rad/s ({:.4} deg/s)", v.to_degrees()),
+            "" | "-" => format!("{name} = {v:.6}"),
+            u => format!("{name} = {v:.6} {u}"),
+        }
+    }
+    let unit = |units: &[String], i: usize| units.get(i).cloned().unwrap_or_default();
+    let xs: Vec<String> = (0..op.states.len().min(op.x.len()))
+        .map(|i| one(&op.states[i], op.x[i], &unit(&op.file.states.units, i)))
+        .collect();
+    let us: Vec<String> = (0..op.controls.len().min(op.u.len()))
+        .map(|i| one(&op.controls[i], op.u[i], &unit(&op.file.inputs.units, i)))
+        .collect();
+    format!("{} operating point: {}; {}", op.aircraft, xs.join(", "), us.join(", "))
 }

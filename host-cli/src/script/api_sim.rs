@@ -229,7 +229,13 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
     if let Some(s) = rec.envelope.summary() {
         eprintln!("warning: {s}");
     }
-    Ok(ResultsH(Arc::new(rec), link_stats))
+    let rec = Arc::new(rec);
+    if let Ok(mut runs) = ctx.runs.lock() {
+        if let Some(runs) = runs.as_mut() {
+            runs.push(rec.clone());
+        }
+    }
+    Ok(ResultsH(rec, link_stats))
 }
 
 fn chain(v: &Dynamic, what: &str) -> R<Vec<BlockSpec>> {

@@ -14,6 +14,7 @@ mod api_batch;
 mod api_files;
 mod api_flightgear;
 mod api_link;
+mod api_mat;
 mod api_mavlink;
 mod api_signals;
 mod api_sim;
@@ -45,6 +46,9 @@ pub struct Context {
     pub default_turbulence: Option<crate::sim::TurbulenceSpec>,
     /// Files the script wrote (each once its write succeeded), in order.
     pub written: std::sync::Mutex<Vec<PathBuf>>,
+    /// Every simulation's results, in order, when `dasmat run --mat` keeps them for its
+    /// MAT-file (None: not kept).
+    pub runs: std::sync::Mutex<Option<Vec<Arc<crate::sim::record::Recording>>>>,
 }
 
 impl Context {
@@ -162,6 +166,7 @@ pub fn engine(ctx: Arc<Context>, hash: String) -> Engine {
     api_mavlink::register(&mut e);
     api_flightgear::register(&mut e);
     api_batch::register(&mut e, ctx.clone(), hash);
+    api_mat::register(&mut e, ctx.clone());
     api_files::register(&mut e, ctx);
     e
 }

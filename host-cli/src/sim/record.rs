@@ -241,7 +241,7 @@ impl Recording {
         write_text(path, &self.to_csv())
     }
     /// An error when the samples were streamed to a file instead of kept.
-    fn in_memory(&self) -> Result<(), String> {
+    pub fn in_memory(&self) -> Result<(), String> {
         match &self.streamed {
             Some(f) => Err(format!(
                 "this run's samples were streamed to {} (sim.record_to) and are not kept in memory: that file is the CSV",
