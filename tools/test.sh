@@ -4,7 +4,7 @@
 #
 # Needs: a Rust toolchain from rustup and Python 3 with venv. Installs: the thumbv7em-none-eabihf
 # target and llvm-tools (rustup); qemu-system-arm and socat (apt-get, when run as root); a Python
-# virtual environment target/interop-venv with pymavlink, pyserial and flightgear-python (pip),
+# virtual environment target/interop-venv with pymavlink, pyserial, flightgear-python, numpy and scipy (pip),
 # the real protocol clients of the interop tests. Tests that need a program that could not be
 # installed skip with a printed reason; under CI (CI=true) they fail instead.
 set -euo pipefail
@@ -37,11 +37,11 @@ fi
 command -v qemu-system-arm >/dev/null 2>&1 && qemu-system-arm --version | head -n 1
 command -v socat >/dev/null 2>&1 && socat -V | sed -n 2p
 
-step "Python clients: target/interop-venv (pymavlink, pyserial, flightgear-python)"
+step "Python clients: target/interop-venv (pymavlink, pyserial, flightgear-python, scipy, numpy)"
 venv=target/interop-venv
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import pymavlink, serial, flightgear_python" 2>/dev/null; then
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import pymavlink, serial, flightgear_python, scipy, numpy" 2>/dev/null; then
     if command -v python3 >/dev/null 2>&1 && python3 -m venv "$venv"; then
-        "$venv/bin/pip" install -q pymavlink==2.4.50 pyserial==3.5 flightgear-python==2.1.0 \
+        "$venv/bin/pip" install -q pymavlink==2.4.50 pyserial==3.5 flightgear-python==2.1.0 numpy==2.4.6 scipy==1.17.1 \
             || echo "pip could not install the clients: the interop tests will skip (or fail under CI)"
     else
         echo "python3 with venv not found: the interop tests will skip (or fail under CI)"

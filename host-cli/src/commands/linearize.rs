@@ -74,7 +74,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         // The file names its aircraft (and the definition file of one loaded from a file).
         Some(path) => match crate::files::extension(path).as_str() {
             // FDC's files hold the Beaver (or the aircraft given with --aircraft).
-            "tri" => a.condition.aircraft.clone(),
+            "tri" | "lin" => a.condition.aircraft.clone(),
             "mat" => crate::files::mat::layout::text_or(
                 &crate::files::mat::read(path)?,
                 "aircraft",

@@ -159,6 +159,11 @@ impl LinearModelFile {
         let l: Self = match super::extension(path).as_str() {
             "mat" => super::mat::layout::linear_model_from(&super::mat::read(path)?, &shown)?,
             "lin" => super::fdc::read_lin(path)?,
+            "tri" => {
+                return Err(format!(
+                    "{shown}: an FDC .tri file is an operating point, not a linear model: linearize about it with `dasmat linearize --from {shown}`"
+                ))
+            }
             _ => super::read_json(path, FORMAT)?,
         };
         l.verify(path)

@@ -91,6 +91,11 @@ impl OperatingPoint {
         let op: Self = match super::extension(path).as_str() {
             "mat" => super::mat::layout::operating_point_from(&super::mat::read(path)?, &shown)?,
             "tri" => super::fdc::read_tri(path, ac)?,
+            "lin" => {
+                return Err(format!(
+                    "{shown}: an FDC .lin file is a linear model, not an operating point (`dasmat modes {shown}` shows its modes)"
+                ))
+            }
             _ => super::read_json(path, FORMAT)?,
         };
         op.verify(path, ac)
