@@ -464,3 +464,37 @@ fn bad_mat_files_and_flags_are_refused_clearly() {
         assert!(!err.contains("panicked"), "prefix {n}: {err}");
     }
 }
+
+/// CSV tables as MATLAB (`writetable`, on Windows: CRLF, a byte-order mark) and pandas write
+/// them, quoted headers with units: `table_csv` reads them (the `csv` crate); a run's CSV
+/// keeps its `name [unit]` header; a ragged or non-numeric table is refused with its line.
+#[test]
+fn csv_tables_as_matlab_and_pandas_write_them() {
+    let dir = scratch_dir("mat_csv_tables");
+    std::fs::write(
+        dir.join("elevator.csv"),
+        "\u{feff}\"t [s]\",\"deltae [rad]\",\"note, free text\"\r\n0,0,1\r\n1,0.01,2\r\n\r\n2,0.02,3\r\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("ragged.csv"), "t,u\n0,1\n1\n").unwrap();
+    std::fs::write(dir.join("text.csv"), "t,u\n0,1\n1,abc\n").unwrap();
+    std::fs::write(
+        dir.join("t.rhai"),
+        "let s = table_csv(\"elevator.csv\", \"t\", \"deltae\");\nprint(`v=${s.value(1.5)}`);\nlet ac = aircraft(\"beaver\");\nlet sim = simulation(ac, ac.trim(#{ tas: 45.0, altitude: 1828.8 }));\nsim.input(\"deltae\", s);\nsim.record([\"theta\"], 0.5);\nsim.run(1.0).write_csv(\"run.csv\");\nif ARGS.len() > 0 { table_csv(ARGS[0], \"t\", \"u\"); }\n",
+    )
+    .unwrap();
+    let out = dasmat_ok(&dir, &["run", "t.rhai", "--quiet", "--out", dir.to_str().unwrap()]);
+    assert!(out.contains("v=0.015"), "{out}");
+    let text = std::fs::read_to_string(dir.join("run.csv")).unwrap();
+    assert_eq!(text.lines().next(), Some("t [s],theta [rad]"));
+    for (file, says) in [
+        ("ragged.csv", "ragged.csv: line 3: 1 fields, the header has 2"),
+        ("text.csv", "text.csv:3: `abc` in column `u` is not a number"),
+    ] {
+        let (ok, _, err) = run_dasmat(
+            &dir,
+            &["run", "t.rhai", "--quiet", "--out", dir.to_str().unwrap(), "--", file],
+        );
+        assert!(!ok && err.contains(says), "{file}: expected `{says}` in {err}");
+    }
+}

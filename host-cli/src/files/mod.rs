@@ -1,6 +1,7 @@
 //! Files the host reads and writes: operating points (trims) and linear models, as JSON with a
 //! documented schema (`docs/file-formats.md`), linear models also as CSV matrices.
 
+pub mod csv_table;
 pub mod fdc;
 pub mod linear_model;
 pub mod mat;
@@ -82,10 +83,10 @@ pub fn write_csv(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create folder {}: {e}", dir.display()))?;
     }
-    let mut text = header.join(",");
+    let mut text = csv_table::line(header);
     text.push('\n');
     for r in rows {
-        text.push_str(&r.join(","));
+        text.push_str(&csv_table::line(r));
         text.push('\n');
     }
     write_atomic(path, text.as_bytes()).map_err(|e| format!("cannot write {}: {e}", path.display()))

@@ -41,36 +41,6 @@ fn panels(v: &Dynamic) -> R<Vec<Panel>> {
         .collect()
 }
 
-fn csv_columns(text: &str, file: &str) -> R<(Vec<String>, Vec<Vec<f64>>)> {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines
-        .next()
-        .ok_or(format!("{file}: empty"))?
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let mut cols = vec![vec![]; header.len()];
-    for (n, l) in lines.enumerate() {
-        let f: Vec<&str> = l.split(',').collect();
-        if f.len() != header.len() {
-            return fail(format!(
-                "{file}:{}: {} fields, the header has {}",
-                n + 2,
-                f.len(),
-                header.len()
-            ));
-        }
-        for (c, x) in f.iter().enumerate() {
-            cols[c].push(
-                x.trim()
-                    .parse::<f64>()
-                    .map_err(|_| format!("{file}:{}: `{}` is not a number", n + 2, x.trim()))?,
-            );
-        }
-    }
-    Ok((header, cols))
-}
-
 /// Registers the file API.
 pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     let c = ctx.clone();
@@ -98,7 +68,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         if cols.iter().any(|c| c.len() != len) {
             return fail("write_csv: all columns must have the same length");
         }
-        let mut s = names.join(",") + "\n";
+        let mut s = crate::files::csv_table::line(&names) + "\n";
         for k in 0..len {
             s.push_str(&cols.iter().map(|c| format!("{:?}", c[k])).collect::<Vec<_>>().join(","));
             s.push('\n');
@@ -137,8 +107,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         "table_csv",
         move |file: &str, tcol: &str, ucol: &str| -> R<HostSignal> {
             let path = lift(c.input_path(file))?;
-            let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            let (header, cols) = csv_columns(&text, file)?;
+            let (header, cols) = lift(crate::files::csv_table::read_columns(&path, file))?;
             let find = |n: &str| {
                 header
                     .iter()

@@ -126,10 +126,7 @@ impl CsvStream {
         }
         let partial = crate::files::partial_path(path);
         let file = std::fs::File::create(&partial).map_err(|e| format!("cannot create {}: {e}", partial.display()))?;
-        let mut buf = String::from("t [s]");
-        for (n, u) in names.iter().zip(units) {
-            buf.push_str(&format!(",{n} [{u}]"));
-        }
+        let mut buf = csv_header(names, units);
         buf.push('\n');
         let mut s = Self {
             file,
@@ -221,10 +218,7 @@ impl Recording {
     }
     /// CSV text: header `t [s],name [unit],…`, full-precision numbers.
     pub fn to_csv(&self) -> String {
-        let mut s = String::from("t [s]");
-        for (n, u) in self.names.iter().zip(&self.units) {
-            s.push_str(&format!(",{n} [{u}]"));
-        }
+        let mut s = csv_header(&self.names, &self.units);
         s.push('\n');
         for k in 0..self.time.len() {
             s.push_str(&format!("{:?}", self.time[k]));
@@ -275,4 +269,13 @@ impl Drop for CsvStream {
             let _ = self.file.write_all(self.buf.as_bytes());
         }
     }
+}
+
+/// The header line of a recording's CSV: `t [s],name [unit],…`, a name quoted only where it
+/// must be (a comma or a quote in it).
+pub fn csv_header(names: &[String], units: &[String]) -> String {
+    let fields: Vec<String> = std::iter::once("t [s]".to_string())
+        .chain(names.iter().zip(units).map(|(n, u)| format!("{n} [{u}]")))
+        .collect();
+    crate::files::csv_table::line(&fields)
 }
