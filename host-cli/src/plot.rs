@@ -14,6 +14,41 @@ pub struct Panel {
     pub signals: Vec<String>,
     /// Label of the y axis (default: the names and units).
     pub label: Option<String>,
+    /// Display unit (`unit: "deg"` in a script): angles in rad, rates in rad/s and rad/s² are
+    /// drawn in deg, deg/s, deg/s²; other signals in their own unit. None: the plot's unit.
+    pub unit: Option<DisplayUnit>,
+}
+
+/// The unit a panel draws its angles in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DisplayUnit {
+    /// The signals' own units (SI, rad).
+    Native,
+    /// Angles and angular rates in degrees.
+    Degrees,
+}
+
+impl DisplayUnit {
+    /// Parses `"deg"` or `"rad"` (the signals' own units).
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "deg" => Ok(Self::Degrees),
+            "rad" | "si" => Ok(Self::Native),
+            o => Err(format!(
+                "plot: unit `{o}`: give \"deg\" (angles in degrees) or \"rad\" (the signals' own units)"
+            )),
+        }
+    }
+    /// The scale factor and the unit shown for a signal of unit `unit`: deg for rad, deg/s for
+    /// rad/s, deg/s^2 for rad/s^2; 1 and the unit itself otherwise.
+    pub fn convert(self, unit: &str) -> (f64, String) {
+        match (self, unit.strip_prefix("rad")) {
+            (Self::Degrees, Some(rest)) if rest.is_empty() || rest.starts_with('/') => {
+                (180.0 / std::f64::consts::PI, format!("deg{rest}"))
+            }
+            _ => (1.0, unit.to_string()),
+        }
+    }
 }
 
 /// A figure.
@@ -25,6 +60,8 @@ pub struct PlotSpec {
     pub panels: Vec<Panel>,
     /// Size in pixels.
     pub size: (u32, u32),
+    /// The display unit of panels that give none.
+    pub unit: DisplayUnit,
 }
 
 static FONT: Once = Once::new();
@@ -118,7 +155,8 @@ where
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
     let areas = root.split_evenly((spec.panels.len(), 1));
     for (k, (area, panel)) in areas.iter().zip(&spec.panels).enumerate() {
-        let series: Vec<(&str, &[f64], &str)> = panel
+        let shown = panel.unit.unwrap_or(spec.unit);
+        let series: Vec<(&str, Vec<f64>, String)> = panel
             .signals
             .iter()
             .map(|s| {
@@ -127,7 +165,9 @@ where
                 } else {
                     rec.column(s).map(|c| rec.units[c].as_str()).unwrap_or("")
                 };
-                (s.as_str(), rec.get(s).unwrap_or(&[]), unit)
+                let (k, unit) = shown.convert(unit);
+                let v = rec.get(s).unwrap_or(&[]).iter().map(|x| x * k).collect();
+                (s.as_str(), v, unit)
             })
             .collect();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -146,7 +186,7 @@ where
             0.5 * lo.abs().max(1e-3)
         };
         let (lo, hi) = (lo - pad, hi + pad);
-        let units: Vec<&str> = series.iter().map(|s| s.2).collect();
+        let units: Vec<&str> = series.iter().map(|s| s.2.as_str()).collect();
         let label = panel.label.clone().unwrap_or_else(|| {
             if units.iter().all(|u| *u == units[0]) {
                 format!("{} [{}]", panel.signals.join(", "), units[0])

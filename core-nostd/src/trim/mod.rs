@@ -67,6 +67,10 @@ pub enum Turn<S> {
     Rate(S),
     /// Turn radius of the horizontal path (m), positive to the right.
     Radius(S),
+    /// Bank angle φ (rad), positive right wing down: the turn rate is solved for, so that a
+    /// coordinated turn asked at 30° flies at exactly φ = 30° (the rate g·tan φ / V is only the
+    /// start of the solution: with sideslip, pitch and climb it differs).
+    Bank(S),
 }
 
 /// The axis of a steady roll.
@@ -341,15 +345,17 @@ where
             let ok = match turn {
                 Turn::Rate(w) => w.is_finite(),
                 Turn::Radius(r) => r.is_finite() && r.abs() > S::ZERO,
+                Turn::Bank(b) => b.is_finite() && b.abs() < S::c(1.5),
             };
             if !ok || sideslip.is_some_and(|b| !(b.abs() < S::c(1.5))) {
                 return Err(TrimError::BadRequest(
-                    "turn rate/radius must be finite (radius non-zero), sideslip within ±86 deg",
+                    "turn rate/radius must be finite (radius non-zero), bank and sideslip within ±86 deg",
                 ));
             }
         }
 
-        // Unknowns: α, [β], [φ], δe, δa, δr, power-or-γ, engine states.
+        // Unknowns: α, [β], [φ, or ψ̇ when the bank angle is given], δe, δa, δr,
+        // power-or-γ, engine states.
         let engines = N - RIGID_BODY_STATES;
         let mut n = 1;
         let beta = if matches!(req.kind, TrimKind::Turn { sideslip: Some(_), .. }) {
@@ -393,11 +399,13 @@ where
                 .map_or(S::ZERO, |c| (c.max - c.min).max(S::c(1e-3)))
         };
         if let (Some(i), TrimKind::Turn { turn, .. }) = (phi, req.kind) {
-            let w = match turn {
-                Turn::Rate(w) => w,
-                Turn::Radius(r) => v / r,
+            let start = match turn {
+                Turn::Rate(w) => (w * v / atm.gravity).atan(),
+                Turn::Radius(r) => (v / r * v / atm.gravity).atan(),
+                // The slot holds the turn rate: start from the level coordinated turn's.
+                Turn::Bank(b) => atm.gravity * b.tan() / v,
             };
-            set(&mut z, i, (w * v / atm.gravity).atan());
+            set(&mut z, i, start);
         }
         set(&mut z, first_control, ctl(tc.elevator));
         set(&mut z, first_control + 1, ctl(tc.aileron));
@@ -424,7 +432,12 @@ where
                 (None, TrimKind::Turn { sideslip: Some(b), .. }) => b,
                 _ => S::ZERO,
             };
-            let phi = layout.phi.map(zk).unwrap_or(S::ZERO);
+            let phi = match req.kind {
+                TrimKind::Turn {
+                    turn: Turn::Bank(b), ..
+                } => b,
+                _ => layout.phi.map(zk).unwrap_or(S::ZERO),
+            };
             let mut u = req.controls;
             set(&mut u, tc.elevator, zk(first_control));
             set(&mut u, tc.aileron, zk(first_control + 1));
@@ -448,6 +461,9 @@ where
                 TrimKind::Turn {
                     turn: Turn::Radius(r), ..
                 } => v * gamma.cos() / r,
+                TrimKind::Turn {
+                    turn: Turn::Bank(_), ..
+                } => layout.phi.map(zk).unwrap_or(S::ZERO),
                 _ => S::ZERO,
             };
             let (p, q, r) = match req.kind {

@@ -1,47 +1,64 @@
-//! `dasmat modes`: the modes of a saved linear model.
+//! `dasmat modes`: the modes of a saved linear model, of a subset of its states, and of its
+//! decoupled models.
 
-use crate::files::linear_model::LinearModelFile;
-use dasmat_core::modes::analyse;
+use crate::files::linear_model::{LinearModelFile, ModeRecord};
+use crate::files::mode_subset::{modes_of_subset, parse_states, LATERAL, LONGITUDINAL};
 use std::path::PathBuf;
 
 /// Flags of `dasmat modes`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// A linear-model file written by `dasmat linearize --out`.
+    /// A linear-model file: JSON from `dasmat linearize --out`, a `.mat` from `--mat`, or
+    /// FDC 1.3's `.lin`.
     file: PathBuf,
+    /// The modes of these states only (comma-separated names, or `fdc8` for FDC's 8 states
+    /// without psi, xe, ye, H, as FDC's Aac_s). By default the modes come from every state,
+    /// the positions (and psi in still air) taken out as pure integrators and H kept.
+    #[arg(long, value_name = "NAMES")]
+    states: Option<String>,
+    /// Also print the modes of the decoupled longitudinal (V, alpha, theta, q, H, xe) and
+    /// lateral (beta, phi, p, r, psi, ye) models.
+    #[arg(long)]
+    decoupled: bool,
 }
 
 /// Loads the file, recomputes the eigen-decomposition of its A and prints the modes.
 pub fn run(a: &Args) -> Result<(), String> {
     let lin = LinearModelFile::load(&a.file)?;
-    println!("Modes of {} ({})", a.file.display(), lin.aircraft);
-    match lin.a.len() {
-        12 => print_modes::<12>(&lin, a),
-        13 => print_modes::<13>(&lin, a),
-        n => Err(format!(
-            "{}: A is {n}×{n}; modes are analysed for 12- and 13-state models",
-            a.file.display()
-        )),
+    let shown = a.file.display();
+    println!(
+        "Modes of {shown} ({}), all {} states",
+        lin.aircraft,
+        lin.states.names.len()
+    );
+    print_modes(&lin.modes);
+    let subset =
+        |names: Vec<String>| modes_of_subset(&lin.a, &lin.states.names, &names).map_err(|e| format!("{shown}: {e}"));
+    if let Some(spec) = &a.states {
+        let names = parse_states(spec);
+        println!("Modes of the states {}", names.join(", "));
+        print_modes(&subset(names)?);
     }
+    if a.decoupled {
+        for (what, names) in [("longitudinal", &LONGITUDINAL[..]), ("lateral", &LATERAL[..])] {
+            println!("Modes of the decoupled {what} model ({})", names.join(", "));
+            print_modes(&subset(names.iter().map(|s| s.to_string()).collect())?);
+        }
+    }
+    Ok(())
 }
 
-fn print_modes<const N: usize>(lin: &LinearModelFile, a: &Args) -> Result<(), String> {
-    let m: [[f64; N]; N] = core::array::from_fn(|i| core::array::from_fn(|j| lin.a[i][j]));
-    let modes = analyse(&m).map_err(|e| format!("{}: eigenvalues failed: {e:?}", a.file.display()))?;
-    for m in modes.iter() {
-        let p = m.period.map(|p| format!(", period {p:.3} s")).unwrap_or_default();
+/// One line per mode.
+pub fn print_modes(modes: &[ModeRecord]) {
+    for m in modes {
+        let p = m.period_s.map(|p| format!(", period {p:.3} s")).unwrap_or_default();
         let t = m
-            .time_constant
+            .time_constant_s
             .map(|t| format!(", time constant {t:.3} s"))
             .unwrap_or_default();
         println!(
             "  {:<28} lambda = {:.5} {:+.5}i, wn {:.4} rad/s, zeta {:.4}{p}{t}",
-            m.kind.name(),
-            m.eigenvalue.re,
-            m.eigenvalue.im,
-            m.natural_frequency,
-            m.damping
+            m.kind, m.eigenvalue[0], m.eigenvalue[1], m.natural_frequency_rad_s, m.damping
         );
     }
-    Ok(())
 }

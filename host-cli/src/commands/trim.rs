@@ -47,6 +47,10 @@ pub struct Condition {
     /// Steady turn with this radius (m, positive right).
     #[arg(long, value_name = "M", conflicts_with_all = ["pitch_rate_deg_s", "roll_rate_deg_s"])]
     pub turn_radius_m: Option<f64>,
+    /// Steady turn at this bank angle (deg, positive right wing down): the turn rate is
+    /// solved for, so the turn flies at exactly this bank.
+    #[arg(long, value_name = "DEG", conflicts_with_all = ["turn_rate_deg_s", "turn_radius_m", "pitch_rate_deg_s", "roll_rate_deg_s"])]
+    pub bank_deg: Option<f64>,
     /// In a turn: fly at this sideslip (deg) instead of coordinated.
     #[arg(long, value_name = "DEG")]
     pub sideslip_deg: Option<f64>,
@@ -163,7 +167,12 @@ impl Condition {
             (None, g) => FlightPath::Gamma(g.unwrap_or(0.0).to_radians()),
         };
         let sideslip = self.sideslip_deg.map(f64::to_radians);
-        req.kind = if let Some(w) = self.turn_rate_deg_s {
+        req.kind = if let Some(b) = self.bank_deg {
+            TrimKind::Turn {
+                turn: Turn::Bank(b.to_radians()),
+                sideslip,
+            }
+        } else if let Some(w) = self.turn_rate_deg_s {
             TrimKind::Turn {
                 turn: Turn::Rate(w.to_radians()),
                 sideslip,
@@ -188,7 +197,9 @@ impl Condition {
             TrimKind::WingsLevel
         };
         if sideslip.is_some() && !matches!(req.kind, TrimKind::Turn { .. }) {
-            return Err("--sideslip-deg applies to turns only (with --turn-rate-deg-s or --turn-radius-m)".into());
+            return Err(
+                "--sideslip-deg applies to turns only (with --bank-deg, --turn-rate-deg-s or --turn-radius-m)".into(),
+            );
         }
         Ok(req)
     }
@@ -213,6 +224,7 @@ pub fn describe<const M: usize>(req: &TrimRequest<f64, M>) -> String {
             match turn {
                 Turn::Rate(w) => format!("rate {:.3} deg/s", w.to_degrees()),
                 Turn::Radius(r) => format!("radius {r} m"),
+                Turn::Bank(b) => format!("bank {:.3} deg", b.to_degrees()),
             },
             sideslip
                 .map(|b| format!("sideslip {:.3} deg", b.to_degrees()))

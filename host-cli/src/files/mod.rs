@@ -5,6 +5,7 @@ pub mod csv_table;
 pub mod fdc;
 pub mod linear_model;
 pub mod mat;
+pub mod mode_subset;
 pub mod operating_point;
 
 use std::io::Write;

@@ -59,7 +59,7 @@ pub fn signal_id(name: &str) -> Result<SignalId, String> {
 }
 
 fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map) -> R<TrimRequest<f64, M>> {
-    const KEYS: [&str; 16] = [
+    const KEYS: [&str; 17] = [
         "tas",
         "eas",
         "cas",
@@ -70,6 +70,7 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
         "power",
         "turn_rate",
         "turn_radius",
+        "bank",
         "sideslip",
         "pitch_rate",
         "roll_rate",
@@ -115,38 +116,47 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
         (g, None) => FlightPath::Gamma(g.unwrap_or(0.0)),
     };
     let sideslip = num_opt(m, "sideslip", w)?;
-    req.kind = match (
-        num_opt(m, "turn_rate", w)?,
-        num_opt(m, "turn_radius", w)?,
-        num_opt(m, "pitch_rate", w)?,
-        num_opt(m, "roll_rate", w)?,
-    ) {
-        (None, None, None, None) => TrimKind::WingsLevel,
-        (Some(r), None, None, None) => TrimKind::Turn {
-            turn: Turn::Rate(r),
-            sideslip,
-        },
-        (None, Some(r), None, None) => TrimKind::Turn {
-            turn: Turn::Radius(r),
-            sideslip,
-        },
-        (None, None, Some(q), None) => TrimKind::PullUp { q },
-        (None, None, None, Some(p)) => {
-            let axis = match str_opt(m, "roll_axis", w)?.as_deref() {
-                None | Some("stability") => RollAxis::Stability,
-                Some("body") => RollAxis::Body,
-                Some(o) => {
-                    return fail(format!(
-                        "trim: roll_axis must be \"stability\" or \"body\", got \"{o}\""
-                    ))
-                }
-            };
-            TrimKind::Roll { p, axis }
-        }
-        _ => return fail("trim: give at most one of turn_rate, turn_radius, pitch_rate, roll_rate"),
-    };
+    let bank = num_opt(m, "bank", w)?;
+    req.kind =
+        match (
+            num_opt(m, "turn_rate", w)?,
+            num_opt(m, "turn_radius", w)?,
+            num_opt(m, "pitch_rate", w)?,
+            num_opt(m, "roll_rate", w)?,
+        ) {
+            (None, None, None, None) if bank.is_some() => TrimKind::Turn {
+                turn: Turn::Bank(bank.unwrap_or(0.0)),
+                sideslip,
+            },
+            _ if bank.is_some() => return fail(
+                "trim: give the turn by one of bank, turn_rate, turn_radius (and no pitch_rate or roll_rate with it)",
+            ),
+            (None, None, None, None) => TrimKind::WingsLevel,
+            (Some(r), None, None, None) => TrimKind::Turn {
+                turn: Turn::Rate(r),
+                sideslip,
+            },
+            (None, Some(r), None, None) => TrimKind::Turn {
+                turn: Turn::Radius(r),
+                sideslip,
+            },
+            (None, None, Some(q), None) => TrimKind::PullUp { q },
+            (None, None, None, Some(p)) => {
+                let axis = match str_opt(m, "roll_axis", w)?.as_deref() {
+                    None | Some("stability") => RollAxis::Stability,
+                    Some("body") => RollAxis::Body,
+                    Some(o) => {
+                        return fail(format!(
+                            "trim: roll_axis must be \"stability\" or \"body\", got \"{o}\""
+                        ))
+                    }
+                };
+                TrimKind::Roll { p, axis }
+            }
+            _ => return fail("trim: give at most one of turn_rate, turn_radius, pitch_rate, roll_rate"),
+        };
     if sideslip.is_some() && !matches!(req.kind, TrimKind::Turn { .. }) {
-        return fail("trim: sideslip applies to turns (with turn_rate or turn_radius)");
+        return fail("trim: sideslip applies to turns (with bank, turn_rate or turn_radius)");
     }
     if let Some(v) = field(m, "allow_outside_envelope") {
         req.allow_outside_envelope = v
@@ -496,8 +506,20 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_get("states", move |l: &mut LinModel| names(&l.0.states.names));
     e.register_get("inputs", move |l: &mut LinModel| names(&l.0.inputs.names));
     e.register_get("outputs", move |l: &mut LinModel| names(&l.0.outputs.names));
-    e.register_fn("modes", |l: &mut LinModel| -> Array {
-        l.0.modes
+    e.register_fn("modes", |l: &mut LinModel| -> Array { mode_maps(&l.0.modes) });
+    e.register_fn("modes", |l: &mut LinModel, states: Dynamic| -> R<Array> {
+        let names = match states.read_lock::<rhai::ImmutableString>() {
+            Some(s) => crate::files::mode_subset::parse_states(s.as_str()),
+            None => strings(&states, "modes: states")?,
+        };
+        let m = lift(
+            crate::files::mode_subset::modes_of_subset(&l.0.a, &l.0.states.names, &names)
+                .map_err(|e| format!("modes: {e}")),
+        )?;
+        Ok(mode_maps(&m))
+    });
+    fn mode_maps(modes: &[crate::files::linear_model::ModeRecord]) -> Array {
+        modes
             .iter()
             .map(|m| {
                 let mut d = Map::new();
@@ -514,7 +536,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
                 Dynamic::from_map(d)
             })
             .collect()
-    });
+    }
     e.register_fn("print_modes", |l: &mut LinModel| {
         println!(
             "{:<28} {:>22} {:>10} {:>8} {:>10} {:>10}",

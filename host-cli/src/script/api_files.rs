@@ -9,7 +9,7 @@ use crate::dispatch;
 use crate::files::linear_model::LinearModelFile;
 use crate::files::operating_point::OperatingPoint;
 use crate::model::Model;
-use crate::plot::{plot, Panel, PlotSpec};
+use crate::plot::{plot, DisplayUnit, Panel, PlotSpec};
 use crate::sim::record::write_text;
 use crate::sim::signal::HostSignal;
 use rhai::{Array, Dynamic, Engine, Map};
@@ -23,7 +23,7 @@ fn panels(v: &Dynamic) -> R<Vec<Panel>> {
         .enumerate()
         .map(|(i, p)| {
             if let Some(m) = p.read_lock::<Map>() {
-                only_keys(&m, &["signals", "label"], "plot panel")?;
+                only_keys(&m, &["signals", "label", "unit"], "plot panel")?;
                 let signals = strings(
                     field(&m, "signals").ok_or("plot: a panel map needs `signals`")?,
                     &format!("panels[{i}].signals"),
@@ -31,11 +31,15 @@ fn panels(v: &Dynamic) -> R<Vec<Panel>> {
                 return Ok(Panel {
                     signals,
                     label: str_opt(&m, "label", "plot panel")?,
+                    unit: str_opt(&m, "unit", "plot panel")?
+                        .map(|u| DisplayUnit::parse(&u))
+                        .transpose()?,
                 });
             }
             Ok(Panel {
                 signals: strings(p, &format!("panels[{i}]"))?,
                 label: None,
+                unit: None,
             })
         })
         .collect()
@@ -45,7 +49,7 @@ fn panels(v: &Dynamic) -> R<Vec<Panel>> {
 pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     let c = ctx.clone();
     e.register_fn("plot", move |r: ResultsH, m: Map| -> R<()> {
-        only_keys(&m, &["file", "title", "panels", "width", "height"], "plot")?;
+        only_keys(&m, &["file", "title", "panels", "width", "height", "unit"], "plot")?;
         let file = str_opt(&m, "file", "plot")?.ok_or("plot: give the file, e.g. file: \"response.png\" (or .svg)")?;
         let spec = PlotSpec {
             title: str_opt(&m, "title", "plot")?.unwrap_or_default(),
@@ -54,6 +58,10 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
                 num_or(&m, "width", 1000.0, "plot")? as u32,
                 num_or(&m, "height", 260.0 * 3.0, "plot")? as u32,
             ),
+            unit: match str_opt(&m, "unit", "plot")? {
+                Some(u) => DisplayUnit::parse(&u)?,
+                None => DisplayUnit::Native,
+            },
         };
         lift(c.write_file(&file, |p| plot(&r.0, &spec, p)))
     });
