@@ -66,7 +66,19 @@ fn every_signal_is_computed_at_a_flight_condition() {
         "psi",
         "loc_offset",
         "loc_dev",
-        "thrust",
+        // The Beaver has no gust terms: their part is zero (and there is no gust here).
+        "CXg",
+        "CYg",
+        "CZg",
+        "Clg",
+        "Cmg",
+        "Cng",
+        "Xg",
+        "Yg",
+        "Zg",
+        "Lg",
+        "Mg",
+        "Ng",
     ];
     println!("zero here: {zeros:?}");
     for z in &zeros {

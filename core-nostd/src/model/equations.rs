@@ -35,6 +35,10 @@ pub struct Evaluation<S, const N: usize> {
     pub aero_force: Vec3<S>,
     /// Aerodynamic moment about the c.g. (N m), body axes.
     pub aero_moment: Vec3<S>,
+    /// The gust terms' part of the aerodynamic force (N, body axes): zero in calm air.
+    pub gust_force: Vec3<S>,
+    /// The gust terms' part of the aerodynamic moment about the c.g. (N m, body axes).
+    pub gust_moment: Vec3<S>,
     /// Propulsion output; its force and moment include its coefficient increments.
     pub propulsion: PropulsionOutput<S>,
     /// Gravity force (N), body axes.
@@ -200,6 +204,38 @@ where
         };
         let arm = datum_to_body_offset(self.aerodynamics.reference_point(), mass.cg);
         let (fa0, ma0) = dimensional(&base, qs, geo.span, geo.chord, &to_body, arm);
+        // The gust terms' part (DASMAT's gust coefficients and forces): the base coefficients
+        // less those without the gust inputs, evaluated only while a gust acts.
+        let gusty = [
+            aero_in.u_gust,
+            aero_in.alpha_gust,
+            aero_in.beta_gust,
+            aero_in.u_gust_asym,
+            aero_in.alpha_gust_asym,
+        ]
+        .iter()
+        .any(|g| *g != S::ZERO);
+        let (gust_force, gust_moment) = if gusty {
+            let calm = AeroInput {
+                u_gust: S::ZERO,
+                alpha_gust: S::ZERO,
+                beta_gust: S::ZERO,
+                u_gust_asym: S::ZERO,
+                alpha_gust_asym: S::ZERO,
+                ..aero_in
+            };
+            let (f, m) = dimensional(
+                &self.aerodynamics.coefficients(&calm, u).base,
+                qs,
+                geo.span,
+                geo.chord,
+                &to_body,
+                arm,
+            );
+            (fa0 - f, ma0 - m)
+        } else {
+            (Vec3::ZERO, Vec3::ZERO)
+        };
         // Per unit α̇ and β̇ (rad/s): the coefficients multiply α̇ c̄/V and β̇ b/(2V).
         let (fad, mad) = dimensional(&alpha_dot, qs * c_v, geo.span, geo.chord, &to_body, arm);
         let (fbd, mbd) = dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm);
@@ -308,6 +344,8 @@ where
             aero_coefficients,
             aero_force,
             aero_moment,
+            gust_force,
+            gust_moment,
             propulsion,
             gravity_force,
             wind_force,

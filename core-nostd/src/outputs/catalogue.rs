@@ -52,6 +52,10 @@ pub enum Group {
     Mass,
     /// Validity flags.
     Flags,
+    /// The gust terms' part of the aerodynamic coefficients (DASMAT's y14).
+    GustCoefficients,
+    /// The gust terms' part of the aerodynamic forces and moments (DASMAT's y15).
+    GustForces,
 }
 
 impl Group {
@@ -82,6 +86,8 @@ impl Group {
             Self::Attitude => "attitude",
             Self::Mass => "mass",
             Self::Flags => "flags",
+            Self::GustCoefficients => "gust_coefficients",
+            Self::GustForces => "gust_forces",
         }
     }
 }
@@ -272,7 +278,7 @@ catalogue! {
         Mp: "Mp", "N m", "propulsion pitching moment about the c.g.";
         Np: "Np", "N m", "propulsion yawing moment about the c.g.";
         Power: "P", "W", "engine shaft power";
-        Thrust: "thrust", "N", "thrust along the engine axes (where modelled as a force)";
+        Thrust: "thrust", "N", "thrust along the engine axes; for propulsion given as coefficients (the Beaver's dpt polynomials), the equivalent thrust: the propulsive force along body x, Xp = qdyn S CXp";
         ThrustCoef: "dpt", "-", "thrust coefficient (Beaver: propeller pressure jump)";
     }
     Gravity {
@@ -337,6 +343,22 @@ catalogue! {
     }
     Flags {
         Envelope: "envelope", "-", "envelope flags: 1 V low, 2 V high, 4 alpha, 8 beta, 16 altitude, 32 controls, 64 tables";
+    }
+    GustCoefficients {
+        CXg: "CXg", "-", "gust part of the aerodynamic force coefficient, body x (the terms in ug/V, alpha_g, beta_g and the asymmetric gusts)";
+        CYg: "CYg", "-", "gust part of the aerodynamic force coefficient, body y";
+        CZg: "CZg", "-", "gust part of the aerodynamic force coefficient, body z";
+        Clg: "Clg", "-", "gust part of the rolling-moment coefficient, body axes, c.g.";
+        Cmg: "Cmg", "-", "gust part of the pitching-moment coefficient, c.g.";
+        Cng: "Cng", "-", "gust part of the yawing-moment coefficient, body axes, c.g.";
+    }
+    GustForces {
+        Xg: "Xg", "N", "gust part of the aerodynamic force, body x";
+        Yg: "Yg", "N", "gust part of the aerodynamic force, body y";
+        Zg: "Zg", "N", "gust part of the aerodynamic force, body z";
+        Lg: "Lg", "N m", "gust part of the aerodynamic rolling moment about the c.g.";
+        Mg: "Mg", "N m", "gust part of the aerodynamic pitching moment about the c.g.";
+        Ng: "Ng", "N m", "gust part of the aerodynamic yawing moment about the c.g.";
     }
 }
 

@@ -228,6 +228,22 @@ where
         o.set(Id::ClS, ms.x / (qs * geo.span));
         o.set(Id::CnS, ms.z / (qs * geo.span));
         o.set(Id::LiftDrag, if cd != S::ZERO { cl / cd } else { S::ZERO });
+        for (id, v) in [
+            (Id::Xg, e.gust_force.x),
+            (Id::Yg, e.gust_force.y),
+            (Id::Zg, e.gust_force.z),
+            (Id::Lg, e.gust_moment.x),
+            (Id::Mg, e.gust_moment.y),
+            (Id::Ng, e.gust_moment.z),
+            (Id::CXg, e.gust_force.x / qs),
+            (Id::CYg, e.gust_force.y / qs),
+            (Id::CZg, e.gust_force.z / qs),
+            (Id::Clg, e.gust_moment.x / (qs * geo.span)),
+            (Id::Cmg, e.gust_moment.y / (qs * geo.chord)),
+            (Id::Cng, e.gust_moment.z / (qs * geo.span)),
+        ] {
+            o.set(id, v);
+        }
         o.set(Id::Xa, e.aero_force.x);
         o.set(Id::Ya, e.aero_force.y);
         o.set(Id::Za, e.aero_force.z);
@@ -250,7 +266,17 @@ where
         o.set(Id::Mp, pr.moment.y);
         o.set(Id::Np, pr.moment.z);
         o.set(Id::Power, pr.power);
-        o.set(Id::Thrust, pr.thrust);
+        // Propulsion given as coefficients (the Beaver) has no thrust of its own: its
+        // equivalent thrust is the propulsive force along body x.
+        let coefficient_form = pr.coefficients.cx != S::ZERO || pr.coefficients.cz != S::ZERO;
+        o.set(
+            Id::Thrust,
+            if pr.thrust == S::ZERO && coefficient_form {
+                pr.force.x
+            } else {
+                pr.thrust
+            },
+        );
         o.set(Id::ThrustCoef, pr.thrust_coefficient);
 
         // Gravity, wind, totals.

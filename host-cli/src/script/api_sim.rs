@@ -692,6 +692,17 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         ));
         Ok(())
     });
+    // A reference relative to the trim: the output's value at the trim plus the signal
+    // (`c.reference_from_trim("theta_ref", "theta", step(2.0, deg(5.0)))`: θ 5° above trim).
+    e.register_fn(
+        "reference_from_trim",
+        |c: &mut ControllerH, name: &str, output: &str, s: HostSignal| -> R<()> {
+            lift(signal_id(output).map_err(|m| format!("reference_from_trim: {m}")))?;
+            c.0.references.push((name.into(), s));
+            c.0.relative.push((name.into(), output.into()));
+            Ok(())
+        },
+    );
     e.register_fn("sensor", |c: &mut ControllerH, name: &str, b: Dynamic| -> R<()> {
         lift(signal_id(name).map_err(|m| format!("sensor: {m}")))?;
         c.0.sensors.push((name.into(), chain(&b, "sensor model")?));

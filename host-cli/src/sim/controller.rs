@@ -216,8 +216,12 @@ pub struct ActuatorSpec {
 pub struct ControllerSpec {
     /// Control period (s).
     pub period: f64,
-    /// Named reference signals (functions of time).
+    /// Named reference signals (functions of time). A reference is an absolute value of what
+    /// it is compared with (θ in rad, H in m), unless it is listed in `relative`.
     pub references: Vec<(String, HostSignal)>,
+    /// References given relative to the trim (`c.reference_from_trim`): reference name → the
+    /// catalogue output whose value at the trim is added to the signal.
+    pub relative: Vec<(String, String)>,
     /// Sensor models: measured catalogue signal → blocks.
     pub sensors: Vec<(String, Vec<BlockSpec>)>,
     /// Laws.
@@ -241,6 +245,9 @@ pub struct Controller {
     values_measured: Vec<f64>,
     values_laws: Vec<f64>,
     values_refs: Vec<f64>,
+    /// Per reference: the output whose trim value is added (relative references), and that
+    /// value (set at [`Controller::reset`]).
+    ref_base: Vec<(Option<SignalId>, f64)>,
 }
 
 fn run_chain(blocks: &mut [AnyBlock], mut v: f64, vals: (&[f64], &[f64], &[f64])) -> f64 {
@@ -394,7 +401,24 @@ impl Controller {
             actuators.push((c, s, chain));
         }
         let (nm, nl, nr) = (measured.len(), laws.len(), spec.references.len());
+        let mut ref_base = vec![(None, 0.0); nr];
+        for (name, output) in &spec.relative {
+            let i = spec
+                .references
+                .iter()
+                .position(|r| &r.0 == name)
+                .ok_or_else(|| format!("reference_from_trim: no reference `{name}`"))?;
+            let id = find(output).map(|s| s.id).ok_or_else(|| {
+                let all: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
+                format!(
+                    "reference_from_trim `{name}`: no output `{output}`{}",
+                    suggest(output, &all)
+                )
+            })?;
+            ref_base[i] = (Some(id), 0.0);
+        }
         Ok(Self {
+            ref_base,
             period: dt,
             references: spec.references.iter().map(|r| r.1.clone()).collect(),
             measured,
@@ -409,6 +433,11 @@ impl Controller {
     /// Starts in steady state: sensor models at the measured values, actuators at the trim
     /// controls, laws at rest.
     pub fn reset(&mut self, outputs: &Outputs<f64>, u_trim: &[f64]) {
+        for (id, base) in self.ref_base.iter_mut() {
+            if let Some(id) = id {
+                *base = outputs.get(*id);
+            }
+        }
         for (i, (id, chain)) in self.measured.iter_mut().enumerate() {
             let v = outputs.get(*id);
             reset_chain(chain, v);
@@ -426,7 +455,7 @@ impl Controller {
     /// controls from the trim values and the open-loop inputs `u_open` (deviations).
     pub fn step(&mut self, t: f64, outputs: &Outputs<f64>, u_trim: &[f64], u_open: &[f64], u: &mut [f64]) {
         for (i, r) in self.references.iter().enumerate() {
-            self.values_refs[i] = r.value(t);
+            self.values_refs[i] = r.value(t) + self.ref_base.get(i).map_or(0.0, |b| b.1);
         }
         for (i, (id, chain)) in self.measured.iter_mut().enumerate() {
             let raw = outputs.get(*id);
