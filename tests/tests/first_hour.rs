@@ -266,7 +266,7 @@ fn thrust_and_gust_outputs() {
     let dir = scratch_dir("first_hour_outputs");
     let out = script(
         &dir,
-        "let ac = aircraft(\"beaver\");\nlet op = ac.trim(#{ tas: 45.0, altitude: 1828.8 });\nlet o = ac.outputs(op, [\"thrust\", \"Xp\", \"Xa\", \"CD\", \"qdyn\"]);\nprint(`thrust=${o.thrust} Xp=${o.Xp} D=${o.CD * o.qdyn * 23.23}`);\n",
+        "let ac = aircraft(\"beaver\");\nlet op = ac.trim(#{ tas: 45.0, altitude: 1828.8 });\nlet o = ac.outputs(op, [\"thrust\", \"Xp\", \"Xa\", \"Xgr\"]);\nprint(`thrust=${o.thrust} Xp=${o.Xp} Xa=${o.Xa} Xgr=${o.Xgr}`);\n",
     );
     let num = |key: &str| -> f64 {
         out.split(key)
