@@ -258,7 +258,8 @@ fn empty_c_matrix_is_explained() {
 }
 
 /// The Beaver's `thrust` is its equivalent thrust (the propulsive force along body x, its
-/// propulsion being coefficients), about the drag in level flight; gust coefficients and
+/// propulsion being coefficients), balancing aerodynamics and weight along body x in steady
+/// flight; gust coefficients and
 /// forces (DASMAT's y14, y15) are the gust terms' part of the aerodynamics: zero in calm air
 /// and for an aircraft without gust terms, and consistent with each other in turbulence.
 #[test]
@@ -278,11 +279,12 @@ fn thrust_and_gust_outputs() {
             .parse()
             .unwrap()
     };
-    let (thrust, xp, drag) = (num("thrust="), num("Xp="), num("D="));
+    let (thrust, xp, xa, xgr) = (num("thrust="), num("Xp="), num("Xa="), num("Xgr="));
     assert_eq!(thrust, xp);
+    // Steady level flight: along body x the thrust balances aerodynamics and weight.
     assert!(
-        thrust > 500.0 && (thrust - drag).abs() < 0.25 * drag,
-        "thrust {thrust} N, drag {drag} N"
+        thrust > 500.0 && (thrust + xa + xgr).abs() < 1e-6 * thrust,
+        "thrust {thrust} N, Xa {xa}, Xgr {xgr}"
     );
     let glider = std::fs::read_to_string(repo_root().join("aircraft/glider.toml")).unwrap();
     assert!(glider.contains("CZ = \"-CL\""));
