@@ -243,7 +243,7 @@ fn scipy_reads_what_dasmat_writes() {
     for level in ["7", "6", "4"] {
         let file = format!("op{level}.mat");
         let mut args = trim.to_vec();
-        args.extend(["--mat", &file, "--mat-level", &level]);
+        args.extend(["--mat", &file, "--mat-level", level]);
         dasmat_ok(&dir, &args);
     }
     dasmat_ok(
