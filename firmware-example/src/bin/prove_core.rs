@@ -242,6 +242,10 @@ fn trim_and_linearize() {
             turn: Turn::Radius(500.0),
             sideslip: Some(0.01),
         },
+        TrimKind::Turn {
+            turn: Turn::Bank(0.3),
+            sideslip: None,
+        },
         TrimKind::PullUp { q: 0.05 },
         TrimKind::Roll {
             p: 0.1,
