@@ -363,6 +363,9 @@ sio.savemat("op_5.mat", opv)
 op4 = dict(opv); op4.update({k: np.array(op[g]["names" if k.endswith("names") else "units"]) for k, g in
     [("state_names", "states"), ("state_units", "states"), ("input_names", "inputs"), ("input_units", "inputs")]})
 sio.savemat("op_4.mat", op4, format="4")
+# As a MATLAB user writes one by hand: no units, names as a char matrix, row vectors.
+sio.savemat("op_min.mat", {"x0": np.array(op["states"]["values"]), "state_names": np.array(op["states"]["names"]),
+    "u0": np.array(op["inputs"]["values"]), "input_names": np.array(op["inputs"]["names"])})
 linv = {"A": np.array(lin["A"]), "B": np.array(lin["B"]), "C": np.zeros((0, 12)), "D": np.zeros((0, 12)),
         "x0": np.array(lin["states"]["values"]), "state_names": cell(lin["states"]["names"]),
         "state_units": cell(lin["states"]["units"]), "u0": np.array(lin["inputs"]["values"]),
@@ -376,7 +379,7 @@ print(json.dumps({"ok": True}))
 "#;
     python(&py, &dir, code);
     let op = json(&dir.join("op.json"));
-    for f in ["op_z.mat", "op_5.mat", "op_4.mat"] {
+    for f in ["op_z.mat", "op_5.mat", "op_4.mat", "op_min.mat"] {
         dasmat_ok(&dir, &["linearize", "--from", f, "--out", "l.json"]);
         let l = json(&dir.join("l.json"));
         assert_eq!(l["states"]["values"], op["states"]["values"], "{f}");
@@ -385,6 +388,7 @@ print(json.dumps({"ok": True}))
             nums(&op["inputs"]["values"])[..],
             "{f}"
         );
+        assert_eq!(l["states"]["units"], op["states"]["units"], "{f}");
     }
     let out = dasmat_ok(&dir, &["modes", "lin_z.mat"]);
     let lin = json(&dir.join("lin.json"));

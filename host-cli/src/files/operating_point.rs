@@ -104,8 +104,15 @@ impl OperatingPoint {
     /// Checks a read operating point against `ac` (see [`OperatingPoint::load`]) and
     /// recomputes its derivatives.
     pub fn verify<A: Model<N, M>, const N: usize, const M: usize>(self, path: &Path, ac: &A) -> Result<Self, String> {
-        let op = self;
+        let mut op = self;
         let p = path.display();
+        // Units a MATLAB user left out are the aircraft's.
+        if op.states.units.is_empty() {
+            op.states.units = (0..N).map(|i| ac.state_unit(i).to_string()).collect();
+        }
+        if op.inputs.units.is_empty() {
+            op.inputs.units = ac.controls().iter().map(|c| c.unit.to_string()).collect();
+        }
         if op.version != VERSION {
             return Err(format!(
                 "{p}: version {} is not supported (this dasmat reads version {VERSION})",

@@ -142,11 +142,18 @@ pub fn matrix(vars: &[MatVar], name: &str, file: &str) -> Result<Vec<Vec<f64>>, 
         .ok_or_else(|| format!("{file}: `{name}` must be a numeric matrix, it is a {}", v.describe()))
 }
 
+/// Values, names and units; the units may be left out (empty: the reader fills them in where
+/// it knows them, an operating point from its aircraft).
 fn read_named(vars: &[MatVar], prefix: &str, what: &str, values: &str, file: &str) -> Result<Named, String> {
+    let units = format!("{prefix}{what}_units");
     Ok(Named {
         values: vector(vars, &format!("{prefix}{values}"), file)?,
         names: strings(vars, &format!("{prefix}{what}_names"), file)?,
-        units: strings(vars, &format!("{prefix}{what}_units"), file)?,
+        units: if vars.iter().any(|v| v.name == units) {
+            strings(vars, &units, file)?
+        } else {
+            vec![]
+        },
     })
 }
 
@@ -189,13 +196,25 @@ pub fn operating_point_from(vars: &[MatVar], file: &str) -> Result<OperatingPoin
 pub fn linear_model_from(vars: &[MatVar], file: &str) -> Result<LinearModelFile, String> {
     use crate::files::linear_model::{FORMAT, VERSION};
     check_marker(vars, "", FORMAT, file)?;
+    // Units left out: the catalogue's for catalogue names (outputs, and the states, which are
+    // catalogue signals too), else "-".
+    let units = |mut n: Named| {
+        if n.units.is_empty() {
+            n.units = n
+                .names
+                .iter()
+                .map(|s| dasmat_core::outputs::find(s).map_or("-", |i| i.unit).to_string())
+                .collect();
+        }
+        n
+    };
     Ok(LinearModelFile {
         format: FORMAT.into(),
         version: VERSION,
         aircraft: text_or(vars, "aircraft", "beaver", file)?,
-        states: read_named(vars, "", "state", "x0", file)?,
-        inputs: read_named(vars, "", "input", "u0", file)?,
-        outputs: read_named(vars, "", "output", "y0", file)?,
+        states: units(read_named(vars, "", "state", "x0", file)?),
+        inputs: units(read_named(vars, "", "input", "u0", file)?),
+        outputs: units(read_named(vars, "", "output", "y0", file)?),
         xdot0: vector(vars, "xdot0", file)?,
         a: matrix(vars, "A", file)?,
         b: matrix(vars, "B", file)?,

@@ -344,3 +344,85 @@ pub(crate) fn decode_numbers(bytes: &[u8], kind: Num, big: bool) -> Vec<f64> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Vec<MatVar> {
+        vec![
+            MatVar::new(
+                "A",
+                MatValue::from_rows(&[vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.5e-300]], 3),
+            ),
+            MatVar::new("x", MatValue::column(&[f64::MAX, -0.0, 1e-310])),
+            MatVar::new("empty", MatValue::from_rows(&[], 12)),
+            MatVar::new("names", MatValue::strings(&["V".into(), "alpha".into(), "".into()])),
+            MatVar::new("label", MatValue::text("Beaver 45 m/s, 6000 ft")),
+        ]
+    }
+
+    /// Every level writes and reads back the same values bit for bit (level 4: cells of
+    /// strings come back as a character matrix, the same strings).
+    #[test]
+    fn every_level_round_trips() {
+        for level in [Level::V4, Level::V5, Level::V5Compressed] {
+            let back = decode(&encode(&sample(), level).unwrap()).unwrap();
+            assert_eq!(back.len(), sample().len(), "{level:?}");
+            for (a, b) in sample().iter().zip(&back) {
+                assert_eq!(a.name, b.name);
+                match (&a.value, &b.value) {
+                    (
+                        MatValue::Numeric {
+                            data: x,
+                            rows: r1,
+                            cols: c1,
+                        },
+                        MatValue::Numeric {
+                            data: y,
+                            rows: r2,
+                            cols: c2,
+                        },
+                    ) => {
+                        assert_eq!((r1, c1), (r2, c2), "{level:?} {}", a.name);
+                        assert!(
+                            x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()),
+                            "{level:?} {}",
+                            a.name
+                        );
+                    }
+                    (p, q) => assert_eq!(p.string_list(), q.string_list(), "{level:?} {}", a.name),
+                }
+            }
+        }
+    }
+
+    /// Every prefix and every single-byte corruption of valid files gives an error or values,
+    /// never a panic; bad names and duplicates are refused.
+    #[test]
+    fn damaged_files_never_panic() {
+        for level in [Level::V4, Level::V5, Level::V5Compressed] {
+            let bytes = encode(&sample(), level).unwrap();
+            for n in 0..bytes.len() {
+                let _ = decode(&bytes[..n]);
+                let mut b = bytes.clone();
+                b[n] ^= 0xA5;
+                let _ = decode(&b);
+            }
+        }
+        assert!(encode(&[MatVar::new("1x", MatValue::scalar(1.0))], Level::V5).is_err());
+        let twice = [
+            MatVar::new("x", MatValue::scalar(1.0)),
+            MatVar::new("x", MatValue::scalar(2.0)),
+        ];
+        assert!(encode(&twice, Level::V4).unwrap_err().contains("twice"));
+        let nested = MatValue::Cell {
+            rows: 1,
+            cols: 1,
+            items: vec![MatValue::scalar(1.0)],
+        };
+        assert!(encode(&[MatVar::new("c", nested)], Level::V4)
+            .unwrap_err()
+            .contains("level 5"));
+    }
+}
