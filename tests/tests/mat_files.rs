@@ -502,3 +502,39 @@ fn csv_tables_as_matlab_and_pandas_write_them() {
         assert!(!ok && err.contains(says), "{file}: expected `{says}` in {err}");
     }
 }
+
+/// The MATLAB user's example script (`scripts/matlab_export.rhai`): its MAT-files load in
+/// scipy with the trims (the turn at exactly 30° bank), the linear model and the response,
+/// time first.
+#[test]
+fn matlab_export_script() {
+    let Some(py) = python_with(&["scipy", "numpy"]) else {
+        return;
+    };
+    let dir = scratch_dir("mat_export_script");
+    let script = repo_root().join("scripts/matlab_export.rhai");
+    let out = dasmat_ok(
+        &dir,
+        &[
+            "run",
+            script.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+    );
+    assert!(out.contains("phugoid: wn 0.265") && out.contains("0.264"), "{out}");
+    let code = format!("{LOADMAT_JSON}\nprint(json.dumps({{f: load(f) for f in ['beaver.mat', 'cr4560_point.mat']}}))");
+    let got = python(&py, &dir, &code);
+    let b = &got["beaver.mat"];
+    assert_eq!(flat_strings(&b["turn_state_names"]), STATES);
+    let phi = flat_nums(&b["turn_x0"])[8];
+    assert!((phi.to_degrees() - 30.0).abs() < 1e-9, "bank {}", phi.to_degrees());
+    assert_eq!(b["cruise_lin_A"].as_array().unwrap().len(), 12);
+    assert_eq!(flat_strings(&b["cruise_lin_output_names"]), ["nz", "alpha", "Vc"]);
+    assert_eq!(flat_strings(&b["step_names"])[..3], ["t", "deltae", "theta"]);
+    let step: Vec<Vec<f64>> = b["step"].as_array().unwrap().iter().map(nums).collect();
+    assert_eq!(step.len(), 1001);
+    assert!((step[1000][0] - 20.0).abs() < 1e-9, "time first");
+    assert_eq!(flat_nums(&got["cr4560_point.mat"]["x0"]), flat_nums(&b["cruise_x0"]));
+}
