@@ -10,13 +10,15 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
 
 /// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
-const CHECKED: [&str; 14] = [
+const CHECKED: [&str; 15] = [
     // Checked in tests/tests/hil_udp.rs and firmware_qemu.rs, with a flight computer running.
     "hil_udp_sil",
     // Checked in tests/tests/mavlink_hil.rs, with the pymavlink flight computer.
     "hil_mavlink",
     // Checked in tests/tests/flightgear.rs, with flightgear-python decoding the packets.
     "flightgear_view",
+    // Checked in tests/tests/mat_files.rs, with scipy reading its MAT-files.
+    "matlab_export",
     "turbulence_moderate",
     "downburst",
     "fdc_open_loop",

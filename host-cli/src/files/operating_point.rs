@@ -132,7 +132,6 @@ impl OperatingPoint {
         check(&op.inputs, &controls, &p.to_string(), "inputs")?;
         // Derived data is recomputed from its source, the states and inputs: an edited state
         // shows its true derivatives and residual, not the stored ones.
-        let mut op = op;
         let x: [f64; N] = op.x();
         let u: [f64; M] = op.u();
         let e = ac
