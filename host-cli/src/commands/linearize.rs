@@ -210,7 +210,9 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
         );
         print_matrix("B lateral", &names(&LATERAL_STATES), &lat_in, &rows2(&blat));
     }
-    println!("\n  modes");
+    println!(
+        "\n  modes (of all {N} states; xe, ye and psi in still air are pure integrators, H is kept: `dasmat modes FILE --states fdc8` gives FDC's 8-state modes)"
+    );
     println!(
         "    {:<28} {:>22} {:>10} {:>8} {:>10} {:>10} {:>10}",
         "mode", "eigenvalue (1/s)", "wn rad/s", "zeta", "period s", "tau s", "t1/2|t2 s"
