@@ -167,9 +167,13 @@ fn phugoid_wn(out: &str, section: &str) -> f64 {
 #[test]
 fn modes_of_a_state_subset_and_of_the_decoupled_models() {
     let dir = scratch_dir("first_hour_modes");
-    dasmat_ok(
+    let out = dasmat_ok(
         &dir,
         &["linearize", "--tas-m-s", "45", "--set", "n=1800", "--out", "lin.json"],
+    );
+    assert!(
+        out.contains("modes (of all 12 states") && out.contains("H is kept"),
+        "{out}"
     );
     let out = dasmat_ok(&dir, &["modes", "lin.json", "--states", "fdc8", "--decoupled"]);
     let full = phugoid_wn(&out, "all 12 states");
