@@ -447,6 +447,18 @@ fn bad_mat_files_and_flags_are_refused_clearly() {
             "is an operating point",
         ),
         (
+            vec!["run", "none.rhai", "--out", &out_dir, "--mat", "r.mat"],
+            "ran no simulation",
+        ),
+        (
+            vec!["run", "streamed.rhai", "--out", &out_dir, "--mat", "r.mat"],
+            "streamed its samples",
+        ),
+        (
+            vec!["trim", "--tas-m-s", "45", "--sweep", "tas=40:50:5", "--mat", "s.mat"],
+            "without --sweep",
+        ),
+        (
             vec!["linearize", "--from", fdc("cr4560.lin").to_str().unwrap()],
             "is a linear model",
         ),

@@ -194,18 +194,26 @@ fn write_runs(a: &Args, ctx: &Context) -> Result<(), String> {
     if runs.is_empty() {
         return Err("--mat: the script ran no simulation, so there is nothing to write".into());
     }
-    let mut vars = vec![];
+    let (mut vars, mut kept) = (vec![], 0);
     for (k, r) in runs.iter().enumerate() {
         let name = format!("run{}", k + 1);
         match crate::files::mat::layout::recording_vars(r, &name) {
-            Ok(v) => vars.extend(v),
+            Ok(v) => {
+                vars.extend(v);
+                kept += 1;
+            }
             Err(e) => eprintln!("--mat: {name} is left out: {e}"),
         }
     }
+    if kept == 0 {
+        return Err(
+            "--mat: every run of the script streamed its samples to a file (sim.record_to): there is nothing to write"
+                .into(),
+        );
+    }
     if let Some(path) = a.mat.write_vars(&vars)? {
         eprintln!(
-            "wrote {} run(s) to {} (MATLAB: load {}; run1(:, 1) is the time)",
-            runs.len(),
+            "wrote {kept} run(s) to {} (MATLAB: load {}; run1(:, 1) is the time)",
             path.display(),
             path.display()
         );
