@@ -432,6 +432,13 @@ fn bad_mat_files_and_flags_are_refused_clearly() {
     cut.truncate(cut.len() / 2);
     std::fs::write(dir.join("cut.lin"), &cut).unwrap();
     std::fs::write(dir.join("empty.tri"), b"").unwrap();
+    std::fs::write(dir.join("none.rhai"), "print(1);\n").unwrap();
+    std::fs::write(
+        dir.join("streamed.rhai"),
+        "let ac = aircraft(\"beaver\");\nlet sim = simulation(ac, ac.trim(#{ tas: 45.0, altitude: 1828.8 }));\nsim.record_to(\"s.csv\");\nsim.run(1.0);\n",
+    )
+    .unwrap();
+    let out_dir = dir.to_str().unwrap().to_string();
     for (args, says) in [
         (vec!["linearize", "--from", "junk.mat"], "junk.mat"),
         (vec!["modes", "cut.lin"], "cut short"),
