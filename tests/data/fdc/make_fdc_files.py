@@ -10,7 +10,7 @@ xe ye H]), uaero0 (4x1, [deltae deltaa deltar deltaf] rad), uprop0 (2x1, [n RPM;
 xdot0 (12x1), and the flight-condition variables gamma (rad) and psidot (rad/s).
 
 cr4560.lin is written by dasmat itself (its own level-4 writer), at the state and inputs of
-cr4560.tri:  dasmat linearize --from tests/data/fdc/cr4560.tri --mat tests/data/fdc/cr4560.lin
+cr4560.tri:  dasmat linearize --from tests/data/fdc/cr4560.tri --outputs nz,alpha --mat tests/data/fdc/cr4560.lin
 """
 import csv
 import os
