@@ -47,6 +47,10 @@ pub struct Condition {
     /// Steady turn with this radius (m, positive right).
     #[arg(long, value_name = "M", conflicts_with_all = ["pitch_rate_deg_s", "roll_rate_deg_s"])]
     pub turn_radius_m: Option<f64>,
+    /// Steady turn at this bank angle (deg, positive right wing down): the turn rate is
+    /// solved for, so the turn flies at exactly this bank.
+    #[arg(long, value_name = "DEG", conflicts_with_all = ["turn_rate_deg_s", "turn_radius_m", "pitch_rate_deg_s", "roll_rate_deg_s"])]
+    pub bank_deg: Option<f64>,
     /// In a turn: fly at this sideslip (deg) instead of coordinated.
     #[arg(long, value_name = "DEG")]
     pub sideslip_deg: Option<f64>,
@@ -93,6 +97,8 @@ pub struct Args {
     /// CSV file for --sweep (default: print the CSV).
     #[arg(long, value_name = "FILE", requires = "sweep")]
     csv: Option<PathBuf>,
+    #[command(flatten)]
+    mat: super::mat_out::MatOut,
 }
 
 /// Parses a control setting `NAME=VALUE[deg]` against the aircraft's controls.
@@ -161,7 +167,12 @@ impl Condition {
             (None, g) => FlightPath::Gamma(g.unwrap_or(0.0).to_radians()),
         };
         let sideslip = self.sideslip_deg.map(f64::to_radians);
-        req.kind = if let Some(w) = self.turn_rate_deg_s {
+        req.kind = if let Some(b) = self.bank_deg {
+            TrimKind::Turn {
+                turn: Turn::Bank(b.to_radians()),
+                sideslip,
+            }
+        } else if let Some(w) = self.turn_rate_deg_s {
             TrimKind::Turn {
                 turn: Turn::Rate(w.to_radians()),
                 sideslip,
@@ -186,7 +197,9 @@ impl Condition {
             TrimKind::WingsLevel
         };
         if sideslip.is_some() && !matches!(req.kind, TrimKind::Turn { .. }) {
-            return Err("--sideslip-deg applies to turns only (with --turn-rate-deg-s or --turn-radius-m)".into());
+            return Err(
+                "--sideslip-deg applies to turns only (with --bank-deg, --turn-rate-deg-s or --turn-radius-m)".into(),
+            );
         }
         Ok(req)
     }
@@ -211,6 +224,7 @@ pub fn describe<const M: usize>(req: &TrimRequest<f64, M>) -> String {
             match turn {
                 Turn::Rate(w) => format!("rate {:.3} deg/s", w.to_degrees()),
                 Turn::Radius(r) => format!("radius {r} m"),
+                Turn::Bank(b) => format!("bank {:.3} deg", b.to_degrees()),
             },
             sideslip
                 .map(|b| format!("sideslip {:.3} deg", b.to_degrees()))
@@ -306,17 +320,30 @@ pub fn run(a: &Args) -> Result<(), String> {
 
 fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) -> Result<(), String> {
     let req = a.condition.request(ac)?;
+    a.mat.validate("tri")?;
+    if a.sweep.is_some() && a.mat.mat.is_some() {
+        return Err("--mat writes one operating point: use it without --sweep (the sweep's table is --csv)".into());
+    }
     if let Some(spec) = &a.sweep {
         return sweep(ac, &req, spec, a.csv.as_deref());
     }
     let t = ac.trim(&req).map_err(|e| format!("trim failed: {e}"))?;
     // The file first: a reader of stdout that goes away (`| head -1`) must not cost it.
+    let op = OperatingPoint::from_trim(ac, &t, describe(&req));
     if let Some(path) = &a.out {
-        write_json(path, &OperatingPoint::from_trim(ac, &t, describe(&req)))?;
+        write_json(path, &op)?;
     }
+    let mat = a.mat.write_operating_point(&op)?;
     report(ac, &req, &t);
     if let Some(path) = &a.out {
         println!("\nsaved the operating point to {}", path.display());
+    }
+    if let Some(path) = mat {
+        println!(
+            "saved the operating point to {} (MATLAB: load {})",
+            path.display(),
+            path.display()
+        );
     }
     Ok(())
 }

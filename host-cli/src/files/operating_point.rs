@@ -84,9 +84,35 @@ impl OperatingPoint {
     }
 
     /// Reads and checks a file: format, version, aircraft, vector sizes and names, finite values.
+    /// A `.mat` file (level 4 or 5, `docs/file-formats.md`, *MAT-files*) and an FDC 1.3 `.tri`
+    /// file are read by their extension; anything else as JSON.
     pub fn load<A: Model<N, M>, const N: usize, const M: usize>(path: &Path, ac: &A) -> Result<Self, String> {
-        let op: Self = super::read_json(path, FORMAT)?;
+        let shown = path.display().to_string();
+        let op: Self = match super::extension(path).as_str() {
+            "mat" => super::mat::layout::operating_point_from(&super::mat::read(path)?, &shown)?,
+            "tri" => super::fdc::read_tri(path, ac)?,
+            "lin" => {
+                return Err(format!(
+                    "{shown}: an FDC .lin file is a linear model, not an operating point (`dasmat modes {shown}` shows its modes)"
+                ))
+            }
+            _ => super::read_json(path, FORMAT)?,
+        };
+        op.verify(path, ac)
+    }
+
+    /// Checks a read operating point against `ac` (see [`OperatingPoint::load`]) and
+    /// recomputes its derivatives.
+    pub fn verify<A: Model<N, M>, const N: usize, const M: usize>(self, path: &Path, ac: &A) -> Result<Self, String> {
+        let mut op = self;
         let p = path.display();
+        // Units a MATLAB user left out are the aircraft's.
+        if op.states.units.is_empty() {
+            op.states.units = (0..N).map(|i| ac.state_unit(i).to_string()).collect();
+        }
+        if op.inputs.units.is_empty() {
+            op.inputs.units = ac.controls().iter().map(|c| c.unit.to_string()).collect();
+        }
         if op.version != VERSION {
             return Err(format!(
                 "{p}: version {} is not supported (this dasmat reads version {VERSION})",
@@ -106,7 +132,6 @@ impl OperatingPoint {
         check(&op.inputs, &controls, &p.to_string(), "inputs")?;
         // Derived data is recomputed from its source, the states and inputs: an edited state
         // shows its true derivatives and residual, not the stored ones.
-        let mut op = op;
         let x: [f64; N] = op.x();
         let u: [f64; M] = op.u();
         let e = ac

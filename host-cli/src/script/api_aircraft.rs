@@ -59,7 +59,7 @@ pub fn signal_id(name: &str) -> Result<SignalId, String> {
 }
 
 fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map) -> R<TrimRequest<f64, M>> {
-    const KEYS: [&str; 16] = [
+    const KEYS: [&str; 17] = [
         "tas",
         "eas",
         "cas",
@@ -70,6 +70,7 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
         "power",
         "turn_rate",
         "turn_radius",
+        "bank",
         "sideslip",
         "pitch_rate",
         "roll_rate",
@@ -115,38 +116,47 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
         (g, None) => FlightPath::Gamma(g.unwrap_or(0.0)),
     };
     let sideslip = num_opt(m, "sideslip", w)?;
-    req.kind = match (
-        num_opt(m, "turn_rate", w)?,
-        num_opt(m, "turn_radius", w)?,
-        num_opt(m, "pitch_rate", w)?,
-        num_opt(m, "roll_rate", w)?,
-    ) {
-        (None, None, None, None) => TrimKind::WingsLevel,
-        (Some(r), None, None, None) => TrimKind::Turn {
-            turn: Turn::Rate(r),
-            sideslip,
-        },
-        (None, Some(r), None, None) => TrimKind::Turn {
-            turn: Turn::Radius(r),
-            sideslip,
-        },
-        (None, None, Some(q), None) => TrimKind::PullUp { q },
-        (None, None, None, Some(p)) => {
-            let axis = match str_opt(m, "roll_axis", w)?.as_deref() {
-                None | Some("stability") => RollAxis::Stability,
-                Some("body") => RollAxis::Body,
-                Some(o) => {
-                    return fail(format!(
-                        "trim: roll_axis must be \"stability\" or \"body\", got \"{o}\""
-                    ))
-                }
-            };
-            TrimKind::Roll { p, axis }
-        }
-        _ => return fail("trim: give at most one of turn_rate, turn_radius, pitch_rate, roll_rate"),
-    };
+    let bank = num_opt(m, "bank", w)?;
+    req.kind =
+        match (
+            num_opt(m, "turn_rate", w)?,
+            num_opt(m, "turn_radius", w)?,
+            num_opt(m, "pitch_rate", w)?,
+            num_opt(m, "roll_rate", w)?,
+        ) {
+            (None, None, None, None) if bank.is_some() => TrimKind::Turn {
+                turn: Turn::Bank(bank.unwrap_or(0.0)),
+                sideslip,
+            },
+            _ if bank.is_some() => return fail(
+                "trim: give the turn by one of bank, turn_rate, turn_radius (and no pitch_rate or roll_rate with it)",
+            ),
+            (None, None, None, None) => TrimKind::WingsLevel,
+            (Some(r), None, None, None) => TrimKind::Turn {
+                turn: Turn::Rate(r),
+                sideslip,
+            },
+            (None, Some(r), None, None) => TrimKind::Turn {
+                turn: Turn::Radius(r),
+                sideslip,
+            },
+            (None, None, Some(q), None) => TrimKind::PullUp { q },
+            (None, None, None, Some(p)) => {
+                let axis = match str_opt(m, "roll_axis", w)?.as_deref() {
+                    None | Some("stability") => RollAxis::Stability,
+                    Some("body") => RollAxis::Body,
+                    Some(o) => {
+                        return fail(format!(
+                            "trim: roll_axis must be \"stability\" or \"body\", got \"{o}\""
+                        ))
+                    }
+                };
+                TrimKind::Roll { p, axis }
+            }
+            _ => return fail("trim: give at most one of turn_rate, turn_radius, pitch_rate, roll_rate"),
+        };
     if sideslip.is_some() && !matches!(req.kind, TrimKind::Turn { .. }) {
-        return fail("trim: sideslip applies to turns (with turn_rate or turn_radius)");
+        return fail("trim: sideslip applies to turns (with bank, turn_rate or turn_radius)");
     }
     if let Some(v) = field(m, "allow_outside_envelope") {
         req.allow_outside_envelope = v
@@ -481,21 +491,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_get("residual", |op: &mut OpPoint| op.file.max_residual);
     e.register_get("iterations", |op: &mut OpPoint| op.file.iterations as i64);
     e.register_get("gamma", |op: &mut OpPoint| op.file.gamma);
-    e.register_fn("to_string", |op: &mut OpPoint| {
-        let xs: Vec<String> = op
-            .states
-            .iter()
-            .zip(&op.x)
-            .map(|(n, v)| format!("{n} = {v:.6}"))
-            .collect();
-        let us: Vec<String> = op
-            .controls
-            .iter()
-            .zip(&op.u)
-            .map(|(n, v)| format!("{n} = {v:.6}"))
-            .collect();
-        format!("{} operating point: {}; {}", op.aircraft, xs.join(", "), us.join(", "))
-    });
+    e.register_fn("to_string", |op: &mut OpPoint| op_text(op));
     let c = ctx.clone();
     e.register_fn("save", move |op: &mut OpPoint, file: &str| -> R<()> {
         lift(c.write_file(file, |p| write_json(p, &op.file)))
@@ -510,8 +506,20 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_get("states", move |l: &mut LinModel| names(&l.0.states.names));
     e.register_get("inputs", move |l: &mut LinModel| names(&l.0.inputs.names));
     e.register_get("outputs", move |l: &mut LinModel| names(&l.0.outputs.names));
-    e.register_fn("modes", |l: &mut LinModel| -> Array {
-        l.0.modes
+    e.register_fn("modes", |l: &mut LinModel| -> Array { mode_maps(&l.0.modes) });
+    e.register_fn("modes", |l: &mut LinModel, states: Dynamic| -> R<Array> {
+        let names = match states.read_lock::<rhai::ImmutableString>() {
+            Some(s) => crate::files::mode_subset::parse_states(s.as_str()),
+            None => strings(&states, "modes: states")?,
+        };
+        let m = lift(
+            crate::files::mode_subset::modes_of_subset(&l.0.a, &l.0.states.names, &names)
+                .map_err(|e| format!("modes: {e}")),
+        )?;
+        Ok(mode_maps(&m))
+    });
+    fn mode_maps(modes: &[crate::files::linear_model::ModeRecord]) -> Array {
+        modes
             .iter()
             .map(|m| {
                 let mut d = Map::new();
@@ -528,7 +536,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
                 Dynamic::from_map(d)
             })
             .collect()
-    });
+    }
     e.register_fn("print_modes", |l: &mut LinModel| {
         println!(
             "{:<28} {:>22} {:>10} {:>8} {:>10} {:>10}",
@@ -560,4 +568,25 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         }
         Ok(())
     });
+}
+
+/// `print(op)`: every state and control with its unit, and angles also in degrees, as
+/// `dasmat trim` prints them: `alpha = 0.144389 rad (8.2729 deg)`.
+pub fn op_text(op: &OpPoint) -> String {
+    fn one(name: &str, v: f64, unit: &str) -> String {
+        match unit {
+            "rad" => format!("{name} = {v:.6} rad ({:.4} deg)", v.to_degrees()),
+            "rad/s" => format!("{name} = {v:.6} rad/s ({:.4} deg/s)", v.to_degrees()),
+            "" | "-" => format!("{name} = {v:.6}"),
+            u => format!("{name} = {v:.6} {u}"),
+        }
+    }
+    let unit = |units: &[String], i: usize| units.get(i).cloned().unwrap_or_default();
+    let xs: Vec<String> = (0..op.states.len().min(op.x.len()))
+        .map(|i| one(&op.states[i], op.x[i], &unit(&op.file.states.units, i)))
+        .collect();
+    let us: Vec<String> = (0..op.controls.len().min(op.u.len()))
+        .map(|i| one(&op.controls[i], op.u[i], &unit(&op.file.inputs.units, i)))
+        .collect();
+    format!("{} operating point: {}; {}", op.aircraft, xs.join(", "), us.join(", "))
 }

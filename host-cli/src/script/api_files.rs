@@ -9,7 +9,7 @@ use crate::dispatch;
 use crate::files::linear_model::LinearModelFile;
 use crate::files::operating_point::OperatingPoint;
 use crate::model::Model;
-use crate::plot::{plot, Panel, PlotSpec};
+use crate::plot::{plot, DisplayUnit, Panel, PlotSpec};
 use crate::sim::record::write_text;
 use crate::sim::signal::HostSignal;
 use rhai::{Array, Dynamic, Engine, Map};
@@ -23,7 +23,7 @@ fn panels(v: &Dynamic) -> R<Vec<Panel>> {
         .enumerate()
         .map(|(i, p)| {
             if let Some(m) = p.read_lock::<Map>() {
-                only_keys(&m, &["signals", "label"], "plot panel")?;
+                only_keys(&m, &["signals", "label", "unit"], "plot panel")?;
                 let signals = strings(
                     field(&m, "signals").ok_or("plot: a panel map needs `signals`")?,
                     &format!("panels[{i}].signals"),
@@ -31,51 +31,25 @@ fn panels(v: &Dynamic) -> R<Vec<Panel>> {
                 return Ok(Panel {
                     signals,
                     label: str_opt(&m, "label", "plot panel")?,
+                    unit: str_opt(&m, "unit", "plot panel")?
+                        .map(|u| DisplayUnit::parse(&u))
+                        .transpose()?,
                 });
             }
             Ok(Panel {
                 signals: strings(p, &format!("panels[{i}]"))?,
                 label: None,
+                unit: None,
             })
         })
         .collect()
-}
-
-fn csv_columns(text: &str, file: &str) -> R<(Vec<String>, Vec<Vec<f64>>)> {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines
-        .next()
-        .ok_or(format!("{file}: empty"))?
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let mut cols = vec![vec![]; header.len()];
-    for (n, l) in lines.enumerate() {
-        let f: Vec<&str> = l.split(',').collect();
-        if f.len() != header.len() {
-            return fail(format!(
-                "{file}:{}: {} fields, the header has {}",
-                n + 2,
-                f.len(),
-                header.len()
-            ));
-        }
-        for (c, x) in f.iter().enumerate() {
-            cols[c].push(
-                x.trim()
-                    .parse::<f64>()
-                    .map_err(|_| format!("{file}:{}: `{}` is not a number", n + 2, x.trim()))?,
-            );
-        }
-    }
-    Ok((header, cols))
 }
 
 /// Registers the file API.
 pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     let c = ctx.clone();
     e.register_fn("plot", move |r: ResultsH, m: Map| -> R<()> {
-        only_keys(&m, &["file", "title", "panels", "width", "height"], "plot")?;
+        only_keys(&m, &["file", "title", "panels", "width", "height", "unit"], "plot")?;
         let file = str_opt(&m, "file", "plot")?.ok_or("plot: give the file, e.g. file: \"response.png\" (or .svg)")?;
         let spec = PlotSpec {
             title: str_opt(&m, "title", "plot")?.unwrap_or_default(),
@@ -84,6 +58,10 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
                 num_or(&m, "width", 1000.0, "plot")? as u32,
                 num_or(&m, "height", 260.0 * 3.0, "plot")? as u32,
             ),
+            unit: match str_opt(&m, "unit", "plot")? {
+                Some(u) => DisplayUnit::parse(&u)?,
+                None => DisplayUnit::Native,
+            },
         };
         lift(c.write_file(&file, |p| plot(&r.0, &spec, p)))
     });
@@ -98,7 +76,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         if cols.iter().any(|c| c.len() != len) {
             return fail("write_csv: all columns must have the same length");
         }
-        let mut s = names.join(",") + "\n";
+        let mut s = crate::files::csv_table::line(&names) + "\n";
         for k in 0..len {
             s.push_str(&cols.iter().map(|c| format!("{:?}", c[k])).collect::<Vec<_>>().join(","));
             s.push('\n');
@@ -137,8 +115,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         "table_csv",
         move |file: &str, tcol: &str, ucol: &str| -> R<HostSignal> {
             let path = lift(c.input_path(file))?;
-            let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            let (header, cols) = csv_columns(&text, file)?;
+            let (header, cols) = lift(crate::files::csv_table::read_columns(&path, file))?;
             let find = |n: &str| {
                 header
                     .iter()
