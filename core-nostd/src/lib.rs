@@ -14,6 +14,7 @@
 //! | [`aero`], [`propulsion`], [`mass`], [`wind`], [`turbulence`] | sub-model interfaces and library |
 //! | [`aircraft`] | aircraft definitions: the DHC-2 Beaver |
 //! | [`calc`] | compiled calculations and N-D tables: the evaluator of aircraft defined as data |
+//! | [`nav`] | radio navigation (NAVLIB): runways with their ILS, VOR, DME, receivers with coverage and flags |
 //! | [`outputs`] | observation outputs and their static signal catalogue |
 //! | [`integrators`] | Euler, RK4, Dormand–Prince 5(4) |
 //! | [`signals`] | input-signal generators |
@@ -51,6 +52,7 @@ pub mod mass;
 pub mod math;
 pub mod model;
 pub mod modes;
+pub mod nav;
 pub mod outputs;
 pub mod propulsion;
 pub mod random;

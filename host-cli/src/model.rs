@@ -32,6 +32,8 @@ pub trait Model<const N: usize, const M: usize>: Send + Sync {
     fn span(&self) -> f64;
     /// The data envelope.
     fn envelope(&self) -> dasmat_core::model::Envelope<f64>;
+    /// The radio-navigation stations and what the receivers are tuned to.
+    fn nav(&self) -> &dasmat_core::nav::NavAids<f64>;
     /// One evaluation.
     fn evaluate(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<Evaluation<f64, N>, ModelError>;
     /// All observation outputs.
@@ -104,6 +106,9 @@ where
     }
     fn envelope(&self) -> dasmat_core::model::Envelope<f64> {
         self.envelope
+    }
+    fn nav(&self) -> &dasmat_core::nav::NavAids<f64> {
+        &self.nav
     }
     fn evaluate(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<Evaluation<f64, N>, ModelError> {
         Aircraft::evaluate(self, x, u, w)
@@ -236,6 +241,10 @@ impl AnyAircraft {
     /// The atmosphere model's name.
     pub fn atmosphere_name(&self) -> &'static str {
         dispatch!(self, ac => ac.atmosphere.name())
+    }
+    /// Radio-navigation stations and tuning, to change.
+    pub fn nav_mut(&mut self) -> &mut dasmat_core::nav::NavAids<f64> {
+        dispatch!(self, ac => &mut ac.nav)
     }
     /// Sensor locations, to change.
     pub fn sensors_mut(&mut self) -> &mut SensorLocations<f64> {

@@ -38,3 +38,13 @@ pub fn lat_lon(site: &Site, xe: f64, ye: f64, h: f64) -> (f64, f64) {
     let n = A_WGS84 / w;
     (site.lat + xe / (m + h), site.lon + ye / ((n + h) * site.lat.cos()))
 }
+
+/// The flat-earth position (xe north, ye east, m) of latitude `lat` and longitude `lon` (rad)
+/// at height h: the inverse of [`lat_lon`], with the same radii of the site.
+pub fn flat_position(site: &Site, lat: f64, lon: f64, h: f64) -> (f64, f64) {
+    let s2 = site.lat.sin().powi(2);
+    let w = (1.0 - E2_WGS84 * s2).sqrt();
+    let m = A_WGS84 * (1.0 - E2_WGS84) / (w * w * w);
+    let n = A_WGS84 / w;
+    ((lat - site.lat) * (m + h), (lon - site.lon) * (n + h) * site.lat.cos())
+}

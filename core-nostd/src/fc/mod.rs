@@ -19,9 +19,17 @@
 //! - autothrottle: power = power_trim + PI_V(V_ref − V), V_ref the airspeed at engagement,
 //!   limited to the power control's range (so climbs and descents keep their speed);
 //! - the configuration controls hold their trim values.
+//!
+//! Above these, the approach coupler ([`approach`], APILOT2 and APILOT3) gives the bank and
+//! pitch-attitude commands in its ILS and VOR-NAV modes; [`modes`] packs the active modes into
+//! the word the link's status frames carry.
 
+pub mod approach;
+pub mod modes;
 pub mod session;
 
+pub use approach::{Coupler, CouplerGains, IlsChart, VorChart};
+pub use modes::{Lateral, ModeWord, Vertical};
 pub use session::{FcSession, Reply};
 
 use crate::control::{Block, Pid, RateLimit};
@@ -106,7 +114,7 @@ impl Default for Gains {
 }
 
 /// Wraps an angle to (−π, π].
-fn wrap(a: f32) -> f32 {
+pub(crate) fn wrap(a: f32) -> f32 {
     let two_pi = 2.0 * core::f32::consts::PI;
     let mut x = libm::fmodf(a, two_pi);
     if x > core::f32::consts::PI {
@@ -129,6 +137,8 @@ mod bound {
     pub const SPEED: f32 = 1000.0;
     pub const UNWRAPPED_ANGLE: f32 = 1.0e4;
     pub const POSITION: f32 = 1.0e8;
+    /// Navigation deviations (dots).
+    pub const DOTS: f32 = 100.0;
     /// Trim command values (any unit): a sane bound.
     pub const TRIM_VALUE: f32 = 1.0e6;
 }
@@ -160,6 +170,9 @@ pub fn plausible(s: &SensorFrame) -> bool {
         && all_within(&s.position[..2], bound::POSITION)
         && within(s.position[2], bound::ALTITUDE_MIN, bound::ALTITUDE_MAX)
         && all_within(&s.velocity, bound::SPEED)
+        && all_within(&[s.nav.loc_dots, s.nav.gs_dots], bound::DOTS)
+        && within(s.nav.vor_radial, -bound::UNWRAPPED_ANGLE, bound::UNWRAPPED_ANGLE)
+        && within(s.nav.dme, 0.0, bound::POSITION)
 }
 
 /// Whether a longitudinal mode's value is usable: an altitude within the altitude bounds, a
@@ -212,6 +225,8 @@ pub struct Autopilot {
     /// Sensor samples refused (not [`plausible`]): each answered with the last commands, no
     /// state touched.
     pub rejected: u32,
+    /// The approach coupler (APILOT2, APILOT3).
+    pub coupler: Coupler,
 }
 
 impl Autopilot {
@@ -270,6 +285,7 @@ impl Autopilot {
             engaged: false,
             last: t,
             rejected: 0,
+            coupler: Coupler::new(dt, CouplerGains::default()),
         })
     }
 
@@ -283,6 +299,7 @@ impl Autopilot {
             self.engaged = false;
         }
         self.pitch_mode = m;
+        self.coupler.cancel_vertical();
         true
     }
 
@@ -296,7 +313,42 @@ impl Autopilot {
             self.engaged = false;
         }
         self.roll_mode = m;
+        self.coupler.cancel_lateral();
         true
+    }
+
+    /// Arms the ILS approach (APILOT2): LOC and G/S, captured by the criteria of [`approach`].
+    pub fn arm_ils(&mut self, chart: IlsChart) {
+        self.coupler.arm_ils(chart);
+    }
+
+    /// Arms VOR-NAV (APILOT3) on a leg.
+    pub fn arm_vor(&mut self, chart: VorChart) {
+        self.coupler.arm_vor(chart);
+    }
+
+    /// The active modes.
+    pub fn modes(&self) -> ModeWord {
+        let lateral = self.coupler.lateral.unwrap_or(match self.roll_mode {
+            RollMode::RollHold(_) => Lateral::RollHold,
+            RollMode::HeadingHold => Lateral::HeadingHold,
+            RollMode::HeadingSelect(_) => Lateral::HeadingSelect,
+        });
+        let vertical = match (self.coupler.vertical, self.pitch_mode) {
+            (Some(v @ (Vertical::GsCapture | Vertical::GsTrack)), _) => v,
+            // Armed: the basic mode flies, and the word shows the arming.
+            (Some(Vertical::GsArmed), _) => Vertical::GsArmed,
+            (_, PitchMode::PitchHold(_)) => Vertical::PitchHold,
+            (_, PitchMode::AltitudeHold) => Vertical::AltitudeHold,
+            (_, PitchMode::AltitudeSelect(_)) => Vertical::AltitudeSelect,
+        };
+        ModeWord {
+            lateral,
+            vertical,
+            transitions: self.coupler.transitions,
+            decision_height: self.coupler.decision_height,
+            signal_lost: self.coupler.signal_lost,
+        }
     }
 
     /// One sample: the commands for sensor frame `s` answering simulation step `step`. A sample
@@ -329,8 +381,23 @@ impl Autopilot {
             self.h_ref = rl;
             self.psi_ref = psi;
         }
+        // The approach coupler; a reverted mode holds the values of this moment.
+        let guidance = self.coupler.step(s, self.theta_trim, g.phi_limit, g.theta_limit);
+        if guidance.revert_lateral {
+            self.roll_mode = RollMode::HeadingHold;
+            self.psi_hold = psi;
+            self.psi_ref = psi;
+        }
+        if guidance.revert_vertical {
+            self.pitch_mode = PitchMode::AltitudeHold;
+            self.h_hold = h;
+            if let Some(rl) = self.h_ref.as_mut() {
+                rl.reset(h);
+            }
+            self.h_pid.reset(0.0);
+        }
         // Longitudinal.
-        let theta_cmd = match self.pitch_mode {
+        let basic_theta_cmd = match self.pitch_mode {
             PitchMode::PitchHold(t) => t,
             PitchMode::AltitudeHold | PitchMode::AltitudeSelect(_) => {
                 let target = match self.pitch_mode {
@@ -344,9 +411,10 @@ impl Autopilot {
                 self.theta_trim + self.h_pid.step(href - h)
             }
         };
+        let theta_cmd = guidance.theta_cmd.unwrap_or(basic_theta_cmd);
         let de = self.trim[0] + self.theta_pi.step(theta - theta_cmd) + g.q * q;
         // Lateral.
-        let phi_cmd = match self.roll_mode {
+        let basic_phi_cmd = match self.roll_mode {
             RollMode::RollHold(f) => f,
             RollMode::HeadingHold | RollMode::HeadingSelect(_) => {
                 let target = match self.roll_mode {
@@ -358,6 +426,7 @@ impl Autopilot {
                 (g.psi * wrap(self.psi_ref - psi)).clamp_to(-g.phi_limit, g.phi_limit)
             }
         };
+        let phi_cmd = guidance.phi_cmd.unwrap_or(basic_phi_cmd);
         let da = self.trim[1] + self.phi_pi.step(phi - phi_cmd) + g.p * p;
         let dr = self.trim[2] + g.r * r + g.ari * (da - self.trim[1]);
         let mut commands = self.trim;
@@ -395,5 +464,25 @@ pub fn sensor_frame<S: crate::Scalar>(o: &crate::outputs::Outputs<S>) -> SensorF
         attitude: [g(Id::Phi), g(Id::Theta), g(Id::Psi)],
         position: [g(Id::Xe), g(Id::Ye), g(Id::H)],
         velocity: [g(Id::XeDot), g(Id::YeDot), -g(Id::HDot)],
+        nav: nav_sample(o),
+    }
+}
+
+/// The radio-navigation part of a sensor frame from the observation outputs (the tuned
+/// receivers of `crate::nav`).
+pub fn nav_sample<S: crate::Scalar>(o: &crate::outputs::Outputs<S>) -> crate::link::NavSample {
+    use crate::link::nav_flags;
+    use crate::outputs::SignalId as Id;
+    let g = |id: Id| o.get(id).to_f64() as f32;
+    let on = |id: Id, bit: u8| if o.get(id).to_f64() > 0.5 { bit } else { 0 };
+    crate::link::NavSample {
+        loc_dots: g(Id::LocDots),
+        gs_dots: g(Id::GsDots),
+        vor_radial: g(Id::VorRadial),
+        dme: g(Id::DmeRange),
+        flags: on(Id::LocValid, nav_flags::LOC)
+            | on(Id::GsValid, nav_flags::GS)
+            | on(Id::VorValid, nav_flags::VOR)
+            | on(Id::DmeValid, nav_flags::DME),
     }
 }

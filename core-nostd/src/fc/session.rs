@@ -2,7 +2,7 @@
 //! and answers each sensor frame with the autopilot's actuator frame. Portable: the firmware
 //! feeds it UART bytes, the software-in-the-loop process UDP datagrams.
 
-use super::{Autopilot, Gains, PitchMode, RollMode};
+use super::{Autopilot, Gains, IlsChart, PitchMode, RollMode, VorChart};
 use crate::link::{encode, schema_hash, Decoder, Handshake, Header, Message, TimeSync, MAX_WIRE, PROTOCOL_VERSION};
 
 /// Command kinds.
@@ -23,6 +23,12 @@ pub mod command {
     pub const ROLL_HOLD: u8 = 7;
     /// End of the session: the flight computer acknowledges and stops.
     pub const SHUTDOWN: u8 = 8;
+    /// ILS approach (APILOT2): value the localizer course (true, rad); values the chart
+    /// ([`crate::fc::IlsChart::from_command`]). Arms LOC and G/S.
+    pub const APPROACH: u8 = 9;
+    /// VOR-NAV (APILOT3): value the selected course (magnetic, rad); values[0] the station's
+    /// declination (rad).
+    pub const VOR_NAV: u8 = 10;
     /// Set in the kind of a command's echo when the flight computer refused it (a value not
     /// finite or out of range, an unknown kind, a mode command before the trim).
     pub const REFUSED: u8 = 0x80;
@@ -38,6 +44,8 @@ pub mod command {
             PITCH_HOLD => "pitch hold",
             ROLL_HOLD => "roll hold",
             SHUTDOWN => "shutdown",
+            APPROACH => "approach",
+            VOR_NAV => "VOR-NAV",
             _ => "unknown",
         }
     }
@@ -81,6 +89,11 @@ impl FcSession {
             decoder: Decoder::new(),
             answered: 0,
         }
+    }
+
+    /// The autopilot's mode word ([`super::ModeWord`], packed); 0 before the trim.
+    pub fn modes(&self) -> u32 {
+        self.autopilot.as_ref().map(|a| a.modes().pack()).unwrap_or(0)
     }
 
     fn send(&mut self, step: u64, time: f64, m: &Message, out: &mut [u8; MAX_WIRE]) -> usize {
@@ -137,6 +150,26 @@ impl FcSession {
                             command::HEADING_HOLD => ap.set_roll_mode(RollMode::HeadingHold),
                             command::PITCH_HOLD => ap.set_pitch_mode(PitchMode::PitchHold(c.value)),
                             command::ROLL_HOLD => ap.set_roll_mode(RollMode::RollHold(c.value)),
+                            command::APPROACH => {
+                                let n = (c.count as usize).min(c.values.len());
+                                match IlsChart::from_command(c.value, &c.values[..n]) {
+                                    Some(chart) => {
+                                        ap.arm_ils(chart);
+                                        true
+                                    }
+                                    None => false,
+                                }
+                            }
+                            command::VOR_NAV => {
+                                let n = (c.count as usize).min(c.values.len());
+                                match VorChart::from_command(c.value, &c.values[..n]) {
+                                    Some(chart) => {
+                                        ap.arm_vor(chart);
+                                        true
+                                    }
+                                    None => false,
+                                }
+                            }
                             _ => false,
                         },
                         None => false,
@@ -181,6 +214,7 @@ impl FcSession {
             Message::Status(_) => {
                 let mut c = self.decoder.counters;
                 c.sent = self.seq.wrapping_add(1);
+                c.modes = self.modes();
                 self.send(h.step, h.time, &Message::Status(c), out)
             }
             Message::Actuator(_) => 0,

@@ -27,6 +27,36 @@ pub struct SensorFrame {
     pub position: [f32; 3],
     /// Ground velocity north, east, down (m/s).
     pub velocity: [f32; 3],
+    /// The radio-navigation receivers (version 4 on).
+    pub nav: NavSample,
+}
+
+/// What the radio-navigation receivers give the flight computer (the catalogue's navigation
+/// outputs of the tuned stations, `crate::nav`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NavSample {
+    /// Localizer deviation (dots, 2 at full scale, positive right of the course).
+    pub loc_dots: f32,
+    /// Glideslope deviation (dots, 2 at full scale, positive above the path).
+    pub gs_dots: f32,
+    /// VOR radial (magnetic, rad).
+    pub vor_radial: f32,
+    /// DME slant range (m).
+    pub dme: f32,
+    /// Validity flags ([`nav_flags`]).
+    pub flags: u8,
+}
+
+/// Bits of [`NavSample::flags`].
+pub mod nav_flags {
+    /// Localizer valid.
+    pub const LOC: u8 = 1;
+    /// Glideslope valid.
+    pub const GS: u8 = 2;
+    /// VOR valid.
+    pub const VOR: u8 = 4;
+    /// DME valid.
+    pub const DME: u8 = 8;
 }
 
 /// Most actuator channels in a frame.
@@ -63,6 +93,9 @@ pub struct Counters {
     /// Intact frames whose values the receiver refused: non-finite or out-of-range sensor
     /// samples and commands on the flight computer, actuator commands on the simulator.
     pub rejected: u32,
+    /// The flight computer's autopilot modes (`crate::fc::modes::ModeWord`; version 4 on,
+    /// 0 from the simulator).
+    pub modes: u32,
 }
 
 /// A handshake: protocol version, schema hash and role.
@@ -254,6 +287,8 @@ pub(crate) fn write_payload(w: &mut Writer, m: &Message) {
             w.f32s(&s.attitude);
             w.f32s(&s.position);
             w.f32s(&s.velocity);
+            w.f32s(&[s.nav.loc_dots, s.nav.gs_dots, s.nav.vor_radial, s.nav.dme]);
+            w.u8(s.nav.flags);
         }
         Message::Actuator(a) => {
             w.u64(a.echo_step);
@@ -271,6 +306,7 @@ pub(crate) fn write_payload(w: &mut Writer, m: &Message) {
                 c.malformed,
                 c.resyncs,
                 c.rejected,
+                c.modes,
             ] {
                 w.u32(v);
             }
@@ -341,6 +377,16 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
                 attitude: r.f32s::<3>(),
                 position: r.f32s::<3>(),
                 velocity: r.f32s::<3>(),
+                nav: {
+                    let [loc_dots, gs_dots, vor_radial, dme] = r.f32s::<4>();
+                    NavSample {
+                        loc_dots,
+                        gs_dots,
+                        vor_radial,
+                        dme,
+                        flags: r.u8(),
+                    }
+                },
             })
         }
         3 => {
@@ -353,7 +399,7 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
             })
         }
         4 => {
-            let v: [u32; 8] = core::array::from_fn(|_| r.u32());
+            let v: [u32; 9] = core::array::from_fn(|_| r.u32());
             Message::Status(Counters {
                 frames: v[0],
                 sent: v[1],
@@ -363,6 +409,7 @@ pub(crate) fn read_payload(kind: u8, payload: &[u8]) -> Option<Message> {
                 malformed: v[5],
                 resyncs: v[6],
                 rejected: v[7],
+                modes: v[8],
             })
         }
         5 => Message::TimeSync(TimeSync {

@@ -25,16 +25,18 @@ pub mod messages;
 
 pub use cobs::{decode as cobs_decode, encode as cobs_encode, max_encoded_len, CobsError};
 pub use crc32c::{crc32c, update as crc32c_update};
-pub use messages::{ActuatorFrame, Command, Counters, Handshake, Message, SensorFrame, TimeSync, MAX_ACTUATORS};
+pub use messages::{
+    nav_flags, ActuatorFrame, Command, Counters, Handshake, Message, NavSample, SensorFrame, TimeSync, MAX_ACTUATORS,
+};
 
 use messages::{read_payload, write_payload, Writer};
 
 /// Protocol version.
-pub const PROTOCOL_VERSION: u8 = 3;
+pub const PROTOCOL_VERSION: u8 = 4;
 /// Header length (bytes).
 pub const HEADER_LEN: usize = 26;
 /// Largest payload (bytes).
-pub const MAX_PAYLOAD: usize = 96;
+pub const MAX_PAYLOAD: usize = 112;
 /// Largest decoded frame: header, payload, CRC.
 pub const MAX_FRAME: usize = HEADER_LEN + MAX_PAYLOAD + 4;
 /// Largest frame on the wire, delimiter included.
@@ -42,7 +44,7 @@ pub const MAX_WIRE: usize = max_encoded_len(MAX_FRAME) + 1;
 
 /// The schema the message layouts follow; its CRC-32C is exchanged in the handshake so two
 /// sides built from different layouts refuse each other.
-pub const SCHEMA: &str = "v3 hdr:u8,u8,u32,u32,u64,f64 crc32c|1:u8,u32,u8,f32|2:f32x3,f32x3,f32x7,f32x3,f32x3,f32x3|3:u64,u8,f32xN<=8|4:u32x8|5:f64,f64|6:u8,f32,u8,f32xN<=8";
+pub const SCHEMA: &str = "v4 hdr:u8,u8,u32,u32,u64,f64 crc32c|1:u8,u32,u8,f32|2:f32x3,f32x3,f32x7,f32x3,f32x3,f32x3,f32x4,u8|3:u64,u8,f32xN<=8|4:u32x9|5:f64,f64|6:u8,f32,u8,f32xN<=8";
 
 /// CRC-32C of [`SCHEMA`].
 pub fn schema_hash() -> u32 {

@@ -175,36 +175,9 @@ pub struct SensorLocations<S> {
     pub static_port: Vec3<S>,
 }
 
-/// Radio navigation aids for the navigation outputs (positions in the earth frame: north, east,
-/// altitude, m).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NavigationAids<S> {
-    /// DME station position (xe, ye, H).
-    pub dme: Vec3<S>,
-    /// ILS localizer antenna (xe, ye, H), at the far end of the runway.
-    pub localizer: Vec3<S>,
-    /// ILS glideslope antenna (xe, ye, H), beside the touchdown zone.
-    pub glideslope: Vec3<S>,
-    /// Runway heading (rad, true): the direction of the approach, toward the localizer.
-    pub runway_heading: S,
-    /// Nominal glide-path angle (rad, positive; typically 3°).
-    pub glidepath: S,
-}
-
-impl<S: Scalar> Default for NavigationAids<S> {
-    /// A runway at the origin heading north, localizer 2 km ahead, glideslope antenna 300 m past
-    /// the threshold, 3° glide path, DME at the glideslope antenna.
-    fn default() -> Self {
-        let gs = Vec3::c(300.0, 0.0, 0.0);
-        Self {
-            dme: gs,
-            localizer: Vec3::c(2000.0, 0.0, 0.0),
-            glideslope: gs,
-            runway_heading: S::ZERO,
-            glidepath: S::c(3.0_f64.to_radians()),
-        }
-    }
-}
+/// Radio navigation aids for the navigation outputs: the stations and what the receivers are
+/// tuned to ([`crate::nav::NavAids`]; the name is kept for the code written before `nav`).
+pub type NavigationAids<S> = crate::nav::NavAids<S>;
 
 /// How the α̇- and β̇-dependent aerodynamic forces enter the force equations.
 ///

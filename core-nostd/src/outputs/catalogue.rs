@@ -42,7 +42,7 @@ pub enum Group {
     Wind,
     /// Total forces and moments.
     TotalForces,
-    /// Radio navigation: DME, ILS.
+    /// Radio navigation: ILS, VOR, DME (`crate::nav`).
     Navigation,
     /// Energy.
     Energy,
@@ -309,13 +309,31 @@ catalogue! {
         Ntot: "Ntot", "N m", "total yawing moment about the c.g.";
     }
     Navigation {
-        DmeRange: "dme_range", "m", "slant range to the DME station";
-        LocDeviation: "loc_dev", "rad", "localizer deviation, positive right of the centre line";
-        GsDeviation: "gs_dev", "rad", "glideslope deviation, positive above the glide path";
-        LocOffset: "loc_offset", "m", "lateral distance from the runway centre line";
+        DmeRange: "dme_range", "m", "slant range to the tuned DME station (geometric; see dme_valid)";
+        LocDeviation: "loc_dev", "rad", "localizer azimuth off the course line, seen from the localizer antenna, positive right of the course";
+        GsDeviation: "gs_dev", "rad", "glideslope elevation above the glideslope antenna minus the glide-path angle, positive above (geometric; see gs_valid)";
+        LocOffset: "loc_offset", "m", "lateral distance from the runway centre line, positive right";
         GsOffset: "gs_offset", "m", "height above the nominal glide path";
         GsDistance: "gs_distance", "m", "horizontal distance to the glideslope antenna";
         HeightRunway: "H_rw", "m", "height above the glideslope antenna";
+        LocDdm: "loc_ddm", "-", "localizer DDM as received, positive right (0.155 full scale; 0 with the flag down)";
+        LocUa: "loc_uA", "uA", "localizer deviation current, positive right (150 uA full scale)";
+        LocDots: "loc_dev_dots", "dot", "localizer deviation, positive right (2 dots full scale, 1 dot = 75 uA)";
+        LocValid: "loc_valid", "-", "localizer flag: 1 inside coverage (+-10 deg to 25 NM, +-35 deg to 17 NM, below 7 deg), 0 outside or not tuned";
+        GsDdm: "gs_ddm", "-", "glideslope DDM as received, positive above (0.175 full scale, held at 0.22; 0 with the flag down)";
+        GsUa: "gs_uA", "uA", "glideslope deviation current, positive above (150 uA full scale)";
+        GsDots: "gs_dev_dots", "dot", "glideslope deviation, positive above (2 dots full scale, 1 dot = 0.12 glide-path angle)";
+        GsValid: "gs_valid", "-", "glideslope flag: 1 inside coverage (+-8 deg, 10 NM, 0.45 to 1.75 glide-path angle), 0 outside or not tuned";
+        ThresholdDistance: "thr_distance", "m", "distance to the runway threshold along the approach, positive before it";
+        ThresholdHeight: "H_thr", "m", "height above the runway threshold";
+        DmeValid: "dme_valid", "-", "DME flag: 1 inside the station's range and radio horizon, 0 outside or not tuned";
+        VorRadial: "vor_radial", "rad", "VOR radial the aircraft is on (magnetic, 0 to 2 pi; 0 with the flag down)";
+        VorBearingTo: "vor_bearing_to", "rad", "magnetic bearing to the VOR station";
+        VorToFrom: "vor_to_from", "-", "VOR TO/FROM flag for the selected course: 1 TO, -1 FROM, 0 off (abeam, cone, no signal)";
+        VorDeviation: "vor_dev", "rad", "VOR course deviation from the selected course, positive right of the course";
+        VorDots: "vor_dev_dots", "dot", "VOR course deviation (5 dots = 10 deg full scale, held there)";
+        VorValid: "vor_valid", "-", "VOR flag: 1 inside range and radio horizon and below 40 deg elevation (cone of confusion), 0 else";
+        VorDistance: "vor_distance", "m", "horizontal distance to the VOR station";
     }
     Energy {
         EnergyHeight: "He", "m", "energy height H + V^2/(2 g)";

@@ -291,22 +291,36 @@ where
         o.set(Id::Mtot, mt.y);
         o.set(Id::Ntot, mt.z);
 
-        // Navigation.
-        let pos = Vec3::new(x[XE], x[YE], x[H]);
-        let nav = &self.nav;
-        o.set(Id::DmeRange, (pos - nav.dme).norm());
-        let (srw, crw) = nav.runway_heading.sin_cos();
-        let dl = pos - nav.localizer;
-        let along = dl.x * crw + dl.y * srw;
-        let lateral = -dl.x * srw + dl.y * crw;
-        o.set(Id::LocDeviation, lateral.atan2(-along));
-        o.set(Id::LocOffset, lateral);
-        let dg = pos - nav.glideslope;
-        let r_gs = (dg.x.sq() + dg.y.sq()).sqrt();
-        o.set(Id::GsDeviation, dg.z.atan2(r_gs) - nav.glidepath);
-        o.set(Id::GsOffset, dg.z - r_gs * nav.glidepath.tan());
-        o.set(Id::GsDistance, r_gs);
-        o.set(Id::HeightRunway, dg.z);
+        // Navigation: the tuned receivers (crate::nav).
+        let rd = self.nav.receive(Vec3::new(x[XE], x[YE], x[H]));
+        let flag = |b: bool| if b { S::ONE } else { S::ZERO };
+        let il = &rd.ils;
+        o.set(Id::DmeRange, rd.dme.range);
+        o.set(Id::DmeValid, flag(rd.dme.valid));
+        o.set(Id::LocDeviation, il.loc_angle);
+        o.set(Id::LocOffset, il.loc_offset);
+        o.set(Id::GsDeviation, il.gs_angle);
+        o.set(Id::GsOffset, il.gs_offset);
+        o.set(Id::GsDistance, il.gs_distance);
+        o.set(Id::HeightRunway, il.gs_height);
+        o.set(Id::LocDdm, il.loc_ddm);
+        o.set(Id::LocUa, il.loc_ua);
+        o.set(Id::LocDots, il.loc_dots);
+        o.set(Id::LocValid, flag(il.loc_valid));
+        o.set(Id::GsDdm, il.gs_ddm);
+        o.set(Id::GsUa, il.gs_ua);
+        o.set(Id::GsDots, il.gs_dots);
+        o.set(Id::GsValid, flag(il.gs_valid));
+        o.set(Id::ThresholdDistance, il.threshold_distance);
+        o.set(Id::ThresholdHeight, il.threshold_height);
+        let vr = &rd.vor;
+        o.set(Id::VorRadial, vr.radial);
+        o.set(Id::VorBearingTo, vr.bearing_to);
+        o.set(Id::VorToFrom, vr.to_from.value());
+        o.set(Id::VorDeviation, vr.deviation);
+        o.set(Id::VorDots, vr.dots);
+        o.set(Id::VorValid, flag(vr.valid));
+        o.set(Id::VorDistance, vr.distance);
 
         // Energy.
         let g = atm.gravity;

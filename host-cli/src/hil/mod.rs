@@ -10,6 +10,7 @@
 //! everything and measures the round-trip latency; it can record every frame and every applied
 //! command, and `dasmat replay` (`crate::commands::replay`) re-runs a recorded session bit for bit.
 
+pub mod internal;
 pub mod pacing;
 pub mod record;
 pub mod stats;
@@ -182,6 +183,8 @@ pub struct LinkController<T: Transport> {
     /// Called about once a second of wall-clock time with the statistics so far.
     pub live: Option<LiveReport>,
     last_live: Instant,
+    /// The time of the last sample (s): the final status exchange is stamped with it.
+    last_t: f64,
 }
 
 impl<T: Transport> LinkController<T> {
@@ -223,6 +226,7 @@ impl<T: Transport> LinkController<T> {
             recorder,
             live: None,
             last_live: Instant::now(),
+            last_t: 0.0,
         }
     }
 
@@ -341,6 +345,9 @@ impl<T: Transport> LinkController<T> {
                     }
                 }
                 if let Message::Status(c) = m {
+                    if stats.modes.last().map(|m| m.1) != Some(c.modes) {
+                        stats.modes.push((time, c.modes));
+                    }
                     stats.peer = Some(c);
                 }
                 if found.is_none() && want(&h, &m) {
@@ -460,7 +467,7 @@ impl<T: Transport> LinkController<T> {
 
     /// Ends the session: asks the flight computer to stop and waits for its acknowledgement.
     pub fn shutdown(&mut self) -> Result<(), LinkError> {
-        self.exchange_status(0.0)?;
+        self.exchange_status(self.last_t)?;
         let c = Command {
             kind: command::SHUTDOWN,
             ..Default::default()
@@ -532,6 +539,7 @@ impl<T: Transport> LinkController<T> {
     }
 
     fn sample(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), LinkError> {
+        self.last_t = t;
         while self.next < self.schedule.len() && self.schedule[self.next].t <= t + 1e-9 {
             let c = self.schedule[self.next].command;
             self.command(&c, t)?;

@@ -33,6 +33,9 @@ pub struct LinkStats {
     pub injected_corruptions: u64,
     /// The flight computer's own counters, from its latest status answer.
     pub peer: Option<Counters>,
+    /// The flight computer's autopilot mode words (`dasmat_core::fc::ModeWord`) as its status
+    /// answers reported them, each with the simulation time it first came: one entry per change.
+    pub modes: Vec<(f64, u32)>,
     /// Real time: how late each sensor frame left against the wall-clock schedule (s).
     pub jitter: Vec<f64>,
     /// Real time: samples that started after their whole period had passed.

@@ -32,6 +32,8 @@ pub enum Peer {
         /// The flight computer's address.
         addr: String,
     },
+    /// The flight computer's logic in this process (`hil::internal`).
+    Internal,
 }
 
 /// A flight computer on a link, as a script set it up.
@@ -99,7 +101,13 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
         Peer::Udp { bind, peer } => Box::new(Udp::new(bind, peer)?),
         Peer::Serial { device, baud } => Box::new(Serial::new(device, *baud)?),
         Peer::Tcp { addr } => Box::new(Tcp::connect(addr, patience)?),
+        Peer::Internal => Box::new(crate::hil::internal::Internal::new(link.options.period)),
     };
+    let commands = link
+        .commands
+        .iter()
+        .map(|c| super::api_nav::chart_command(ac.nav(), c))
+        .collect::<Result<Vec<_>, String>>()?;
     let theta = spec.x0.get(7).copied().unwrap_or(0.0);
     let limits = ac.controls().iter().map(|c| (c.min, c.max)).collect();
     let mut lc = LinkController::new(
@@ -107,7 +115,7 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
         link.options,
         spec.u0.clone(),
         theta,
-        link.commands.clone(),
+        commands,
         recorder,
     )
     .with_limits(limits);
@@ -191,6 +199,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
             peer: address()?,
         },
         Some("tcp") => Peer::Tcp { addr: address()? },
+        Some("internal") => Peer::Internal,
         Some("serial") => {
             let baud = num_opt(m, "baud", w)?.unwrap_or(921_600.0);
             if !(1.0..=20_000_000.0).contains(&baud) {
@@ -204,7 +213,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
         }
         Some(o) => {
             return fail(format!(
-                "link: transport must be \"udp\", \"tcp\" or \"serial\", got \"{o}\""
+                "link: transport must be \"udp\", \"tcp\", \"serial\" or \"internal\", got \"{o}\""
             ))
         }
     };
@@ -273,7 +282,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
                 .read_lock::<Map>()
                 .ok_or(format!("link: commands[{i}] must be a map"))?
                 .clone();
-            only_keys(&cm, &["t", "kind", "value"], "link command")?;
+            only_keys(&cm, &["t", "kind", "value", "decision_height"], "link command")?;
             let t = num_opt(&cm, "t", w)?.ok_or(format!("link: commands[{i}] needs t"))?;
             let kind = match str_opt(&cm, "kind", w)?.as_deref() {
                 Some("altitude") => command::ALTITUDE_SELECT,
@@ -282,19 +291,34 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
                 Some("heading_hold") => command::HEADING_HOLD,
                 Some("pitch") => command::PITCH_HOLD,
                 Some("roll") => command::ROLL_HOLD,
+                Some("approach") => command::APPROACH,
+                Some("vor_nav") => command::VOR_NAV,
                 o => {
                     return fail(format!(
-                    "link: commands[{i}].kind {o:?}: use altitude, heading, altitude_hold, heading_hold, pitch or roll"
+                    "link: commands[{i}].kind {o:?}: use altitude, heading, altitude_hold, heading_hold, pitch, roll, approach or vor_nav"
                 ))
                 }
             };
             let value = num_opt(&cm, "value", w)?.unwrap_or(0.0) as f32;
+            // The approach's chart comes from the tuned runway when the run starts; its
+            // decision height (m above the threshold, default 200 ft) travels in values[4].
+            let mut values = [0.0f32; dasmat_core::link::MAX_ACTUATORS];
+            let mut count = 0;
+            if kind == command::APPROACH {
+                let dh = num_opt(&cm, "decision_height", w)?.unwrap_or(super::api_nav::DEFAULT_DECISION_HEIGHT_M);
+                if !(0.0..=1000.0).contains(&dh) {
+                    return fail(format!("link: commands[{i}].decision_height must be 0 to 1000 m"));
+                }
+                values[4] = dh as f32;
+                count = 6;
+            }
             commands.push(Scheduled {
                 t,
                 command: Command {
                     kind,
                     value,
-                    ..Default::default()
+                    count,
+                    values,
                 },
             });
         }
@@ -315,6 +339,12 @@ pub fn register(e: &mut Engine) {
         s.link = Some(link_spec(&m)?);
         s.mavlink = None;
         Ok(())
+    });
+    e.register_fn("link_modes", |r: &mut ResultsH| -> R<Array> {
+        let s =
+            r.1.as_ref()
+                .ok_or("link_modes: this run had no flight computer on a link")?;
+        Ok(s.modes.iter().map(|&(t, w)| super::api_nav::mode_map(t, w)).collect())
     });
     e.register_fn("link_report", |r: &mut ResultsH| -> String {
         r.1.as_ref().map(|s| s.report()).unwrap_or_else(|| "no link".into())

@@ -15,6 +15,7 @@ mod api_files;
 mod api_flightgear;
 mod api_link;
 mod api_mavlink;
+mod api_nav;
 mod api_signals;
 mod api_sim;
 pub(crate) mod paths;
@@ -159,6 +160,7 @@ pub fn engine(ctx: Arc<Context>, hash: String) -> Engine {
     api_aircraft::register(&mut e, ctx.clone());
     api_sim::register(&mut e, ctx.clone());
     api_link::register(&mut e);
+    api_nav::register(&mut e);
     api_mavlink::register(&mut e);
     api_flightgear::register(&mut e);
     api_batch::register(&mut e, ctx.clone(), hash);
