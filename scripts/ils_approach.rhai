@@ -5,11 +5,14 @@
 // and tracks both to the decision height (200 ft), where the run stops. Three flights: calm
 // air, a 15 kt crosswind from the right, moderate turbulence (Dryden, seeded).
 //
-//   dasmat run scripts/ils_approach.rhai [-- PEER]
+//   dasmat run scripts/ils_approach.rhai [-- PEER [CASE]]
 //
+// CASE (calm, crosswind or turbulence) flies only that flight: a flight computer that stops at
+// the end of a session (`dasmat fc-sil`, the firmware) serves one flight.
 // Without PEER the flight computer's logic runs in this process (transport "internal");
 // PEER as in hil_udp_sil.rhai: host:port (`dasmat fc-sil`), tcp:host:port or /dev/pts/N (the
-// firmware in QEMU). Writes ils_<case>.csv, ils_deviations.png and ils_track.png, and prints
+// firmware in QEMU). Writes ils_<case>.csv, ils_deviations*.png and ils_track.png (offsets from
+// the beam against time), and prints
 // per flight the capture times and the largest deviations from G/S capture + 20 s to the
 // decision height.
 
@@ -49,8 +52,11 @@ let cases = [
     #{ name: "crosswind", wind: [knots(15.0), course + deg(90.0)] },
     #{ name: "turbulence", turbulence: #{ severity: "moderate", seed: 7 } },
 ];
+let only = if ARGS.len() > 1 { ARGS[1] } else { "" };
+if only != "" && !cases.some(|c| c.name == only) { throw `unknown case ${only}: use calm, crosswind or turbulence`; }
 let results = [];
 for c in cases {
+    if only != "" && c.name != only { continue; }
     let sim = simulation(ac, trim);
     if "wind" in c { sim.wind(c.wind[0], c.wind[1]); }
     if "turbulence" in c { sim.turbulence(c.turbulence); }
@@ -92,6 +98,8 @@ for c in cases {
     print(`${c.name}: LOC capture t=${loc_cap} s (dev ${loc_at} dot), LOC track t=${loc_trk} s, G/S capture t=${gs_cap} s (dev ${gs_at} dot), G/S track t=${gs_trk} s, DH (200 ft) t=${t_dh} s (FC flag t=${dh} s); from G/S capture + 20 s: max |loc| ${loc_max} dot, max |gs| ${gs_max} dot, invalid samples ${invalid}`);
     results.push(r);
 }
+if results.len() < 3 { return; }
 plot(results[0], #{ file: "ils_deviations.png", title: "ILS approach, calm air: deviations (dots) and height", panels: [["loc_dev_dots", "gs_dev_dots"], ["H_thr"], ["phi", "theta"], ["V"], ["pz"]], height: 1100 });
+plot(results[0], #{ file: "ils_track.png", title: "ILS approach, calm air: position against the beam (lateral offset from the centre line and height above the glide path, m; distance to the threshold, m)", panels: [["loc_offset"], ["gs_offset"], ["thr_distance"]], height: 900 });
 plot(results[1], #{ file: "ils_deviations_crosswind.png", title: "ILS approach, 15 kt crosswind", panels: [["loc_dev_dots", "gs_dev_dots"], ["loc_offset"], ["psi"], ["phi"]], height: 1000 });
 plot(results[2], #{ file: "ils_deviations_turbulence.png", title: "ILS approach, moderate turbulence", panels: [["loc_dev_dots", "gs_dev_dots"], ["gs_offset"], ["phi", "theta"], ["V"]], height: 1000 });

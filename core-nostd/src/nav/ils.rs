@@ -82,7 +82,13 @@ impl<S: Scalar> Bends<S> {
     pub fn seeded(seed: u64, loc_ddm: S, gs_ddm: S) -> Self {
         let mut rng = Rng::new(seed);
         let tau = 2.0 * core::f64::consts::PI;
-        let ok = |a: S| if a.is_finite() && a > S::ZERO { a.min(S::c(0.1)) } else { S::ZERO };
+        let ok = |a: S| {
+            if a.is_finite() && a > S::ZERO {
+                a.min(S::c(0.1))
+            } else {
+                S::ZERO
+            }
+        };
         Self {
             loc_ddm: ok(loc_ddm),
             gs_ddm: ok(gs_ddm),
@@ -251,8 +257,7 @@ pub fn ils<S: Scalar>(rw: &Runway<S>, pos: Vec3<S>, bends: &Bends<S>) -> IlsRead
         && eps >= S::c(0.45) * gp
         && eps <= S::c(1.75) * gp;
     if r.gs_valid {
-        let ddm = (glideslope_ddm(eps - gp, gp) + bends.gs_at(x_app))
-            .clamp_to(-S::c(GS_DDM_LIMIT), S::c(GS_DDM_LIMIT));
+        let ddm = (glideslope_ddm(eps - gp, gp) + bends.gs_at(x_app)).clamp_to(-S::c(GS_DDM_LIMIT), S::c(GS_DDM_LIMIT));
         r.gs_ddm = ddm;
         r.gs_ua = ddm * S::c(FULL_SCALE_UA / GS_DDM_FULL_SCALE);
         r.gs_dots = ddm * S::c(DOTS_FULL_SCALE / GS_DDM_FULL_SCALE);

@@ -87,7 +87,9 @@ impl<S: Scalar> NavAids<S> {
 
     /// The tuned runway, if any.
     pub fn runway(&self) -> Option<&Runway<S>> {
-        self.tuned_ils.and_then(|i| self.runways.get(i)).and_then(|r| r.as_ref())
+        self.tuned_ils
+            .and_then(|i| self.runways.get(i))
+            .and_then(|r| r.as_ref())
     }
 
     /// The tuned VOR, if any.

@@ -99,11 +99,19 @@ pub fn course_deviation<S: Scalar>(radial: S, course: S) -> (S, ToFrom) {
     let abeam = S::c(core::f64::consts::FRAC_PI_2);
     let amb = S::c(AMBIGUITY_DEG.to_radians());
     if from.abs() <= abeam {
-        let flag = if abeam - from.abs() < amb { ToFrom::Off } else { ToFrom::From };
+        let flag = if abeam - from.abs() < amb {
+            ToFrom::Off
+        } else {
+            ToFrom::From
+        };
         (from, flag)
     } else {
         let to = wrap_pi(course + S::PI - radial);
-        let flag = if from.abs() - abeam < amb { ToFrom::Off } else { ToFrom::To };
+        let flag = if from.abs() - abeam < amb {
+            ToFrom::Off
+        } else {
+            ToFrom::To
+        };
         (to, flag)
     }
 }

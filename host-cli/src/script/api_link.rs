@@ -110,15 +110,8 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
         .collect::<Result<Vec<_>, String>>()?;
     let theta = spec.x0.get(7).copied().unwrap_or(0.0);
     let limits = ac.controls().iter().map(|c| (c.min, c.max)).collect();
-    let mut lc = LinkController::new(
-        transport,
-        link.options,
-        spec.u0.clone(),
-        theta,
-        commands,
-        recorder,
-    )
-    .with_limits(limits);
+    let mut lc =
+        LinkController::new(transport, link.options, spec.u0.clone(), theta, commands, recorder).with_limits(limits);
     // Live statistics, once a second, on the progress bar.
     let bar = bar.clone();
     lc.live = Some(Box::new(move |s: &crate::hil::LinkStats| bar.set_message(s.live())));

@@ -33,7 +33,10 @@ fn horizontal(m: &Map, key: &str, what: &str, elevation: f64) -> R<(f64, f64)> {
             }
             let mut site = Site::default();
             if let Some(s) = field(m, "site") {
-                let sm = s.read_lock::<Map>().ok_or(format!("{what}.site must be #{{ lat, lon }} (degrees)"))?.clone();
+                let sm = s
+                    .read_lock::<Map>()
+                    .ok_or(format!("{what}.site must be #{{ lat, lon }} (degrees)"))?
+                    .clone();
                 site.lat = num_opt(&sm, "lat", what)?.unwrap_or(site.lat.to_degrees()).to_radians();
                 site.lon = num_opt(&sm, "lon", what)?.unwrap_or(site.lon.to_degrees()).to_radians();
             }
@@ -64,7 +67,18 @@ fn add_runway(nav: &mut NavAids<f64>, m: &Map) -> R<i64> {
     let w = "add_runway";
     only_keys(
         m,
-        &["threshold", "lat_lon", "site", "elevation", "heading", "glide_path", "length", "localizer", "glideslope", "tune"],
+        &[
+            "threshold",
+            "lat_lon",
+            "site",
+            "elevation",
+            "heading",
+            "glide_path",
+            "length",
+            "localizer",
+            "glideslope",
+            "tune",
+        ],
         w,
     )?;
     let elevation = num_opt(m, "elevation", w)?.unwrap_or(0.0);
@@ -90,13 +104,29 @@ fn add_runway(nav: &mut NavAids<f64>, m: &Map) -> R<i64> {
 fn tune(m: &Map, w: &str) -> R<bool> {
     match field(m, "tune") {
         None => Ok(true),
-        Some(v) => v.as_bool().map_err(|_| format!("{w}.tune must be true or false").into()),
+        Some(v) => v
+            .as_bool()
+            .map_err(|_| format!("{w}.tune must be true or false").into()),
     }
 }
 
 fn add_vor(nav: &mut NavAids<f64>, m: &Map) -> R<i64> {
     let w = "add_vor";
-    only_keys(m, &["position", "lat_lon", "site", "elevation", "declination", "range", "dme", "course", "tune"], w)?;
+    only_keys(
+        m,
+        &[
+            "position",
+            "lat_lon",
+            "site",
+            "elevation",
+            "declination",
+            "range",
+            "dme",
+            "course",
+            "tune",
+        ],
+        w,
+    )?;
     let elevation = num_opt(m, "elevation", w)?.unwrap_or(0.0);
     let (n, e) = horizontal(m, "position", w, elevation)?;
     let range = num_opt(m, "range", w)?.unwrap_or(dasmat_core::nav::dme::DEFAULT_RANGE_M);
@@ -111,7 +141,11 @@ fn add_vor(nav: &mut NavAids<f64>, m: &Map) -> R<i64> {
         Some(d) => d.as_bool().map_err(|_| format!("{w}.dme must be true or false"))?,
     };
     let i = slot(&nav.vors, w)?;
-    let di = if with_dme { Some(slot(&nav.dmes, "add_vor (its DME)")?) } else { None };
+    let di = if with_dme {
+        Some(slot(&nav.dmes, "add_vor (its DME)")?)
+    } else {
+        None
+    };
     nav.vors[i] = Some(v);
     let t = tune(m, w)?;
     if let Some(d) = di {
@@ -152,7 +186,9 @@ fn tune_map(nav: &mut NavAids<f64>, m: &Map) -> R<()> {
             Some(v) => {
                 let i = v as usize;
                 if v.fract() != 0.0 || list.get(i).is_none_or(|s| s.is_none()) {
-                    return fail(format!("tune.{key}: no station {v}; use the index add_* returned, or -1 for none"));
+                    return fail(format!(
+                        "tune.{key}: no station {v}; use the index add_* returned, or -1 for none"
+                    ));
                 }
                 Ok(Some(Some(i)))
             }
@@ -212,7 +248,10 @@ pub fn chart_command(nav: &NavAids<f64>, s: &Scheduled) -> Result<Scheduled, Str
                 s.t
             ))?;
             if !(0.0..=std::f32::consts::TAU).contains(&c.value) {
-                return Err(format!("link: the VOR-NAV course at t = {} s must be 0 … 2π (magnetic, rad)", s.t));
+                return Err(format!(
+                    "link: the VOR-NAV course at t = {} s must be 0 … 2π (magnetic, rad)",
+                    s.t
+                ));
             }
             c.values[0] = v.declination as f32;
             c.count = 1;
@@ -256,7 +295,9 @@ pub fn register(e: &mut Engine) {
         let l = num_opt(&m, "loc_ddm", "set_ils_bends")?.unwrap_or(0.0);
         let g = num_opt(&m, "gs_ddm", "set_ils_bends")?.unwrap_or(0.0);
         if !(0.0..=0.1).contains(&l) || !(0.0..=0.1).contains(&g) || seed < 0.0 {
-            return fail("set_ils_bends: loc_ddm and gs_ddm are DDM amplitudes 0 … 0.1 (ICAO Cat I: 0.031 and 0.035), seed ≥ 0");
+            return fail(
+                "set_ils_bends: loc_ddm and gs_ddm are DDM amplitudes 0 … 0.1 (ICAO Cat I: 0.031 and 0.035), seed ≥ 0",
+            );
         }
         a.0.nav_mut().bends = Bends::seeded(seed as u64, l, g);
         Ok(())
