@@ -67,6 +67,24 @@ fn every_signal_is_computed_at_a_flight_condition() {
         "loc_offset",
         "loc_dev",
         "thrust",
+        // Over the runway's threshold at cruise altitude the ILS is outside its coverage (flags
+        // down, receiver outputs 0: tests/tests/nav.rs), and no VOR is tuned.
+        "loc_ddm",
+        "loc_uA",
+        "loc_dev_dots",
+        "loc_valid",
+        "gs_ddm",
+        "gs_uA",
+        "gs_dev_dots",
+        "gs_valid",
+        "thr_distance",
+        "vor_radial",
+        "vor_bearing_to",
+        "vor_to_from",
+        "vor_dev",
+        "vor_dev_dots",
+        "vor_valid",
+        "vor_distance",
     ];
     println!("zero here: {zeros:?}");
     for z in &zeros {
@@ -160,15 +178,21 @@ fn navigation_outputs() {
     let ac = beaver::<f64>();
     let (mut x, u) = fdc_cruise_trim();
     // 5 km before the glideslope antenna (runway heading north), on the 3° path, 100 m left.
-    let gs = ac.nav.glideslope;
+    let rw = *ac.nav.runway().expect("the default runway is tuned");
+    let gs = rw.glideslope;
     x[9] = gs.x - 5000.0;
     x[10] = -100.0;
     x[11] = 5000.0f64.hypot(100.0) * 3f64.to_radians().tan();
     let o = ac.observe(&x, &ac.evaluate(&x, &u, &WindInput::CALM).unwrap());
     assert!(o.get(Id::GsDeviation).abs() < 1e-12 && o.get(Id::GsOffset).abs() < 1e-9);
     assert!((o.get(Id::LocOffset) + 100.0).abs() < 1e-9 && o.get(Id::LocDeviation) < 0.0);
-    let dl = ac.nav.localizer.x - x[9];
+    let dl = rw.localizer.x - x[9];
     assert!((o.get(Id::LocDeviation) - (-100.0f64).atan2(dl)).abs() < 1e-12);
     let dme = ((x[9] - gs.x).powi(2) + x[10].powi(2) + x[11].powi(2)).sqrt();
     assert!((o.get(Id::DmeRange) - dme).abs() < 1e-9);
+    // The receivers' flags and dots (crate::nav): inside coverage, right of left is negative.
+    assert_eq!((o.get(Id::LocValid), o.get(Id::GsValid), o.get(Id::DmeValid)), (1.0, 1.0, 1.0));
+    assert!(o.get(Id::LocDots) < 0.0 && o.get(Id::GsDots).abs() < 1e-9);
+    // No VOR by default: its flag is down and its outputs are 0.
+    assert_eq!((o.get(Id::VorValid), o.get(Id::VorRadial), o.get(Id::VorToFrom)), (0.0, 0.0, 0.0));
 }

@@ -298,10 +298,8 @@ impl Coupler {
             let gs_ok = n.flags & nav_flags::GS != 0 && n.gs_dots.is_finite();
             // Lateral.
             match self.lateral {
-                Some(Lateral::LocArmed) => {
-                    if loc_ok && n.loc_dots.abs() <= LOC_CAPTURE_DOTS {
-                        self.set_lateral(Some(Lateral::LocCapture));
-                    }
+                Some(Lateral::LocArmed) if loc_ok && n.loc_dots.abs() <= LOC_CAPTURE_DOTS => {
+                    self.set_lateral(Some(Lateral::LocCapture));
                 }
                 Some(Lateral::LocCapture) | Some(Lateral::LocTrack) => {
                     self.loc_lost = if loc_ok { 0.0 } else { self.loc_lost + dt };
@@ -337,14 +335,12 @@ impl Coupler {
             // Vertical.
             let loc_coupled = matches!(self.lateral, Some(Lateral::LocCapture) | Some(Lateral::LocTrack));
             match self.vertical {
-                Some(Vertical::GsArmed) => {
-                    if loc_coupled && gs_ok && n.gs_dots.abs() <= GS_CAPTURE_DOTS {
-                        self.set_vertical(Some(Vertical::GsCapture));
-                        let (kp, ki) = k.gamma;
-                        self.gamma_pi = Pid::new(kp, ki, 0.0, 0.05, dt)
-                            .ok()
-                            .and_then(|p| p.with_limits(-theta_limit, theta_limit).ok());
-                    }
+                Some(Vertical::GsArmed) if loc_coupled && gs_ok && n.gs_dots.abs() <= GS_CAPTURE_DOTS => {
+                    self.set_vertical(Some(Vertical::GsCapture));
+                    let (kp, ki) = k.gamma;
+                    self.gamma_pi = Pid::new(kp, ki, 0.0, 0.05, dt)
+                        .ok()
+                        .and_then(|p| p.with_limits(-theta_limit, theta_limit).ok());
                 }
                 Some(Vertical::GsCapture) | Some(Vertical::GsTrack) => {
                     self.gs_lost = if gs_ok { 0.0 } else { self.gs_lost + dt };
@@ -387,10 +383,8 @@ impl Coupler {
                 (0.0, ToFrom::Off)
             };
             match self.lateral {
-                Some(Lateral::VorArmed) => {
-                    if vor_ok && dev.abs() < 10.0f32.to_radians() {
-                        self.set_lateral(Some(Lateral::VorCapture));
-                    }
+                Some(Lateral::VorArmed) if vor_ok && dev.abs() < 10.0f32.to_radians() => {
+                    self.set_lateral(Some(Lateral::VorCapture));
                 }
                 Some(Lateral::VorCapture) | Some(Lateral::VorTrack) => {
                     let passage = !vor_ok || (self.last_to_from == ToFrom::To && to_from == ToFrom::From);
