@@ -29,6 +29,7 @@ mod hil;
 mod mavlink;
 mod memory;
 mod model;
+mod nav_flags;
 mod plot;
 mod script;
 mod sim;

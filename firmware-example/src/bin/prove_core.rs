@@ -597,6 +597,22 @@ fn link_and_fc() -> u32 {
         out(ap.set_pitch_mode(bb(PitchMode::AltitudeHold)));
         out(ap.set_roll_mode(bb(RollMode::HeadingHold)));
         out(ap.step(&sensors, bb(1)));
+        ap.arm_ils(bb(dasmat_core::fc::IlsChart {
+            course: 0.3,
+            half_width: 0.05,
+            dme_to_loc: 2000.0,
+            glide_path: 0.0524,
+            threshold_elevation: 10.0,
+            decision_height: 61.0,
+            dme_to_gs: 300.0,
+        }));
+        out(ap.step(&sensors, bb(2)));
+        ap.arm_vor(bb(dasmat_core::fc::VorChart {
+            course: 1.0,
+            declination: 0.02,
+        }));
+        out(ap.step(&sensors, bb(3)));
+        out(ap.modes().pack());
     }
     out(dasmat_core::fc::pitch_mode_ok(bb(PitchMode::AltitudeHold)));
     out(dasmat_core::fc::roll_mode_ok(bb(RollMode::HeadingHold)));
@@ -623,6 +639,20 @@ fn link_and_fc() -> u32 {
             ..Default::default()
         }),
         Message::Sensor(sensors),
+        Message::Command(Command {
+            kind: bb(dasmat_core::fc::session::command::APPROACH),
+            value: 0.3,
+            count: 6,
+            values: [0.05, 2000.0, 0.0524, 10.0, 61.0, 300.0, 0.0, 0.0],
+        }),
+        Message::Sensor(sensors),
+        Message::Command(Command {
+            kind: bb(dasmat_core::fc::session::command::VOR_NAV),
+            value: 1.0,
+            count: 1,
+            values: [0.02, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        }),
+        Message::Status(Default::default()),
     ];
     for (k, m) in msgs.iter().enumerate() {
         let m = bb(*m);
@@ -899,6 +929,57 @@ fn error_texts(uart: &mut impl Write) {
     let _ = writeln!(uart, "{}", bb(FrameError::Crc));
 }
 
+/// Radio navigation and the approach coupler (APILOT2, APILOT3).
+fn navigation() {
+    use dasmat_core::fc::{Coupler, CouplerGains, IlsChart, ModeWord, VorChart};
+    use dasmat_core::math::Vec3;
+    use dasmat_core::nav::{self, Bends, Dme, NavAids, Runway, Vor};
+    let p = bb(Vec3::new(-5000.0f32, 100.0, 300.0));
+    let rw = Runway::new(bb(Vec3::new(0.0f32, 0.0, 10.0)), bb(0.3), bb(0.0524), bb(1600.0));
+    out(rw);
+    let bends = Bends::seeded(bb(3), bb(0.03f32), bb(0.03));
+    out(bends.loc_at(bb(1000.0)));
+    if let Ok(rw) = rw {
+        out(nav::ils(&rw, p, &bends));
+        out(rw.with_antennas(bb(Vec3::new(1900.0, 0.0, 10.0)), bb(Vec3::new(300.0, 120.0, 10.0))));
+        out(rw.standard_half_width());
+    }
+    out(nav::ils::localizer_ddm(bb(0.01f32), bb(0.05)));
+    out(nav::ils::glideslope_ddm(bb(0.01f32), bb(0.05)));
+    out(Runway::<f32>::historical());
+    if let Ok(v) = Vor::new(bb(Vec3::new(0.0f32, 0.0, 0.0)), bb(0.03), bb(1.0e5)) {
+        out(nav::vor(&v, p, bb(1.0)));
+        out(nav::vor::radial(&v, p));
+    }
+    out(nav::vor::course_deviation(bb(1.0f32), bb(4.0)));
+    out(nav::vor::ToFrom::To.value::<f32>());
+    if let Ok(d) = Dme::new(bb(Vec3::new(0.0f32, 0.0, 0.0)), bb(1.0e5)) {
+        out(nav::dme(&d, p));
+    }
+    out(nav::stations::radio_horizon(bb(100.0f32), bb(5.0)));
+    let aids = bb(NavAids::<f32>::default());
+    out(aids.receive(p));
+    out(NavAids::<f32>::empty().runway().is_some());
+    out(aids.vor().is_some() || aids.dme().is_some());
+    let mut c = Coupler::new(bb(0.02), bb(CouplerGains::default()));
+    let v = bb([0.05f32, 2000.0, 0.0524, 10.0, 61.0, 300.0]);
+    if let Some(chart) = IlsChart::from_command(bb(0.3), &v) {
+        out(chart.values());
+        c.arm_ils(chart);
+    }
+    let s = bb(dasmat_core::link::SensorFrame::default());
+    out(c.step(&s, bb(0.1), bb(0.35), bb(0.17)));
+    if let Some(chart) = VorChart::from_command(bb(1.0), &v) {
+        c.arm_vor(chart);
+    }
+    out(c.step(&s, bb(0.1), bb(0.35), bb(0.17)));
+    c.cancel_lateral();
+    c.cancel_vertical();
+    out(ModeWord::unpack(bb(0x355)).map(|m| m.pack()));
+    out(dasmat_core::fc::Lateral::from_code(bb(4)).map(|l| l.name()));
+    out(dasmat_core::fc::Vertical::from_code(bb(4)).map(|l| l.name()));
+}
+
 #[entry]
 fn main() -> ! {
     let mut uart = uart::Uart::uart0();
@@ -909,6 +990,7 @@ fn main() -> ! {
     wind_turbulence_random();
     signals_and_control();
     let answered = link_and_fc();
+    navigation();
     calc_programs();
     aero_propulsion_mass_library();
     error_texts(&mut uart);

@@ -243,6 +243,7 @@ fn script_steps_per_s(seconds: f64, closure: bool) -> Result<f64, String> {
             max_operations: crate::script::limits::OPERATIONS,
             default_wind: dasmat_core::wind::AnyWind::Zero,
             default_turbulence: None,
+            default_nav: None,
             written: std::sync::Mutex::new(vec![]),
         });
         let t = Instant::now();

@@ -40,6 +40,19 @@ pub struct Args {
     /// optionally with a seed, e.g. --turbulence moderate:7.
     #[arg(long, value_name = "SEVERITY[:SEED]")]
     turbulence: Option<String>,
+    /// Radio navigation: a runway with its ILS that every aircraft of the script starts with
+    /// (instead of the default one; the first given is tuned); repeat for several:
+    /// N,E,ELEVATION_M,HEADING_DEG[,GLIDE_PATH_DEG[,LENGTH_M]] (threshold north and east, m),
+    /// e.g. --runway 2000,-1000,10,240,3,1600.
+    #[arg(long, value_name = "N,E,ELEV,HDG[,GP[,LEN]]")]
+    runway: Vec<String>,
+    /// A VOR-DME station every aircraft starts with (the first given is tuned):
+    /// N,E,ELEVATION_M[,DECLINATION_DEG[,COURSE_DEG]] (course: the selected magnetic course).
+    #[arg(long, value_name = "N,E,ELEV[,DECL[,CRS]]")]
+    vor: Vec<String>,
+    /// A DME station every aircraft starts with (the first given is tuned): N,E,ELEVATION_M.
+    #[arg(long, value_name = "N,E,ELEV")]
+    dme: Vec<String>,
     /// Arguments for the script, available as the array ARGS.
     #[arg(last = true)]
     args: Vec<String>,
@@ -135,6 +148,15 @@ pub fn run(a: &Args) -> Result<(), String> {
         a.wind.as_deref(),
         a.turbulence.as_deref(),
     )?;
+    let nav = crate::nav_flags::parse(&a.runway, &a.vor, &a.dme)?;
+    let ctx = match nav {
+        Some(n) => {
+            let mut c = Arc::try_unwrap(ctx).map_err(|_| "internal: context shared early".to_string())?;
+            c.default_nav = Some(n);
+            Arc::new(c)
+        }
+        None => ctx,
+    };
     let result = script::run(&a.script, ctx.clone(), &a.args);
     // Also after a failure: what was written (and only that) is there.
     report_written(&ctx);
@@ -162,6 +184,7 @@ pub fn context(
         max_operations,
         default_wind: wind.map(parse_wind).transpose()?.unwrap_or(AnyWind::Zero),
         default_turbulence: turbulence.map(parse_turbulence).transpose()?,
+        default_nav: None,
         written: Mutex::new(vec![]),
     }))
 }

@@ -360,11 +360,19 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         }
     };
     let find2 = find.clone();
+    let nav = ctx.default_nav;
     e.register_fn("aircraft", move |name: &str| -> R<AircraftH> {
-        Ok(AircraftH(lift(find(name))?))
+        let mut ac = lift(find(name))?;
+        if let Some(n) = nav {
+            *ac.nav_mut() = n;
+        }
+        Ok(AircraftH(ac))
     });
     e.register_fn("aircraft", move |name: &str, m: Map| -> R<AircraftH> {
         let mut ac = lift(find2(name))?;
+        if let Some(n) = nav {
+            *ac.nav_mut() = n;
+        }
         configure(&mut ac, &m)?;
         Ok(AircraftH(ac))
     });

@@ -44,6 +44,9 @@ pub struct Context {
     pub default_wind: dasmat_core::wind::AnyWind<f64>,
     /// Turbulence every new simulation starts with (`dasmat run --turbulence`).
     pub default_turbulence: Option<crate::sim::TurbulenceSpec>,
+    /// Radio-navigation stations every aircraft starts with (`dasmat run --runway`, `--vor`,
+    /// `--dme`); `None`: the aircraft's own (the default runway).
+    pub default_nav: Option<dasmat_core::nav::NavAids<f64>>,
     /// Files the script wrote (each once its write succeeded), in order.
     pub written: std::sync::Mutex<Vec<PathBuf>>,
 }
@@ -181,6 +184,9 @@ pub fn run_source(source: &str, shown: &str, ctx: Arc<Context>, args: &[String])
     // wind and turbulence of `dasmat run --wind/--turbulence`.
     let mut identity = args.to_vec();
     identity.push(format!("{:?} {:?}", ctx.default_wind, ctx.default_turbulence));
+    if let Some(n) = &ctx.default_nav {
+        identity.push(format!("{n:?}"));
+    }
     let engine = engine(ctx, script_hash(source, &identity));
     let ast = engine
         .compile(source)
