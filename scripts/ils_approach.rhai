@@ -50,25 +50,30 @@ let cases = [
     #{ name: "calm" },
     // From the right of the approach: 90° clockwise of the course.
     #{ name: "crosswind", wind: [knots(15.0), course + deg(90.0)] },
-    #{ name: "turbulence", turbulence: #{ severity: "moderate", seed: 7 } },
+    // Moderate turbulence, with ICAO Category I beam bends and receiver noise (seeded).
+    #{ name: "turbulence", turbulence: #{ severity: "moderate", seed: 7 },
+       bends: #{ seed: 3, loc_ddm: 0.031, gs_ddm: 0.035 }, noise: #{ seed: 5, loc_ddm: 0.002, gs_ddm: 0.004 } },
 ];
 let only = if ARGS.len() > 1 { ARGS[1] } else { "" };
 if only != "" && !cases.some(|c| c.name == only) { throw `unknown case ${only}: use calm, crosswind or turbulence`; }
 let results = [];
 for c in cases {
     if only != "" && c.name != only { continue; }
+    if "bends" in c { ac.set_ils_bends(c.bends); }
     let sim = simulation(ac, trim);
     if "wind" in c { sim.wind(c.wind[0], c.wind[1]); }
     if "turbulence" in c { sim.turbulence(c.turbulence); }
     sim.record(signals, 0.1);
     // A little below the decision height, so the flight computer's own DH flag reaches a status frame.
     sim.stop_when("H_thr", "<", 50.0);
-    sim.link(transport + #{
+    let link = transport + #{
         period: 0.02,
         timeout: 0.5,
         on_timeout: "abort",
         commands: [#{ t: 1.0, kind: "approach", decision_height: 60.96 }],
-    });
+    };
+    if "noise" in c { link.nav_noise = c.noise; }
+    sim.link(link);
     let r = sim.run(900.0);
     r.write_csv(`ils_${c.name}.csv`);
     // Capture times from the status frames' mode words (about once a second).

@@ -30,7 +30,13 @@ pub fn parse(runways: &[String], vors: &[String], dmes: &[String]) -> Result<Opt
     }
     let mut n = NavAids::empty();
     for (i, s) in runways.iter().enumerate() {
-        let v = numbers("runway", s, 4, 6, "N,E,ELEVATION_M,HEADING_DEG[,GLIDE_PATH_DEG[,LENGTH_M]]")?;
+        let v = numbers(
+            "runway",
+            s,
+            4,
+            6,
+            "N,E,ELEVATION_M,HEADING_DEG[,GLIDE_PATH_DEG[,LENGTH_M]]",
+        )?;
         let gp = v.get(4).copied().unwrap_or(3.0).to_radians();
         let len = v.get(5).copied().unwrap_or(1000.0);
         let rw = Runway::new(Vec3::new(v[0], v[1], v[2]), v[3].to_radians(), gp, len)
@@ -45,7 +51,11 @@ pub fn parse(runways: &[String], vors: &[String], dmes: &[String]) -> Result<Opt
             .map_err(|e| format!("--vor {s}: {e}"))?;
         let i = n.vors.iter().position(|x| x.is_none()).ok_or_else(|| too_many("vor"))?;
         n.vors[i] = Some(vor);
-        let d = n.dmes.iter().position(|x| x.is_none()).ok_or_else(|| too_many("vor and --dme"))?;
+        let d = n
+            .dmes
+            .iter()
+            .position(|x| x.is_none())
+            .ok_or_else(|| too_many("vor and --dme"))?;
         n.dmes[d] = Some(Dme::new(pos, range).map_err(|e| format!("--vor {s}: {e}"))?);
         if i == 0 {
             let c = v.get(4).copied().unwrap_or(0.0);

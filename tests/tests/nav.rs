@@ -309,13 +309,16 @@ fn check_bands(out: &str, flights: usize) {
         let (bl, bg) = if name == "calm" { (0.1, 0.2) } else { (1.0, 1.0) };
         assert!(loc < bl && gs < bg, "{name}: {loc} {gs} dot, bands {bl} {bg}");
         // Captured at the documented criteria (1.5 and 0.4 dot; the status frames report the
-        // mode within a second, so the deviation there has moved on a little).
+        // mode within a second, so the deviation there has moved on a little). In turbulence
+        // the receiver noise (σ 0.026 and 0.046 dot) is on what the flight computer saw, not
+        // on the recorded (noise-free) deviation.
+        let slack = if name == "turbulence" { 0.12 } else { 0.0 };
         assert!(
-            (1.2..=1.5).contains(&loc_cap.abs()),
+            (1.2..=1.5 + slack).contains(&loc_cap.abs()),
             "{name}: LOC capture at {loc_cap} dot"
         );
         assert!(
-            (0.25..=0.4).contains(&gs_cap.abs()),
+            (0.25..=0.4 + slack).contains(&gs_cap.abs()),
             "{name}: G/S capture at {gs_cap} dot"
         );
     }
@@ -477,4 +480,71 @@ fn vor_nav_leg_captures_passes_the_station_and_tracks_outbound() {
     let (inb, outb) = (num("|dev| inbound"), num("dot, outbound"));
     assert!(inb < 1.0 && outb < 1.0, "{inb} {outb}");
     assert!(dir.join("vor_nav.png").exists());
+}
+
+/// The firmware flight computer in QEMU (the emulated UART on a pseudo-terminal) flies each
+/// approach: the same bands, and the same flight as the host's logic, byte for byte (the same
+/// f32 code); its stack peak is printed for the closing note.
+#[test]
+fn firmware_in_qemu_flies_the_ils_approach_within_the_bands() {
+    use dasmat_tests::qemu::{firmware, firmware_available, pinned, Qemu, Serial};
+    if !firmware_available(true) {
+        return;
+    }
+    let s = workspace_root().join("scripts/ils_approach.rhai");
+    for case in ["calm", "crosswind", "turbulence"] {
+        let qemu = Qemu::boot(&firmware("flight_computer"), Serial::Pty, false);
+        let dev = qemu.pty.clone().unwrap();
+        let dir = scratch_dir(&format!("nav_ils_qemu_{case}"));
+        let out = pinned(dasmat_tests::dasmat_bin())
+            .current_dir(&dir)
+            .args([
+                "run",
+                s.to_str().unwrap(),
+                "--quiet",
+                "--out",
+                dir.to_str().unwrap(),
+                "--",
+                &dev,
+                case,
+            ])
+            .output()
+            .expect("run dasmat");
+        let (status, text) = qemu.finish(std::time::Duration::from_secs(10));
+        let (ok, out, err) = (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).to_string(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        );
+        assert!(ok, "{case}: {err}\n{out}");
+        check_bands(&out, 1);
+        assert_eq!(status, Some(0), "the firmware ends cleanly on the shutdown command");
+        let peak = text
+            .lines()
+            .find_map(|l| l.strip_prefix("flight_computer: stack peak "))
+            .unwrap_or("?")
+            .to_string();
+        println!("firmware {case}: stack peak {peak}");
+        let internal = scratch_dir(&format!("nav_ils_qemu_host_{case}"));
+        let (ok, _, err) = run_dasmat(
+            &internal,
+            &[
+                "run",
+                s.to_str().unwrap(),
+                "--quiet",
+                "--out",
+                internal.to_str().unwrap(),
+                "--",
+                "internal",
+                case,
+            ],
+        );
+        assert!(ok, "{err}");
+        let f = format!("ils_{case}.csv");
+        assert_eq!(
+            std::fs::read(dir.join(&f)).unwrap(),
+            std::fs::read(internal.join(&f)).unwrap(),
+            "{case}"
+        );
+    }
 }

@@ -191,8 +191,14 @@ fn navigation_outputs() {
     let dme = ((x[9] - gs.x).powi(2) + x[10].powi(2) + x[11].powi(2)).sqrt();
     assert!((o.get(Id::DmeRange) - dme).abs() < 1e-9);
     // The receivers' flags and dots (crate::nav): inside coverage, right of left is negative.
-    assert_eq!((o.get(Id::LocValid), o.get(Id::GsValid), o.get(Id::DmeValid)), (1.0, 1.0, 1.0));
+    assert_eq!(
+        (o.get(Id::LocValid), o.get(Id::GsValid), o.get(Id::DmeValid)),
+        (1.0, 1.0, 1.0)
+    );
     assert!(o.get(Id::LocDots) < 0.0 && o.get(Id::GsDots).abs() < 1e-9);
     // No VOR by default: its flag is down and its outputs are 0.
-    assert_eq!((o.get(Id::VorValid), o.get(Id::VorRadial), o.get(Id::VorToFrom)), (0.0, 0.0, 0.0));
+    assert_eq!(
+        (o.get(Id::VorValid), o.get(Id::VorRadial), o.get(Id::VorToFrom)),
+        (0.0, 0.0, 0.0)
+    );
 }

@@ -1,6 +1,7 @@
 //! Radio navigation after FDC's NAVLIB: ground stations as data ([`stations`]), the ILS
 //! localizer and glideslope ([`ils`]), VOR ([`vor`]) and DME ([`dme`]) as an aircraft's
-//! receivers see them, with their coverage limits and validity flags, and seeded beam bends.
+//! receivers see them, with their coverage limits and validity flags, seeded beam bends, and
+//! seeded receiver noise ([`noise`]).
 //!
 //! Positions are flat-Earth (north, east, elevation above sea level, m), the frame of the
 //! states `xe`, `ye`, `H`; a host that knows the site's latitude and longitude converts a
@@ -15,11 +16,13 @@
 
 pub mod dme;
 pub mod ils;
+pub mod noise;
 pub mod stations;
 pub mod vor;
 
 pub use dme::{dme, DmeReading};
 pub use ils::{ils, Bends, IlsReading};
+pub use noise::ReceiverNoise;
 pub use stations::{Dme, NavError, Runway, Vor};
 pub use vor::{vor, ToFrom, VorReading};
 

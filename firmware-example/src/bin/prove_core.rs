@@ -957,6 +957,10 @@ fn navigation() {
         out(nav::dme(&d, p));
     }
     out(nav::stations::radio_horizon(bb(100.0f32), bb(5.0)));
+    let mut noise = nav::ReceiverNoise::new(bb(9), bb(0.002), bb(0.004));
+    let mut sample = bb(dasmat_core::link::NavSample::default());
+    noise.apply(&mut sample);
+    out(sample);
     let aids = bb(NavAids::<f32>::default());
     out(aids.receive(p));
     out(NavAids::<f32>::empty().runway().is_some());

@@ -185,6 +185,8 @@ pub struct LinkController<T: Transport> {
     last_live: Instant,
     /// The time of the last sample (s): the final status exchange is stamped with it.
     last_t: f64,
+    /// Seeded noise on the navigation receivers' deviations in the sensor frames.
+    nav_noise: Option<dasmat_core::nav::ReceiverNoise>,
 }
 
 impl<T: Transport> LinkController<T> {
@@ -227,7 +229,14 @@ impl<T: Transport> LinkController<T> {
             live: None,
             last_live: Instant::now(),
             last_t: 0.0,
+            nav_noise: None,
         }
+    }
+
+    /// Adds seeded receiver noise to the navigation deviations of every sensor frame.
+    pub fn with_nav_noise(mut self, noise: Option<dasmat_core::nav::ReceiverNoise>) -> Self {
+        self.nav_noise = noise;
+        self
     }
 
     /// Refuses actuator commands outside each control's `(lowest, highest)` values (the
@@ -554,7 +563,10 @@ impl<T: Transport> LinkController<T> {
             c.sent = self.seq.wrapping_add(1);
             self.send(step, t, &Message::Status(c))?;
         }
-        let frame = sensor_frame(outputs);
+        let mut frame = sensor_frame(outputs);
+        if let Some(n) = self.nav_noise.as_mut() {
+            n.apply(&mut frame.nav);
+        }
         let deadline = match self.opt.pacing {
             Pacing::Lockstep => None,
             Pacing::RealTime => Some(self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats)),

@@ -49,6 +49,9 @@ pub struct LinkSpec {
     pub commands: Vec<crate::hil::Scheduled>,
     /// How long to try the handshake (s).
     pub handshake_timeout: f64,
+    /// Seeded receiver noise on the navigation deviations: (seed, localizer σ, glideslope σ)
+    /// in DDM.
+    pub nav_noise: Option<(u64, f64, f64)>,
 }
 
 /// The session recorder for `file`, if any: the run's header (aircraft, initial state, trim,
@@ -110,8 +113,12 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
         .collect::<Result<Vec<_>, String>>()?;
     let theta = spec.x0.get(7).copied().unwrap_or(0.0);
     let limits = ac.controls().iter().map(|c| (c.min, c.max)).collect();
-    let mut lc =
-        LinkController::new(transport, link.options, spec.u0.clone(), theta, commands, recorder).with_limits(limits);
+    let mut lc = LinkController::new(transport, link.options, spec.u0.clone(), theta, commands, recorder)
+        .with_limits(limits)
+        .with_nav_noise(
+            link.nav_noise
+                .map(|(s, l, g)| dasmat_core::nav::ReceiverNoise::new(s, l, g)),
+        );
     // Live statistics, once a second, on the progress bar.
     let bar = bar.clone();
     lc.live = Some(Box::new(move |s: &crate::hil::LinkStats| bar.set_message(s.live())));
@@ -180,6 +187,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
             "record",
             "commands",
             "handshake_timeout",
+            "nav_noise",
         ],
         w,
     )?;
@@ -323,6 +331,25 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
         record: str_opt(m, "record", w)?,
         commands,
         handshake_timeout: num_opt(m, "handshake_timeout", w)?.unwrap_or(10.0).max(0.1),
+        nav_noise: match m.get("nav_noise") {
+            None => None,
+            Some(v) => {
+                let nm = v
+                    .read_lock::<Map>()
+                    .ok_or("link: nav_noise must be #{ seed, loc_ddm, gs_ddm } (standard deviations, DDM)")?
+                    .clone();
+                only_keys(&nm, &["seed", "loc_ddm", "gs_ddm"], "link.nav_noise")?;
+                let seed = num_opt(&nm, "seed", w)?.unwrap_or(1.0);
+                let (l, g) = (
+                    num_opt(&nm, "loc_ddm", w)?.unwrap_or(0.0),
+                    num_opt(&nm, "gs_ddm", w)?.unwrap_or(0.0),
+                );
+                if !(0.0..=0.05).contains(&l) || !(0.0..=0.05).contains(&g) || seed.is_nan() || seed < 0.0 {
+                    return fail("link: nav_noise: loc_ddm and gs_ddm are standard deviations 0 … 0.05 DDM, seed ≥ 0");
+                }
+                Some((seed as u64, l, g))
+            }
+        },
     })
 }
 
