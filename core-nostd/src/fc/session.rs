@@ -26,7 +26,7 @@ pub mod command {
     /// ILS approach (APILOT2): value the localizer course (true, rad); values the chart
     /// ([`crate::fc::IlsChart::from_command`]). Arms LOC and G/S.
     pub const APPROACH: u8 = 9;
-    /// VOR-NAV (APILOT3): value the selected course (magnetic, rad); values[0] the station's
+    /// VOR-NAV (APILOT3): value the selected course (magnetic, rad); `values[0]` the station's
     /// declination (rad).
     pub const VOR_NAV: u8 = 10;
     /// Set in the kind of a command's echo when the flight computer refused it (a value not

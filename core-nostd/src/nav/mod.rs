@@ -1,7 +1,7 @@
 //! Radio navigation after FDC's NAVLIB: ground stations as data ([`stations`]), the ILS
-//! localizer and glideslope ([`ils`]), VOR ([`vor`]) and DME ([`dme`]) as an aircraft's
+//! localizer and glideslope ([`mod@ils`]), VOR ([`mod@vor`]) and DME ([`mod@dme`]) as an aircraft's
 //! receivers see them, with their coverage limits and validity flags, seeded beam bends, and
-//! seeded receiver noise ([`noise`]).
+//! seeded receiver noise ([`mod@noise`]).
 //!
 //! Positions are flat-Earth (north, east, elevation above sea level, m), the frame of the
 //! states `xe`, `ye`, `H`; a host that knows the site's latitude and longitude converts a

@@ -42,12 +42,12 @@ pub struct Args {
     turbulence: Option<String>,
     /// Radio navigation: a runway with its ILS that every aircraft of the script starts with
     /// (instead of the default one; the first given is tuned); repeat for several:
-    /// N,E,ELEVATION_M,HEADING_DEG[,GLIDE_PATH_DEG[,LENGTH_M]] (threshold north and east, m),
+    /// `N,E,ELEVATION_M,HEADING_DEG[,GLIDE_PATH_DEG[,LENGTH_M]]` (threshold north and east, m),
     /// e.g. --runway 2000,-1000,10,240,3,1600.
     #[arg(long, value_name = "N,E,ELEV,HDG[,GP[,LEN]]")]
     runway: Vec<String>,
     /// A VOR-DME station every aircraft starts with (the first given is tuned):
-    /// N,E,ELEVATION_M[,DECLINATION_DEG[,COURSE_DEG]] (course: the selected magnetic course).
+    /// `N,E,ELEVATION_M[,DECLINATION_DEG[,COURSE_DEG]]` (course: the selected magnetic course).
     #[arg(long, value_name = "N,E,ELEV[,DECL[,CRS]]")]
     vor: Vec<String>,
     /// A DME station every aircraft starts with (the first given is tuned): N,E,ELEVATION_M.
