@@ -11,8 +11,8 @@
 // the end of a session (`dasmat fc-sil`, the firmware) serves one flight.
 // Without PEER the flight computer's logic runs in this process (transport "internal");
 // PEER as in hil_udp_sil.rhai: host:port (`dasmat fc-sil`), tcp:host:port or /dev/pts/N (the
-// firmware in QEMU). Writes ils_<case>.csv, ils_deviations*.png and ils_track.png (offsets from
-// the beam against time), and prints
+// firmware in QEMU). Writes ils_<case>.csv, ils_deviations*.png, ils_track.png (the ground
+// tracks with the localizer beam) and ils_profile.png (with the glide path), and prints
 // per flight the capture times and the largest deviations from G/S capture + 20 s to the
 // decision height.
 
@@ -105,6 +105,29 @@ for c in cases {
 }
 if results.len() < 3 { return; }
 plot(results[0], #{ file: "ils_deviations.png", title: "ILS approach, calm air: deviations (dots) and height", panels: [["loc_dev_dots", "gs_dev_dots"], ["H_thr"], ["phi", "theta"], ["V"], ["pz"]], height: 1100 });
-plot(results[0], #{ file: "ils_track.png", title: "ILS approach, calm air: position against the beam (lateral offset from the centre line and height above the glide path, m; distance to the threshold, m)", panels: [["loc_offset"], ["gs_offset"], ["thr_distance"]], height: 900 });
+// The ground track (east, north) of the three flights with the localizer beam: its course line
+// and its full-scale edges (2 dots, the runway's half-width seen from the localizer antenna),
+// and the vertical profile with the glide path and its full-scale edges (±0.24 θ).
+let half = atan(105.0 / (1600.0 + 300.0)); if half > deg(3.0) { half = deg(3.0); }
+let loc_n = 2000.0 + 1900.0 * cos(course); let loc_e = -1000.0 + 1900.0 * sin(course);
+let reach = nm10 + 1900.0 + 1000.0;
+let curves = [];
+for k in 0..3 {
+    curves.push(#{ x: results[k].get("ye"), y: results[k].get("xe"), label: cases[k].name });
+}
+for e in [[0.0, "localizer course"], [half, "full scale (2 dots)"], [-half, "full scale (2 dots)"]] {
+    let a = course + deg(180.0) + e[0];
+    curves.push(#{ x: [loc_e, loc_e + reach * sin(a)], y: [loc_n, loc_n + reach * cos(a)], label: e[1], dashed: true });
+}
+plot_xy(#{ file: "ils_track.png", title: "ILS approach to runway 24: ground track and the localizer beam", x_label: "east [m]", y_label: "north [m]", equal: true, width: 1100, height: 900, curves: curves });
+let profile = [];
+for k in 0..3 {
+    profile.push(#{ x: results[k].get("thr_distance"), y: results[k].get("H_thr"), label: cases[k].name });
+}
+for f in [[1.0, "glide path"], [1.24, "full scale (2 dots)"], [0.76, "full scale (2 dots)"]] {
+    let d = [-setback, nm10];
+    profile.push(#{ x: d, y: [0.0, (nm10 + setback) * tan(f[0] * deg(3.0))], label: f[1], dashed: true });
+}
+plot_xy(#{ file: "ils_profile.png", title: "ILS approach: height above the threshold and the glide path", x_label: "distance to the threshold [m]", y_label: "height above the threshold [m]", width: 1100, height: 700, curves: profile });
 plot(results[1], #{ file: "ils_deviations_crosswind.png", title: "ILS approach, 15 kt crosswind", panels: [["loc_dev_dots", "gs_dev_dots"], ["loc_offset"], ["psi"], ["phi"]], height: 1000 });
 plot(results[2], #{ file: "ils_deviations_turbulence.png", title: "ILS approach, moderate turbulence", panels: [["loc_dev_dots", "gs_dev_dots"], ["gs_offset"], ["phi", "theta"], ["V"]], height: 1000 });

@@ -31,6 +31,7 @@ mod memory;
 mod model;
 mod nav_flags;
 mod plot;
+mod plot_xy;
 mod script;
 mod sim;
 mod site;

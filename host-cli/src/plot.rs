@@ -29,6 +29,11 @@ pub struct PlotSpec {
 
 static FONT: Once = Once::new();
 
+/// Registers the bundled font (once per process), for the other plot kinds too.
+pub fn register_font_once() {
+    register_font();
+}
+
 fn register_font() {
     FONT.call_once(|| {
         // The bundled font is valid; a failure would only leave text unrendered.

@@ -16,6 +16,7 @@ mod api_flightgear;
 mod api_link;
 mod api_mavlink;
 mod api_nav;
+mod api_plot_xy;
 mod api_signals;
 mod api_sim;
 pub(crate) mod paths;
@@ -164,6 +165,7 @@ pub fn engine(ctx: Arc<Context>, hash: String) -> Engine {
     api_sim::register(&mut e, ctx.clone());
     api_link::register(&mut e);
     api_nav::register(&mut e);
+    api_plot_xy::register(&mut e, ctx.clone());
     api_mavlink::register(&mut e);
     api_flightgear::register(&mut e);
     api_batch::register(&mut e, ctx.clone(), hash);
