@@ -97,7 +97,7 @@ fn timeout_abort_restart_stop_and_unreachable_peer() {
         (
             "transport",
             r#"transport: "can", peer: "x""#,
-            "transport must be \"udp\", \"tcp\" or \"serial\"",
+            "transport must be \"udp\", \"tcp\", \"serial\" or \"internal\"",
         ),
         (
             "timeout",

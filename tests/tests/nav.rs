@@ -344,6 +344,7 @@ fn ils_approach_script_flies_the_bands_in_calm_air_crosswind_and_turbulence() {
         "ils_turbulence.csv",
         "ils_deviations.png",
         "ils_track.png",
+        "ils_profile.png",
     ] {
         assert!(dir.join(f).exists(), "{f}");
     }
