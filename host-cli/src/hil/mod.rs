@@ -10,6 +10,7 @@
 //! everything and measures the round-trip latency; it can record every frame and every applied
 //! command, and `dasmat replay` (`crate::commands::replay`) re-runs a recorded session bit for bit.
 
+pub mod internal;
 pub mod pacing;
 pub mod record;
 pub mod stats;
@@ -182,6 +183,10 @@ pub struct LinkController<T: Transport> {
     /// Called about once a second of wall-clock time with the statistics so far.
     pub live: Option<LiveReport>,
     last_live: Instant,
+    /// The time of the last sample (s): the final status exchange is stamped with it.
+    last_t: f64,
+    /// Seeded noise on the navigation receivers' deviations in the sensor frames.
+    nav_noise: Option<dasmat_core::nav::ReceiverNoise>,
 }
 
 impl<T: Transport> LinkController<T> {
@@ -223,7 +228,15 @@ impl<T: Transport> LinkController<T> {
             recorder,
             live: None,
             last_live: Instant::now(),
+            last_t: 0.0,
+            nav_noise: None,
         }
+    }
+
+    /// Adds seeded receiver noise to the navigation deviations of every sensor frame.
+    pub fn with_nav_noise(mut self, noise: Option<dasmat_core::nav::ReceiverNoise>) -> Self {
+        self.nav_noise = noise;
+        self
     }
 
     /// Refuses actuator commands outside each control's `(lowest, highest)` values (the
@@ -341,6 +354,9 @@ impl<T: Transport> LinkController<T> {
                     }
                 }
                 if let Message::Status(c) = m {
+                    if stats.modes.last().map(|m| m.1) != Some(c.modes) {
+                        stats.modes.push((time, c.modes));
+                    }
                     stats.peer = Some(c);
                 }
                 if found.is_none() && want(&h, &m) {
@@ -460,7 +476,7 @@ impl<T: Transport> LinkController<T> {
 
     /// Ends the session: asks the flight computer to stop and waits for its acknowledgement.
     pub fn shutdown(&mut self) -> Result<(), LinkError> {
-        self.exchange_status(0.0)?;
+        self.exchange_status(self.last_t)?;
         let c = Command {
             kind: command::SHUTDOWN,
             ..Default::default()
@@ -532,6 +548,7 @@ impl<T: Transport> LinkController<T> {
     }
 
     fn sample(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), LinkError> {
+        self.last_t = t;
         while self.next < self.schedule.len() && self.schedule[self.next].t <= t + 1e-9 {
             let c = self.schedule[self.next].command;
             self.command(&c, t)?;
@@ -546,7 +563,10 @@ impl<T: Transport> LinkController<T> {
             c.sent = self.seq.wrapping_add(1);
             self.send(step, t, &Message::Status(c))?;
         }
-        let frame = sensor_frame(outputs);
+        let mut frame = sensor_frame(outputs);
+        if let Some(n) = self.nav_noise.as_mut() {
+            n.apply(&mut frame.nav);
+        }
         let deadline = match self.opt.pacing {
             Pacing::Lockstep => None,
             Pacing::RealTime => Some(self.pacer.wait(t, self.opt.period, self.opt.timeout, &mut self.stats)),

@@ -16,6 +16,8 @@ mod api_flightgear;
 mod api_link;
 mod api_mat;
 mod api_mavlink;
+mod api_nav;
+mod api_plot_xy;
 mod api_signals;
 mod api_sim;
 pub(crate) mod paths;
@@ -44,6 +46,9 @@ pub struct Context {
     pub default_wind: dasmat_core::wind::AnyWind<f64>,
     /// Turbulence every new simulation starts with (`dasmat run --turbulence`).
     pub default_turbulence: Option<crate::sim::TurbulenceSpec>,
+    /// Radio-navigation stations every aircraft starts with (`dasmat run --runway`, `--vor`,
+    /// `--dme`); `None`: the aircraft's own (the default runway).
+    pub default_nav: Option<dasmat_core::nav::NavAids<f64>>,
     /// Files the script wrote (each once its write succeeded), in order.
     pub written: std::sync::Mutex<Vec<PathBuf>>,
     /// Every simulation's results, in order, when `dasmat run --mat` keeps them for its
@@ -163,6 +168,8 @@ pub fn engine(ctx: Arc<Context>, hash: String) -> Engine {
     api_aircraft::register(&mut e, ctx.clone());
     api_sim::register(&mut e, ctx.clone());
     api_link::register(&mut e);
+    api_nav::register(&mut e);
+    api_plot_xy::register(&mut e, ctx.clone());
     api_mavlink::register(&mut e);
     api_flightgear::register(&mut e);
     api_batch::register(&mut e, ctx.clone(), hash);
@@ -184,6 +191,9 @@ pub fn run_source(source: &str, shown: &str, ctx: Arc<Context>, args: &[String])
     // wind and turbulence of `dasmat run --wind/--turbulence`.
     let mut identity = args.to_vec();
     identity.push(format!("{:?} {:?}", ctx.default_wind, ctx.default_turbulence));
+    if let Some(n) = &ctx.default_nav {
+        identity.push(format!("{n:?}"));
+    }
     let engine = engine(ctx, script_hash(source, &identity));
     let ast = engine
         .compile(source)
