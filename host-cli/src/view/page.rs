@@ -70,27 +70,23 @@ pub fn signals(first: &Run, chosen: &[String]) -> Result<Vec<String>, String> {
     Ok(chosen.to_vec())
 }
 
-/// The runway of the navigation aids (the core's defaults, as every run flies them): from the
-/// threshold (300 m before the glideslope antenna, along the runway heading) to the localizer
-/// at its far end, 45 m wide.
+/// The runway of the navigation aids (the core's defaults, as every run flies them, tuned):
+/// from its threshold to the localizer at the far end, 45 m wide; null when none is tuned.
 fn runway() -> Value {
     let nav = NavigationAids::<f64>::default();
-    let (s, c) = nav.runway_heading.sin_cos();
-    let setback = 300.0;
-    let threshold = [
-        nav.glideslope.x - setback * c,
-        nav.glideslope.y - setback * s,
-        nav.glideslope.z,
-    ];
-    let length = ((nav.localizer.x - threshold[0]).powi(2) + (nav.localizer.y - threshold[1]).powi(2)).sqrt();
+    let Some(rw) = nav.tuned_ils.and_then(|i| nav.runways.get(i).copied().flatten()) else {
+        return Value::Null;
+    };
+    let (t, l, g) = (rw.threshold, rw.localizer, rw.glideslope);
+    let length = ((l.x - t.x).powi(2) + (l.y - t.y).powi(2)).sqrt();
     json!({
-        "threshold": threshold,
-        "heading": nav.runway_heading,
+        "threshold": [t.x, t.y, t.z],
+        "heading": rw.heading,
         "length": length,
         "width": 45.0,
-        "glidepath": nav.glidepath,
-        "localizer": [nav.localizer.x, nav.localizer.y, nav.localizer.z],
-        "glideslope": [nav.glideslope.x, nav.glideslope.y, nav.glideslope.z],
+        "glidepath": rw.glide_path,
+        "localizer": [l.x, l.y, l.z],
+        "glideslope": [g.x, g.y, g.z],
     })
 }
 
