@@ -23,6 +23,7 @@ mod commands;
 mod definition;
 mod envelope;
 mod files;
+mod fit;
 mod flightgear;
 mod fuzz;
 mod hil;
@@ -83,6 +84,8 @@ enum Command {
     /// Aircraft definition files: check one (every problem, its DAVE-ML static shots, a
     /// summary), list the built-in ones, compile one for a flight computer.
     Aircraft(commands::aircraft::Args),
+    /// Identifies an aircraft's aerodynamic model from flight data (equation error, output error).
+    Fit(commands::fit::Args),
 }
 
 /// The heap, counted (for the scripts' memory budget).
@@ -106,6 +109,7 @@ fn main() -> ExitCode {
         Command::Linearize(a) => commands::linearize::run(&a),
         Command::Modes(a) => commands::modes::run(&a),
         Command::Aircraft(a) => commands::aircraft::run(&a),
+        Command::Fit(a) => commands::fit::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,6 +4,7 @@ pub mod aircraft;
 pub mod bench;
 pub mod bench_firmware;
 pub mod fc_sil;
+pub mod fit;
 pub mod hil;
 pub mod linearize;
 pub mod merge;

@@ -36,6 +36,8 @@ pub struct SimH {
     pub link: Option<super::api_link::LinkSpec>,
     /// A MAVLink flight computer.
     pub mavlink: Option<super::api_mavlink::MavlinkSpec>,
+    /// The instrumentation's errors (`sim.sensors`), applied to the recording.
+    pub sensors: Option<crate::sim::sensors::SensorSet>,
 }
 
 /// A chain of blocks.
@@ -222,6 +224,10 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
     })()
     .map_err(partial_hint)?;
     pb.finish_and_clear();
+    let rec = match &sim.sensors {
+        Some(set) => lift(crate::sim::sensors::measure(&rec, set))?,
+        None => rec,
+    };
     if let Some(p) = &rec.streamed {
         ctx.wrote(p.clone());
     }
@@ -422,6 +428,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             closure: None,
             link: None,
             mavlink: None,
+            sensors: None,
         })
     });
     e.register_fn("input", |s: &mut SimH, control: &str, sig: HostSignal| -> R<()> {

@@ -12,6 +12,7 @@
 mod api_aircraft;
 mod api_batch;
 mod api_files;
+mod api_fit;
 mod api_flightgear;
 mod api_link;
 mod api_mavlink;
@@ -162,6 +163,7 @@ pub fn engine(ctx: Arc<Context>, hash: String) -> Engine {
     api_mavlink::register(&mut e);
     api_flightgear::register(&mut e);
     api_batch::register(&mut e, ctx.clone(), hash);
+    api_fit::register(&mut e, ctx.clone());
     api_files::register(&mut e, ctx);
     e
 }

@@ -11,6 +11,7 @@ pub mod batch;
 pub mod controller;
 pub mod engine;
 pub mod record;
+pub mod sensors;
 pub mod signal;
 
 use crate::model::Model;
