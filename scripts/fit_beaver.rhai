@@ -1,14 +1,16 @@
 // System identification of the Beaver (Klein & Morelli's workflow): flight tests simulated
 // from the Beaver's definition file with 3211 and doublet inputs on all three axes, in light
-// turbulence, measured by instrumentation with noise and biases (vanes on a nose boom, an
-// IMU ahead of the c.g.); the aerodynamic model identified by equation error (stepwise
-// regression: the structure and start values) and output error (maximum likelihood, with
-// output biases); the identified model predicts a manoeuvre it was not fitted on.
+// turbulence, measured by instrumentation with noise and biases (vanes on a nose boom, an IMU
+// ahead of the c.g.); the aerodynamic model identified by equation error (stepwise regression:
+// structure and start values) and output error (maximum likelihood with the nonlinear model,
+// output biases, Cramér–Rao bounds); the identified model predicts a manoeuvre it was not
+// fitted on.
 //
 //   dasmat run scripts/fit_beaver.rhai [-- SECONDS SEED]
 //
-// Writes fit_beaver_ee.*, fit_beaver.json/.txt (report), fit_beaver_prediction_1*.png and the
-// identified aircraft, fitted_beaver.toml (loadable with aircraft("fitted_beaver.toml")).
+// Writes fit_beaver_ee.json/.txt (stepwise regression), fit_beaver.json/.txt (output error and
+// the prediction), fit_beaver_prediction_1.png (+ _residuals) and the identified aircraft,
+// fitted_beaver.toml (loadable with aircraft("fitted_beaver.toml") or --aircraft).
 
 let seconds = if ARGS.len() > 0 { parse_float(ARGS[0]) } else { 30.0 };
 let seed = if ARGS.len() > 1 { parse_int(ARGS[1]) } else { 1 };
@@ -19,6 +21,8 @@ let ac = aircraft("beaver-file", #{ sensors: places });
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 
 // Flight-test instrumentation: noise (1 sigma) and biases of a typical light-aircraft system.
+// `g` (constant gravity) measured with unit noise is a noise-only channel: stepwise regression
+// must not choose it.
 let instruments = #{
     alpha_vane: #{ noise: deg(0.1), bias: deg(0.4) },
     beta_vane:  #{ noise: deg(0.1), bias: deg(-0.3) },
@@ -31,6 +35,7 @@ let instruments = #{
     Ax_s:       #{ noise: 0.02, bias: 0.05 },
     Ay_s:       #{ noise: 0.02, bias: -0.04 },
     Az_s:       #{ noise: 0.05, bias: 0.08 },
+    g:          #{ noise: 1.0 },
 };
 
 fn flight(ac, trim, inputs, seed, seconds, instruments) {
@@ -38,7 +43,7 @@ fn flight(ac, trim, inputs, seed, seconds, instruments) {
     for i in inputs { sim.input(i[0], i[1]); }
     sim.integrator("rk4", 0.02);
     sim.turbulence(#{ severity: "light", seed: seed });
-    sim.record(["deltae", "deltaa", "deltar", "V", "alpha", "beta", "p", "q", "r", "phi", "theta", "psi", "H", "Ax", "Ay", "Az"]);
+    sim.record(["deltae", "deltaa", "deltar", "deltaf", "n", "pz", "V", "alpha", "beta", "p", "q", "r", "phi", "theta", "psi", "H", "Ax", "Ay", "Az"]);
     let s = instruments;
     s.seed = seed;
     sim.sensors(s);
@@ -66,25 +71,43 @@ let m3 = flight(ac, trim, [
 
 let data = [flight_data(m1, #{ name: "m1" }), flight_data(m2, #{ name: "m2" })];
 
-// Equation error: stepwise regression chooses each coefficient's terms.
-let ee = fit_equation_error(data, #{ aircraft: "beaver-file", sensors: places });
+// Equation error: stepwise regression chooses each coefficient's terms among first-order
+// terms, two squares and the noise-only channel.
+let ee = fit_equation_error(data, #{
+    aircraft: "beaver-file", sensors: places, controls: "hold",
+    candidates: ["alpha", "beta", "p_hat", "q_hat", "r_hat", "deltae", "deltaa", "deltar", "alpha^2", "beta^2"],
+    extra: ["g"],
+});
 ee.write_report("fit_beaver_ee");
-for c in ["CX", "CY", "CZ", "Cl", "Cm", "Cn"] { print(`${c}: ${ee.chosen(c)}`); }
+for c in ["CX", "CY", "CZ", "Cl", "Cm", "Cn"] { print(`stepwise ${c}: ${ee.chosen(c)}`); }
 
-// Output error from the equation-error model, its terms free, with output biases.
-let oe = fit_output_error(data, #{ aircraft: "beaver-file", sensors: places, start: ee, coefficients: "all", max_iter: 12 });
-let theil = oe.validate(flight_data(m3, #{ name: "m3 (held out)" }));
+// Output error: the nonlinear model in the loop, the main terms free (the higher-order ones
+// and the unexcited flap terms kept at the file's values), start from equation error,
+// longitudinal then lateral, each with its output biases.
+let lon = fit_output_error(data, #{
+    aircraft: "beaver-file", sensors: places, start: ee, max_iter: 10,
+    free: ["CX:1", "CX:alpha", "CX:alpha^2", "CX:q_hat", "CZ:1", "CZ:alpha", "CZ:q_hat", "CZ:deltae",
+           "Cm:1", "Cm:alpha", "Cm:q_hat", "Cm:deltae"],
+    outputs: ["V", "alpha", "q", "theta", "Ax", "Az"],
+});
+let oe = fit_output_error(data, #{
+    aircraft: "beaver-file", sensors: places, start: lon, max_iter: 10,
+    free: ["CY:beta", "CY:p_hat", "CY:r_hat", "CY:deltar", "Cl:beta", "Cl:p_hat", "Cl:r_hat", "Cl:deltaa",
+           "Cl:deltar", "Cn:beta", "Cn:p_hat", "Cn:r_hat", "Cn:deltaa", "Cn:deltar"],
+    outputs: ["beta", "p", "r", "phi", "Ay"],
+});
+let theil = oe.validate(flight_data(m3, #{ name: "m3 (held out)" }), ["alpha", "q", "beta", "p", "r", "V", "theta", "phi"]);
+lon.write_report("fit_beaver_lon");
 oe.write_report("fit_beaver");
 oe.write_model("fitted_beaver.toml");
 
-let worst = 0.0;
-for p in oe.params() {
-    if !p.name.starts_with("bias") {
-        let z = (p.value - p.template) / p.se;
-        if z.abs() > worst.abs() { worst = z; }
+for f in [lon, oe] {
+    for p in f.params() {
+        if !p.name.starts_with("bias") {
+            print(`${p.name} = ${p.value} +- ${p.se} (true ${p.template}): ${(p.value - p.template) / p.se} bounds`);
+        }
     }
 }
-print(`output error: ${oe.params().len()} parameters, the largest error ${worst} bounds`);
 for k in theil.keys() { print(`Theil ${k} = ${theil[k]}`); }
 // The identified aircraft flies like any other.
 let fitted = aircraft("fitted_beaver.toml");

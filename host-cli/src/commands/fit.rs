@@ -58,6 +58,11 @@ pub struct Args {
     /// Output error's outputs.
     #[arg(long, value_delimiter = ',', default_value = "V,alpha,beta,p,q,r,phi,theta,Ax,Ay,Az")]
     outputs: Vec<String>,
+    /// How the controls behaved between samples, for equation error's window means:
+    /// `continuous` (sampled signals, flight data) or `hold` (held from sample to sample, as in
+    /// a simulation).
+    #[arg(long, default_value = "continuous", value_parser = ["continuous", "hold"])]
+    controls: String,
     /// Do not estimate output biases.
     #[arg(long)]
     no_biases: bool,
@@ -160,6 +165,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             candidates,
             extra: a.extra_regressors.clone(),
             significance: a.significance,
+            hold: a.controls == "hold",
         },
         template,
         data,

@@ -5,63 +5,120 @@
 //! [CX CY CZ] = (m A − F_p)/(q̄ S) − C_p,F,
 //! [Cl Cm Cn] = (I ω̇ + ω × I ω − M_p) ⊘ (q̄ S [b c̄ b]) − C_p,M,
 //!
-//! less the template's α̇ and β̇ terms, where q̄ = ½ ρ(H) V², F_p, M_p and C_p are what the
+//! less the template's α̇ and β̇ terms, every term averaged over a window of ±0.1 s — the angular
+//! accelerations as exact window means of the rates' derivatives ((ωₖ₊ₕ − ωₖ₋ₕ)/(2hΔt)), all
+//! else (and the regressors) by the trapezoidal rule over the same window, so that the
+//! equations hold between the averages and no differentiation noise or lag enters — where q̄ = ½ ρ(H) V², F_p, M_p and C_p are what the
 //! template's propulsion model gives at the measured condition (the engine model is known;
 //! the airframe is identified). A vane's α, β are brought to the c.g. (α = α_v + q x_v/V,
 //! β = β_v − (r x_v − p z_v)/V) and the accelerometer's A to the c.g.
 //! (A = A_s − ω̇ × r − ω × (ω × r)) with the template's sensor positions.
 
 use super::data::FlightData;
-use super::model::Template;
+use super::model::{Monomial, Point, Template};
 use crate::model::{Model, MAX_CONTROLS};
 use dasmat_core::atmosphere::Atmosphere;
 use dasmat_core::mass::MassModel;
 use dasmat_core::math::Vec3;
 
-/// Per-sample regressor variables and the measured coefficients of one manoeuvre.
+/// One manoeuvre's measured coefficients (window means) and the per-sample variables the
+/// regressors are formed from.
 #[derive(Clone, Debug, Default)]
 pub struct Measured {
     /// α, β, p̂, q̂, r̂ per sample.
     pub states: Vec<[f64; 5]>,
     /// Controls per sample.
     pub controls: Vec<[f64; MAX_CONTROLS]>,
-    /// CX … Cn per sample.
+    /// CX … Cn, the window means centred on samples h … n − h − 1.
     pub z: [Vec<f64>; 6],
+    /// The window's half-width (samples).
+    pub h: usize,
+    /// The controls are held between samples (a simulation's zero-order hold) rather than
+    /// sampled continuous signals.
+    pub hold: bool,
 }
 
 impl Measured {
-    /// Appends another manoeuvre.
-    pub fn extend(&mut self, o: Measured) {
-        self.states.extend(o.states);
-        self.controls.extend(o.controls);
-        for (a, b) in self.z.iter_mut().zip(o.z) {
-            a.extend(b);
+    /// The window means of the regressor `m`, aligned with `z`: with held controls, each
+    /// sample interval's integral is the trapezoid of m over the states with the interval's
+    /// control value; otherwise the trapezoid of m over the samples.
+    pub fn column(&self, m: &Monomial) -> Vec<f64> {
+        let n = self.states.len();
+        if self.hold {
+            let iv: Vec<f64> = (0..n.saturating_sub(1))
+                .map(|j| {
+                    let u = &self.controls[j];
+                    let a = m.value(&Point {
+                        states: self.states[j],
+                        controls: u,
+                    });
+                    let b = m.value(&Point {
+                        states: self.states[j + 1],
+                        controls: u,
+                    });
+                    0.5 * (a + b)
+                })
+                .collect();
+            let h = self.h;
+            let mut s: f64 = iv[..2 * h].iter().sum();
+            let mut out = Vec::with_capacity(n - 2 * h);
+            for k in h..n - h {
+                if k > h {
+                    s += iv[k + h - 1] - iv[k - h - 1];
+                }
+                out.push(s / (2 * h) as f64);
+            }
+            out
+        } else {
+            let v: Vec<f64> = (0..n)
+                .map(|k| {
+                    m.value(&Point {
+                        states: self.states[k],
+                        controls: &self.controls[k],
+                    })
+                })
+                .collect();
+            box_mean(&v, self.h)
         }
     }
 }
 
-/// dx/dt by a local least-squares line over ±`half` samples (a Savitzky–Golay first
-/// derivative; the window shrinks at the ends): ẋₖ = Σⱼ j (xₖ₊ⱼ − xₖ₋ⱼ) / (2 Δt Σⱼ j²).
-pub fn smooth_derivative(x: &[f64], dt: f64, half: usize) -> Vec<f64> {
+/// The mean of dx/dt over [tₖ₋ₕ, tₖ₊ₕ], exactly: (xₖ₊ₕ − xₖ₋ₕ)/(2h Δt), for k in h..n−h.
+pub fn box_derivative(x: &[f64], dt: f64, h: usize) -> Vec<f64> {
+    (h..x.len().saturating_sub(h)).map(|k| (x[k + h] - x[k - h]) / (2.0 * h as f64 * dt)).collect()
+}
+
+/// The mean of x over [tₖ₋ₕ, tₖ₊ₕ] by the trapezoidal rule, for k in h..n−h: the same window
+/// as [`box_derivative`], so that an equation that holds at every instant holds between the
+/// two (the regressors are filtered exactly as the derivatives are).
+pub fn box_mean(x: &[f64], h: usize) -> Vec<f64> {
+    let n = x.len();
+    if n <= 2 * h {
+        return vec![];
+    }
+    let w = 1.0 / (2 * h) as f64;
+    let mut s: f64 = 0.5 * (x[0] + x[2 * h]) + x[1..2 * h].iter().sum::<f64>();
+    let mut out = Vec::with_capacity(n - 2 * h);
+    for k in h..n - h {
+        if k > h {
+            // Slide the window one sample: drop x[k−h−1] (weight ½ → 0) and x[k−h] (1 → ½),
+            // add x[k+h−1] (½ → 1) and x[k+h] (0 → ½).
+            s += 0.5 * (x[k + h - 1] + x[k + h]) - 0.5 * (x[k - h - 1] + x[k - h]);
+        }
+        out.push(s * w);
+    }
+    out
+}
+
+/// dx/dt by central differences (one-sided at the ends).
+fn central_derivative(x: &[f64], dt: f64) -> Vec<f64> {
     let n = x.len();
     (0..n)
-        .map(|k| {
-            let h = half.min(k).min(n - 1 - k);
-            if h == 0 {
-                return if n < 2 {
-                    0.0
-                } else if k == 0 {
-                    (x[1] - x[0]) / dt
-                } else {
-                    (x[k] - x[k - 1]) / dt
-                };
-            }
-            let (mut num, mut den) = (0.0, 0.0);
-            for j in 1..=h {
-                num += j as f64 * (x[k + j] - x[k - j]);
-                den += (j * j) as f64;
-            }
-            num / (2.0 * dt * den)
+        .map(|k| match (k, n) {
+            (_, 0 | 1) => 0.0,
+            (0, _) => (x[1] - x[0]) / dt,
+            (k, n) if k == n - 1 => (x[k] - x[k - 1]) / dt,
+            (k, _) => (x[k + 1] - x[k - 1]) / (2.0 * dt),
         })
         .collect()
 }
@@ -71,13 +128,13 @@ pub const NEEDED: [&str; 10] = ["V", "alpha", "beta", "p", "q", "r", "H", "Ax", 
 
 /// The measured coefficients of `d` with the template `t` (its propulsion, mass, geometry).
 /// Controls absent from the data are held at the template's defaults, said in `warnings`.
-pub fn measure(d: &FlightData, t: &Template, warnings: &mut Vec<String>) -> Result<Measured, String> {
+pub fn measure(d: &FlightData, t: &Template, hold: bool, warnings: &mut Vec<String>) -> Result<Measured, String> {
     let ac = &t.aircraft;
     let n = d.len();
     let dt = d.dt();
     let ch = |c: &str| d.get(c);
     let (v, mut al, mut be) = (ch("V")?, ch("alpha")?.to_vec(), ch("beta")?.to_vec());
-    let (p, q, r, h) = (ch("p")?, ch("q")?, ch("r")?, ch("H")?);
+    let (p, q, r, h_alt) = (ch("p")?, ch("q")?, ch("r")?, ch("H")?);
     let (ax, ay, az) = (ch("Ax")?, ch("Ay")?, ch("Az")?);
     let mut u = vec![[0.0; MAX_CONTROLS]; n];
     for (i, name) in t.controls.iter().enumerate() {
@@ -92,12 +149,19 @@ pub fn measure(d: &FlightData, t: &Template, warnings: &mut Vec<String>) -> Resu
             }
         }
     }
-    let half = ((0.1 / dt).round() as usize).max(2);
+    // Half-width of the window over which the equations are averaged (0.1 s).
+    let h = ((0.1 / dt).round() as usize).max(1);
+    if n <= 2 * h + 2 {
+        return Err(format!("{}: too short a record ({n} samples) for equation error", d.name));
+    }
+    // Angular accelerations: exact window means of the gyro rates' derivatives; the instants'
+    // values (for the axis corrections) by central differences.
     let (pd, qd, rd) = (
-        smooth_derivative(p, dt, half),
-        smooth_derivative(q, dt, half),
-        smooth_derivative(r, dt, half),
+        central_derivative(p, dt),
+        central_derivative(q, dt),
+        central_derivative(r, dt),
     );
+    let (pdb, qdb, rdb) = (box_derivative(p, dt, h), box_derivative(q, dt, h), box_derivative(r, dt, h));
     let mp = ac
         .mass
         .properties(&u[0])
@@ -116,20 +180,20 @@ pub fn measure(d: &FlightData, t: &Template, warnings: &mut Vec<String>) -> Resu
             be[k] -= (r[k] * vane_b.x - p[k] * vane_b.z) / v[k];
         }
     }
-    let ad = smooth_derivative(&al, dt, half);
-    let bd = smooth_derivative(&be, dt, half);
+    let ad = box_derivative(&al, dt, h);
+    let bd = box_derivative(&be, dt, h);
     let g = &ac.geometry;
     let (b, c, area) = (g.span, g.chord, g.area);
-    let mut out = Measured {
-        states: Vec::with_capacity(n),
-        controls: u.clone(),
-        z: Default::default(),
-    };
+    // Per instant: the coefficient without the I ω̇ term (filtered below), the I ω̇ term's
+    // divisor, the regressor variables.
+    let mut rest: [Vec<f64>; 6] = Default::default();
+    let mut div: [Vec<f64>; 3] = Default::default();
+    let mut states: Vec<[f64; 5]> = Vec::with_capacity(n);
     for k in 0..n {
         let air = ac
             .atmosphere
-            .at(h[k])
-            .map_err(|e| format!("{}: altitude {} m at t = {} s: {e:?}", d.name, h[k], d.time[k]))?;
+            .at(h_alt[k])
+            .map_err(|e| format!("{}: altitude {} m at t = {} s: {e:?}", d.name, h_alt[k], d.time[k]))?;
         let qbar = 0.5 * air.density * v[k] * v[k];
         if !(qbar > 1.0) {
             return Err(format!(
@@ -143,30 +207,40 @@ pub fn measure(d: &FlightData, t: &Template, warnings: &mut Vec<String>) -> Resu
         if d.sources.get("Ax").is_some_and(|c| c == "Ax_s") {
             a = a - wd.cross(acc) - w.cross(w.cross(acc));
         }
-        let prop = Model::<12, MAX_CONTROLS>::engine(ac, v[k], al[k], h[k], &u[k], &[], &mut [])
+        let prop = Model::<12, MAX_CONTROLS>::engine(ac, v[k], al[k], h_alt[k], &u[k], &[], &mut [])
             .map_err(|e| format!("{}: the propulsion model at t = {} s: {e:?}", d.name, d.time[k]))?;
         let f = a * mp.mass - prop.force;
-        let m = mp.inertia.mul_vec(wd) + w.cross(mp.inertia.mul_vec(w)) - prop.moment;
+        let m = w.cross(mp.inertia.mul_vec(w)) - prop.moment;
         let pc = prop.coefficients.to_array();
-        let (ah, bh) = (ad[k] * c / v[k], bd[k] * b / (2.0 * v[k]));
-        let meas = [
-            f.x / (qbar * area),
-            f.y / (qbar * area),
-            f.z / (qbar * area),
-            m.x / (qbar * area * b),
-            m.y / (qbar * area * c),
-            m.z / (qbar * area * b),
-        ];
+        let qs = qbar * area;
+        let meas = [f.x / qs, f.y / qs, f.z / qs, m.x / (qs * b), m.y / (qs * c), m.z / (qs * b)];
         for i in 0..6 {
-            out.z[i].push(meas[i] - pc[i] - t.poly.alpha_dot[i] * ah - t.poly.beta_dot[i] * bh);
+            rest[i].push(meas[i] - pc[i]);
         }
-        out.states.push([
-            al[k],
-            be[k],
-            p[k] * b / (2.0 * v[k]),
-            q[k] * c / v[k],
-            r[k] * b / (2.0 * v[k]),
-        ]);
+        div[0].push(qs * b);
+        div[1].push(qs * c);
+        div[2].push(qs * b);
+        states.push([al[k], be[k], p[k] * b / (2.0 * v[k]), q[k] * c / v[k], r[k] * b / (2.0 * v[k])]);
+    }
+    let m_len = n - 2 * h;
+    let rest: Vec<Vec<f64>> = rest.iter().map(|x| box_mean(x, h)).collect();
+    let vb = box_mean(v, h);
+    let iw: Vec<Vec3<f64>> = (0..m_len)
+        .map(|k| mp.inertia.mul_vec(Vec3::new(pdb[k], qdb[k], rdb[k])))
+        .collect();
+    let mut out = Measured {
+        states,
+        controls: u,
+        z: Default::default(),
+        h,
+        hold,
+    };
+    for k in 0..m_len {
+        let (ah, bh) = (ad[k] * c / vb[k], bd[k] * b / (2.0 * vb[k]));
+        let inertial = [0.0, 0.0, 0.0, iw[k].x / div[0][k + h], iw[k].y / div[1][k + h], iw[k].z / div[2][k + h]];
+        for i in 0..6 {
+            out.z[i].push(rest[i][k] + inertial[i] - t.poly.alpha_dot[i] * ah - t.poly.beta_dot[i] * bh);
+        }
     }
     Ok(out)
 }

@@ -21,6 +21,8 @@ pub struct EeOptions {
     pub extra: Vec<String>,
     /// Significance of the partial-F test.
     pub significance: f64,
+    /// The controls were held between samples (simulated data) rather than sampled.
+    pub hold: bool,
 }
 
 /// One estimated term.
@@ -123,29 +125,29 @@ pub fn fit(data: &[FlightData], t: &Template, opt: &EeOptions) -> Result<EeResul
         return Err("equation error: no flight data".into());
     }
     let mut warnings = Vec::new();
-    let mut all = Measured::default();
+    let mut parts: Vec<Measured> = Vec::new();
     let mut extra: Vec<Vec<f64>> = vec![Vec::new(); opt.extra.len()];
+    let mut z: [Vec<f64>; 6] = Default::default();
     let ncand = opt.candidates.len() + opt.extra.len();
     for d in data {
         let mut need: Vec<&str> = NEEDED.to_vec();
         need.extend(t.controls.iter().filter(|c| d.channels.contains_key(*c)).map(|c| c.as_str()));
         need.extend(opt.extra.iter().map(|c| c.as_str()));
         d.check(&need, 1 + ncand.min(10))?;
-        all.extend(measure(d, t, &mut warnings)?);
+        let part = measure(d, t, opt.hold, &mut warnings)?;
         for (e, name) in extra.iter_mut().zip(&opt.extra) {
-            e.extend_from_slice(d.get(name)?);
+            e.extend(super::coefficients::box_mean(d.get(name)?, part.h));
         }
+        for (a, b) in z.iter_mut().zip(&part.z) {
+            a.extend_from_slice(b);
+        }
+        parts.push(part);
     }
-    let n = all.states.len();
+    let n = z[0].len();
     let mut cand = DMatrix::<f64>::zeros(n, ncand);
     for (j, m) in opt.candidates.iter().enumerate() {
-        for k in 0..n {
-            let u = all.controls[k];
-            cand[(k, j)] = m.value(&super::model::Point {
-                states: all.states[k],
-                controls: &u,
-            });
-        }
+        let col: Vec<f64> = parts.iter().flat_map(|p| p.column(m)).collect();
+        cand.column_mut(j).copy_from_slice(&col);
     }
     for (j, e) in extra.iter().enumerate() {
         for k in 0..n {
@@ -162,7 +164,7 @@ pub fn fit(data: &[FlightData], t: &Template, opt: &EeOptions) -> Result<EeResul
     let mut poly = t.poly.clone();
     let mut axes = Vec::new();
     for &a in &opt.axes {
-        let sel = stepwise(&cand, &all.z[a], Options { f_in: f, f_out: f }).map_err(|e| format!("{}: {e}", AXES[a]))?;
+        let sel = stepwise(&cand, &z[a], Options { f_in: f, f_out: f }).map_err(|e| format!("{}: {e}", AXES[a]))?;
         for &u in &sel.unusable {
             if u < opt.candidates.len() {
                 let m = &opt.candidates[u];

@@ -65,7 +65,8 @@ pub struct FitRequest {
     pub biases: bool,
     /// Output error's most iterations.
     pub max_iter: usize,
-    /// The model output error starts from (None: equation error's, or the template's).
+    /// The model output error starts from (None: equation error's, or the template's); with
+    /// `oe_free` given, only the free parameters' values are taken from it.
     pub start: Option<Polynomial>,
 }
 
@@ -116,7 +117,21 @@ pub fn nonzero_terms(poly: &Polynomial, axes: &[usize]) -> Vec<(Monomial, usize)
 pub fn run(req: &FitRequest) -> Result<(FitReport, Polynomial), String> {
     let t = &req.template;
     let mut warnings = Vec::new();
-    let mut poly = req.start.clone().unwrap_or_else(|| t.poly.clone());
+    // With an explicit list of free parameters, the rest of the model is the template's and
+    // the free ones start from the start model (0 where it lacks them); without one, output
+    // error refines the start model's own structure.
+    let mut poly = match (&req.start, &req.oe_free) {
+        (Some(s), Some(free)) if req.method == Method::OutputError => {
+            let mut p = t.poly.clone();
+            for (m, a) in free {
+                let r = p.row_or_add(m);
+                p.coef[r][*a] = s.row(m).map_or(0.0, |i| s.coef[i][*a]);
+            }
+            p
+        }
+        (Some(s), _) => s.clone(),
+        _ => t.poly.clone(),
+    };
     let mut ee_result = None;
     if req.method != Method::OutputError {
         let r = equation_error::fit(&req.data, t, &req.ee)?;

@@ -13,7 +13,7 @@
 //! is read from). Several manoeuvres are fitted at once (sums over all of them). The
 //! Cramér–Rao bounds are √diag M⁻¹ and, corrected for coloured residuals,
 //! √diag(M⁻¹ [Σⱼ Σᵢ Σₗ sᵢⱼ R̂ⱼ(i − l)/Rⱼⱼ² sₗⱼᵀ] M⁻¹) (each output's residual autocorrelation,
-//! Bartlett-weighted).
+//! Bartlett-weighted). The simulations of one iteration's sensitivities run in parallel.
 
 use super::data::FlightData;
 use super::model::{FitAircraft, Monomial, Polynomial, Template, AXES};
@@ -22,6 +22,7 @@ use crate::model::MAX_CONTROLS;
 use crate::sim::signal::HostSignal;
 use crate::sim::{simulate, Column, Method, SimSpec};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// The state channels, in the model's state order (V, α, β, p, q, r, ψ, θ, φ, xe, ye, H).
@@ -112,7 +113,16 @@ pub fn prepare<'a>(d: &'a FlightData, t: &Template, outputs: &[String], params: 
         z.push(d.get(o)?.to_vec());
     }
     let n = d.len();
-    let m = (0.2 / d.dt()).round().max(1.0) as usize;
+    // The initial state: the mean of the samples before the first control moves (the steady
+    // flight the manoeuvre starts from), at most 2 s, at least one sample.
+    let mut m = ((2.0 / d.dt()).round() as usize).clamp(1, n);
+    for c in &t.controls {
+        if let Some(v) = d.channels.get(c) {
+            if let Some(k) = v.iter().position(|x| (x - v[0]).abs() > 1e-9 * v[0].abs().max(1e-3)) {
+                m = m.min(k.max(1));
+            }
+        }
+    }
     let first = |c: &str| -> f64 { d.channels.get(c).map_or(0.0, |v| v[..m.min(n)].iter().sum::<f64>() / m.min(n) as f64) };
     let x0: Vec<f64> = STATE_CHANNELS.iter().map(|c| first(c)).collect();
     let state_of = outputs
@@ -298,6 +308,7 @@ pub fn fit(data: &[FlightData], t: &Template, start: &Polynomial, opt: &OeOption
         costs.push(j0);
         // Sensitivities by forward differences.
         sens = (0..np)
+            .into_par_iter()
             .map(|i| {
                 let h = 1e-5 * th[i].abs().max(1e-2);
                 let mut tp = th.clone();

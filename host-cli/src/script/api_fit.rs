@@ -124,6 +124,7 @@ fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitReque
             "max_iter",
             "start",
             "sensors",
+            "controls",
         ],
         what,
     )?;
@@ -199,6 +200,7 @@ fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitReque
             candidates,
             extra,
             significance,
+            hold: str_opt(m, "controls", what)?.is_some_and(|c| c == "hold"),
         },
         oe_free,
         outputs,
@@ -211,7 +213,21 @@ fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitReque
 
 fn run_fit(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitH> {
     let req = request(ctx, data, m, method)?;
-    let (report, poly) = lift(fit::run(&req))?;
+    let (mut report, poly) = lift(fit::run(&req))?;
+    // A fit started from another keeps that one's output biases and outputs for the outputs
+    // it did not compare itself (a lateral fit after a longitudinal one predicts both).
+    if let Some(s) = field(m, "start").and_then(|s| s.read_lock::<FitH>().map(|f| f.report.clone())) {
+        for (o, b) in &s.biases {
+            if !report.biases.iter().any(|x| &x.0 == o) {
+                report.biases.push((o.clone(), *b));
+            }
+        }
+        for o in &s.outputs {
+            if !report.outputs.contains(o) {
+                report.outputs.push(o.clone());
+            }
+        }
+    }
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
@@ -229,6 +245,16 @@ fn param_map(name: &str, value: f64, se: f64, template: f64) -> Dynamic {
     m.insert("se".into(), se.into());
     m.insert("template".into(), template.into());
     m.into()
+}
+
+fn validate_on(f: &mut FitH, d: &DataH, outputs: &[String]) -> R<Map> {
+    let v = lift(validate::validate(&d.0, &f.template, &f.poly, outputs, &f.report.biases))?;
+    let mut m = Map::new();
+    for o in &v.outputs {
+        m.insert(o.output.as_str().into(), o.theil.into());
+    }
+    f.report.validation.push(v);
+    Ok(m)
 }
 
 /// Registers the identification API.
@@ -304,19 +330,12 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     // Prediction of a manoeuvre: #{ output: Theil inequality }, kept for the report.
     e.register_fn("validate", |f: &mut FitH, d: DataH| -> R<Map> {
-        let v = lift(validate::validate(
-            &d.0,
-            &f.template,
-            &f.poly,
-            &f.report.outputs.clone(),
-            &f.report.biases,
-        ))?;
-        let mut m = Map::new();
-        for o in &v.outputs {
-            m.insert(o.output.as_str().into(), o.theil.into());
-        }
-        f.report.validation.push(v);
-        Ok(m)
+        let outputs = f.report.outputs.clone();
+        validate_on(f, &d, &outputs)
+    });
+    e.register_fn("validate", |f: &mut FitH, d: DataH, outputs: Array| -> R<Map> {
+        let outputs = strings(&Dynamic::from(outputs), "validate: outputs")?;
+        validate_on(f, &d, &outputs)
     });
     let c = ctx.clone();
     e.register_fn("write_model", move |f: &mut FitH, file: &str| -> R<()> {
