@@ -165,6 +165,18 @@ pub fn fit(data: &[FlightData], t: &Template, opt: &EeOptions) -> Result<EeResul
     let mut axes = Vec::new();
     for &a in &opt.axes {
         let sel = stepwise(&cand, &z[a], Options { f_in: f, f_out: f }).map_err(|e| format!("{}: {e}", AXES[a]))?;
+        if sel.unusable.len() == ncand {
+            return Err(format!(
+                "{}: the data excite none of the candidate regressors (every one is constant): the manoeuvre excites nothing; fly 3211 or doublet inputs on the axes to identify",
+                AXES[a]
+            ));
+        }
+        for &c in &sel.collinear {
+            warnings.push(format!(
+                "{}: `{}` is a linear combination of the chosen regressors in these data (collinear inputs): it cannot be told apart from them; fly inputs that move it independently",
+                AXES[a], names[c]
+            ));
+        }
         for &u in &sel.unusable {
             if u < opt.candidates.len() {
                 let m = &opt.candidates[u];

@@ -56,6 +56,8 @@ pub struct Selection {
     pub unusable: Vec<usize>,
     /// Correlation coefficients of the chosen regressors (bias excluded), row-major.
     pub correlation: DMatrix<f64>,
+    /// Usable candidates left out because they are linear combinations of the chosen ones.
+    pub collinear: Vec<usize>,
 }
 
 /// Options of the search.
@@ -194,6 +196,15 @@ pub fn stepwise(cand: &DMatrix<f64>, z: &[f64], opt: Options) -> Result<Selectio
         }
     }
     let chosen: Vec<usize> = set.iter().skip(1).map(|c| c - 1).collect();
+    let collinear: Vec<usize> = (1..=m)
+        .filter(|j| !set.contains(j) && !unusable.contains(&(j - 1)))
+        .filter(|&j| {
+            let mut s = set.clone();
+            s.push(j);
+            gram.sse(&s).is_none()
+        })
+        .map(|j| j - 1)
+        .collect();
     let mut x = DMatrix::<f64>::zeros(n, chosen.len() + 1);
     x.column_mut(0).fill(1.0);
     for (i, &c) in chosen.iter().enumerate() {
@@ -209,5 +220,6 @@ pub fn stepwise(cand: &DMatrix<f64>, z: &[f64], opt: Options) -> Result<Selectio
         steps,
         unusable,
         correlation,
+        collinear,
     })
 }
