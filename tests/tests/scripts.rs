@@ -10,7 +10,9 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
 
 /// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
-const CHECKED: [&str; 14] = [
+const CHECKED: [&str; 15] = [
+    // Checked in tests/tests/fit.rs (identification of the Beaver).
+    "fit_beaver",
     // Checked in tests/tests/hil_udp.rs and firmware_qemu.rs, with a flight computer running.
     "hil_udp_sil",
     // Checked in tests/tests/mavlink_hil.rs, with the pymavlink flight computer.

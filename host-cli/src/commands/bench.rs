@@ -529,6 +529,20 @@ pub fn run(a: &Args) -> Result<(), String> {
     let (calm, turb) = (sim_steps_per_s(s, false)?, sim_steps_per_s(s, true)?);
     figures.push(fig("sim_steps_per_s", "Simulation loop, calm air", calm, "1/s", None));
     figures.push(fig(
+        "fit_equation_error_s",
+        "Stepwise regression, 1e5 samples x 30 candidates",
+        super::bench_fit::equation_error_seconds()?,
+        "s",
+        Some(Target::AtMost(0.5)),
+    ));
+    figures.push(fig(
+        "fit_output_error_s",
+        "Output error, longitudinal Beaver, 8 parameters, 60 s at 50 Hz, one core",
+        super::bench_fit::output_error_seconds()?,
+        "s",
+        Some(Target::AtMost(5.0)),
+    ));
+    figures.push(fig(
         "sim_turbulence_steps_per_s",
         "Simulation loop, moderate Dryden turbulence",
         turb,

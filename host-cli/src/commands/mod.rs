@@ -3,6 +3,7 @@
 pub mod aircraft;
 pub mod bench;
 pub mod bench_firmware;
+pub mod bench_fit;
 pub mod fc_sil;
 pub mod fit;
 pub mod hil;
