@@ -17,7 +17,17 @@ fn beaver_run() -> &'static (PathBuf, String) {
         let script = workspace_root().join("scripts").join("fit_beaver.rhai");
         let (ok, stdout, stderr) = run_dasmat(
             &out,
-            &["run", script.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap(), "--", "15", "0.3", "1"],
+            &[
+                "run",
+                script.to_str().unwrap(),
+                "--quiet",
+                "--out",
+                out.to_str().unwrap(),
+                "--",
+                "15",
+                "0.3",
+                "1",
+            ],
         );
         assert!(ok, "fit_beaver failed:\n{stderr}\n{stdout}");
         (out, stdout)
@@ -49,9 +59,15 @@ fn output_error_recovers_the_beaver_within_three_cramer_rao_bounds() {
     for (name, value, crb, truth) in &coefficients {
         assert!(*crb > 0.0 && crb.is_finite(), "{name}: bound {crb}");
         // A bound that is not small against the value would make the check empty.
-        assert!(*crb < 0.1 * truth.abs(), "{name}: bound {crb} is not small against {truth}");
+        assert!(
+            *crb < 0.1 * truth.abs(),
+            "{name}: bound {crb} is not small against {truth}"
+        );
         let z = (value - truth) / crb;
-        assert!(z.abs() < 3.0, "{name} = {value} ± {crb}, true {truth}: {z:.2} bounds off");
+        assert!(
+            z.abs() < 3.0,
+            "{name} = {value} ± {crb}, true {truth}: {z:.2} bounds off"
+        );
     }
     // The instrumentation's biases (script: α vane 0.4°, q −0.15°/s, θ −0.2°, Az 0.08 m/s²) are
     // found as output biases.
@@ -63,7 +79,12 @@ fn output_error_recovers_the_beaver_within_three_cramer_rao_bounds() {
         ("bias:Az", 0.08),
     ] {
         let b = bias(name);
-        assert!(((b.1 - truth) / b.2).abs() < 3.0, "{name} = {} ± {}, true {truth}", b.1, b.2);
+        assert!(
+            ((b.1 - truth) / b.2).abs() < 3.0,
+            "{name} = {} ± {}, true {truth}",
+            b.1,
+            b.2
+        );
     }
 }
 
@@ -83,7 +104,12 @@ fn the_identified_model_predicts_a_held_out_manoeuvre() {
         serde_json::from_str(&std::fs::read_to_string(out.join("fit_beaver.json")).unwrap()).unwrap();
     assert!(report["output_error"]["converged"].as_bool().unwrap(), "not converged");
     assert_eq!(report["validation"][0]["outputs"].as_array().unwrap().len(), 8);
-    for f in ["fit_beaver.txt", "fit_beaver_ee.txt", "fit_beaver_prediction_1.png", "fit_beaver_prediction_1_residuals.png"] {
+    for f in [
+        "fit_beaver.txt",
+        "fit_beaver_ee.txt",
+        "fit_beaver_prediction_1.png",
+        "fit_beaver_prediction_1_residuals.png",
+    ] {
         assert!(out.join(f).is_file(), "{f} not written");
     }
     let fitted = std::fs::read_to_string(out.join("fitted_beaver.toml")).unwrap();
@@ -103,11 +129,23 @@ fn stepwise_regression_does_not_choose_terms_the_true_model_lacks() {
     for (name, value, se, truth) in &ee {
         assert!(!name.contains("(channel)"), "the noise-only channel was chosen: {name}");
         if *truth == 0.0 && !name.ends_with(":1") {
-            assert!((value / se).abs() < 3.0, "{name} = {value} ± {se} chosen, but the true model lacks it");
+            assert!(
+                (value / se).abs() < 3.0,
+                "{name} = {value} ± {se} chosen, but the true model lacks it"
+            );
         }
     }
     // The main terms are found.
-    for c in ["CZ:alpha", "Cm:q_hat", "Cm:deltae", "Cl:p_hat", "Cl:deltaa", "Cn:r_hat", "Cn:deltar", "CY:beta"] {
+    for c in [
+        "CZ:alpha",
+        "Cm:q_hat",
+        "Cm:deltae",
+        "Cl:p_hat",
+        "Cl:deltaa",
+        "Cn:r_hat",
+        "Cn:deltar",
+        "CY:beta",
+    ] {
         assert!(ee.iter().any(|e| e.0 == c), "{c} not chosen:\n{stdout}");
     }
 }
@@ -198,7 +236,9 @@ fn bad_flight_data_is_refused_with_what_to_do() {
     let few = edited(&dir, "few.csv", |_, rows| rows.truncate(80));
     refused(&few, &[], "samples for");
     // A NaN sample.
-    let nan = edited(&dir, "nan.csv", |h, rows| rows[100][col(h, "alpha_vane")] = "NaN".into());
+    let nan = edited(&dir, "nan.csv", |h, rows| {
+        rows[100][col(h, "alpha_vane")] = "NaN".into()
+    });
     refused(&nan, &[], "is not a number at sample 100");
     // A gap in the time.
     let gap = edited(&dir, "gap.csv", |_, rows| {
@@ -227,5 +267,8 @@ fn bad_flight_data_is_refused_with_what_to_do() {
     });
     let (ok, stdout, stderr) = fit_ee(&dir, &collinear, &[]);
     assert!(ok, "{stderr}\n{stdout}");
-    assert!(stderr.contains("collinear inputs"), "no collinearity warning:\n{stderr}");
+    assert!(
+        stderr.contains("collinear inputs"),
+        "no collinearity warning:\n{stderr}"
+    );
 }

@@ -22,7 +22,10 @@ pub fn equation_error_seconds() -> Result<f64, String> {
     let mut rng = Rng::new(7);
     let x = DMatrix::<f64>::from_fn(n, m, |_, _| rng.normal());
     let z: Vec<f64> = (0..n)
-        .map(|k| 0.5 + 1.0 * x[(k, 0)] - 2.0 * x[(k, 3)] + 0.7 * x[(k, 7)] + 0.2 * x[(k, 11)] - 0.1 * x[(k, 20)] + 0.3 * rng.normal())
+        .map(|k| {
+            0.5 + 1.0 * x[(k, 0)] - 2.0 * x[(k, 3)] + 0.7 * x[(k, 7)] + 0.2 * x[(k, 11)] - 0.1 * x[(k, 20)]
+                + 0.3 * rng.normal()
+        })
         .collect();
     let f = f_threshold(0.001);
     let mut best = f64::INFINITY;
@@ -45,13 +48,36 @@ pub fn output_error_seconds() -> Result<f64, String> {
     let t = Template::load(&path)?;
     let ac = &t.aircraft;
     // Cruise: the trim of the file's aircraft.
-    let req = dasmat_core::trim::TrimRequest::<f64, MAX_CONTROLS>::level(45.0, 1828.8, 0.0, crate::model::default_controls(&ac.controls));
+    let req = dasmat_core::trim::TrimRequest::<f64, MAX_CONTROLS>::level(
+        45.0,
+        1828.8,
+        0.0,
+        crate::model::default_controls(&ac.controls),
+    );
     let tr = crate::model::Model::trim(ac, &req).map_err(|e| format!("bench: trim: {e:?}"))?;
-    let ie = t.controls.iter().position(|c| c == "deltae").ok_or("bench: no deltae")?;
+    let ie = t
+        .controls
+        .iter()
+        .position(|c| c == "deltae")
+        .ok_or("bench: no deltae")?;
     let mut spec = SimSpec::new(tr.x.to_vec(), tr.u[..t.controls.len()].to_vec());
     spec.inputs = vec![
-        (ie, HostSignal::Basic(Signal::Multistep3211 { t0: 2.0, unit: 0.6, amplitude: 0.05 })),
-        (ie, HostSignal::Basic(Signal::Doublet { t0: 30.0, width: 1.0, amplitude: -0.05 })),
+        (
+            ie,
+            HostSignal::Basic(Signal::Multistep3211 {
+                t0: 2.0,
+                unit: 0.6,
+                amplitude: 0.05,
+            }),
+        ),
+        (
+            ie,
+            HostSignal::Basic(Signal::Doublet {
+                t0: 30.0,
+                width: 1.0,
+                amplitude: -0.05,
+            }),
+        ),
     ];
     spec.method = Method::Rk4;
     spec.dt = 0.02;
@@ -69,16 +95,30 @@ pub fn output_error_seconds() -> Result<f64, String> {
         .iter()
         .zip(noise)
         .enumerate()
-        .map(|(i, (n, s))| (n.to_string(), rec.data[i].iter().map(|v| v + s * rng.normal()).collect()))
+        .map(|(i, (n, s))| {
+            (
+                n.to_string(),
+                rec.data[i].iter().map(|v| v + s * rng.normal()).collect(),
+            )
+        })
         .collect();
     for (i, c) in t.controls.iter().enumerate() {
         cols.push((c.clone(), rec.data[names.len() + i].clone()));
     }
     let d = FlightData::from_columns("bench", rec.time.clone(), cols, &[])?;
-    let free: Vec<(Monomial, usize)> = ["CX:alpha^2", "CX:q_hat", "CZ:alpha", "CZ:q_hat", "CZ:deltae", "Cm:alpha", "Cm:q_hat", "Cm:deltae"]
-        .iter()
-        .map(|p| crate::fit::parse_param(p, &t))
-        .collect::<Result<_, _>>()?;
+    let free: Vec<(Monomial, usize)> = [
+        "CX:alpha^2",
+        "CX:q_hat",
+        "CZ:alpha",
+        "CZ:q_hat",
+        "CZ:deltae",
+        "Cm:alpha",
+        "Cm:q_hat",
+        "Cm:deltae",
+    ]
+    .iter()
+    .map(|p| crate::fit::parse_param(p, &t))
+    .collect::<Result<_, _>>()?;
     let mut start = t.poly.clone();
     for (m, a) in &free {
         if let Some(r) = start.row(m) {

@@ -113,11 +113,17 @@ pub fn run(a: &Args) -> Result<(), String> {
     for s in &a.sensors {
         let bad = || format!("--sensor `{s}`: write NAME=X,Y,Z, e.g. alpha_vane=-2,0,0.3");
         let (n, v) = s.split_once('=').ok_or_else(bad)?;
-        let p: Vec<f64> = v.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+        let p: Vec<f64> = v
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad())?;
         if p.len() != 3 {
             return Err(bad());
         }
-        template.place_sensor(n.trim(), [p[0], p[1], p[2]]).map_err(|e| format!("--sensor: {e}"))?;
+        template
+            .place_sensor(n.trim(), [p[0], p[1], p[2]])
+            .map_err(|e| format!("--sensor: {e}"))?;
     }
     let map = parse_map(a.map.as_deref().unwrap_or(""))?;
     let data = a
@@ -146,7 +152,10 @@ pub fn run(a: &Args) -> Result<(), String> {
             .map_err(|e| format!("--candidates: {e}"))?
     };
     if !(a.significance > 0.0 && a.significance < 0.5) {
-        return Err(format!("--significance {}: give a probability between 0 and 0.5, e.g. 0.001", a.significance));
+        return Err(format!(
+            "--significance {}: give a probability between 0 and 0.5, e.g. 0.001",
+            a.significance
+        ));
     }
     let oe_free = if a.free.is_empty() {
         None

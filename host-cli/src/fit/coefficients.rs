@@ -85,7 +85,9 @@ impl Measured {
 
 /// The mean of dx/dt over [tₖ₋ₕ, tₖ₊ₕ], exactly: (xₖ₊ₕ − xₖ₋ₕ)/(2h Δt), for k in h..n−h.
 pub fn box_derivative(x: &[f64], dt: f64, h: usize) -> Vec<f64> {
-    (h..x.len().saturating_sub(h)).map(|k| (x[k + h] - x[k - h]) / (2.0 * h as f64 * dt)).collect()
+    (h..x.len().saturating_sub(h))
+        .map(|k| (x[k + h] - x[k - h]) / (2.0 * h as f64 * dt))
+        .collect()
 }
 
 /// The mean of x over [tₖ₋ₕ, tₖ₊ₕ] by the trapezoidal rule, for k in h..n−h: the same window
@@ -152,7 +154,10 @@ pub fn measure(d: &FlightData, t: &Template, hold: bool, warnings: &mut Vec<Stri
     // Half-width of the window over which the equations are averaged (0.1 s).
     let h = ((0.1 / dt).round() as usize).max(1);
     if n <= 2 * h + 2 {
-        return Err(format!("{}: too short a record ({n} samples) for equation error", d.name));
+        return Err(format!(
+            "{}: too short a record ({n} samples) for equation error",
+            d.name
+        ));
     }
     // Angular accelerations: exact window means of the gyro rates' derivatives; the instants'
     // values (for the axis corrections) by central differences.
@@ -161,7 +166,11 @@ pub fn measure(d: &FlightData, t: &Template, hold: bool, warnings: &mut Vec<Stri
         central_derivative(q, dt),
         central_derivative(r, dt),
     );
-    let (pdb, qdb, rdb) = (box_derivative(p, dt, h), box_derivative(q, dt, h), box_derivative(r, dt, h));
+    let (pdb, qdb, rdb) = (
+        box_derivative(p, dt, h),
+        box_derivative(q, dt, h),
+        box_derivative(r, dt, h),
+    );
     let mp = ac
         .mass
         .properties(&u[0])
@@ -195,7 +204,7 @@ pub fn measure(d: &FlightData, t: &Template, hold: bool, warnings: &mut Vec<Stri
             .at(h_alt[k])
             .map_err(|e| format!("{}: altitude {} m at t = {} s: {e:?}", d.name, h_alt[k], d.time[k]))?;
         let qbar = 0.5 * air.density * v[k] * v[k];
-        if !(qbar > 1.0) {
+        if qbar.is_nan() || qbar <= 1.0 {
             return Err(format!(
                 "{}: dynamic pressure {qbar:.3} Pa at t = {} s (V = {} m/s): the data are not of flight",
                 d.name, d.time[k], v[k]
@@ -213,14 +222,27 @@ pub fn measure(d: &FlightData, t: &Template, hold: bool, warnings: &mut Vec<Stri
         let m = w.cross(mp.inertia.mul_vec(w)) - prop.moment;
         let pc = prop.coefficients.to_array();
         let qs = qbar * area;
-        let meas = [f.x / qs, f.y / qs, f.z / qs, m.x / (qs * b), m.y / (qs * c), m.z / (qs * b)];
+        let meas = [
+            f.x / qs,
+            f.y / qs,
+            f.z / qs,
+            m.x / (qs * b),
+            m.y / (qs * c),
+            m.z / (qs * b),
+        ];
         for i in 0..6 {
             rest[i].push(meas[i] - pc[i]);
         }
         div[0].push(qs * b);
         div[1].push(qs * c);
         div[2].push(qs * b);
-        states.push([al[k], be[k], p[k] * b / (2.0 * v[k]), q[k] * c / v[k], r[k] * b / (2.0 * v[k])]);
+        states.push([
+            al[k],
+            be[k],
+            p[k] * b / (2.0 * v[k]),
+            q[k] * c / v[k],
+            r[k] * b / (2.0 * v[k]),
+        ]);
     }
     let m_len = n - 2 * h;
     let rest: Vec<Vec<f64>> = rest.iter().map(|x| box_mean(x, h)).collect();
@@ -237,7 +259,14 @@ pub fn measure(d: &FlightData, t: &Template, hold: bool, warnings: &mut Vec<Stri
     };
     for k in 0..m_len {
         let (ah, bh) = (ad[k] * c / vb[k], bd[k] * b / (2.0 * vb[k]));
-        let inertial = [0.0, 0.0, 0.0, iw[k].x / div[0][k + h], iw[k].y / div[1][k + h], iw[k].z / div[2][k + h]];
+        let inertial = [
+            0.0,
+            0.0,
+            0.0,
+            iw[k].x / div[0][k + h],
+            iw[k].y / div[1][k + h],
+            iw[k].z / div[2][k + h],
+        ];
         for i in 0..6 {
             out.z[i].push(rest[i][k] + inertial[i] - t.poly.alpha_dot[i] * ah - t.poly.beta_dot[i] * bh);
         }

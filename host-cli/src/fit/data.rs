@@ -44,7 +44,9 @@ pub fn parse_map(text: &str) -> Result<Vec<MapEntry>, String> {
         .filter(|s| !s.trim().is_empty())
         .map(|item| {
             let (ch, rest) = item.split_once('=').ok_or_else(|| {
-                format!("column map `{item}`: write CHANNEL=COLUMN or CHANNEL=COLUMN*SCALE, e.g. alpha=AOA_deg*0.0174533")
+                format!(
+                    "column map `{item}`: write CHANNEL=COLUMN or CHANNEL=COLUMN*SCALE, e.g. alpha=AOA_deg*0.0174533"
+                )
             })?;
             let (col, scale) = match rest.rsplit_once('*') {
                 Some((c, k)) => (
@@ -121,7 +123,11 @@ impl FlightData {
             }
         }
         if let Some((c, v)) = columns.iter().find(|c| c.1.len() != time.len()) {
-            return Err(format!("{name}: column `{c}` has {} samples, the time {}", v.len(), time.len()));
+            return Err(format!(
+                "{name}: column `{c}` has {} samples, the time {}",
+                v.len(),
+                time.len()
+            ));
         }
         Ok(Self {
             name: name.to_string(),
@@ -134,7 +140,10 @@ impl FlightData {
     /// Reads a CSV file's text: a header row of names (the project's `name [unit]` or plain),
     /// a time column (`t`, `time`, or mapped as `t=COLUMN*SCALE`), then numbers.
     pub fn from_csv(text: &str, file: &str, map: &[MapEntry]) -> Result<Self, String> {
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
         let (_, head) = lines.next().ok_or_else(|| format!("{file}: empty file"))?;
         let header: Vec<String> = head
             .split(',')
@@ -144,7 +153,12 @@ impl FlightData {
         for (n, l) in lines {
             let f: Vec<&str> = l.split(',').collect();
             if f.len() != header.len() {
-                return Err(format!("{file}:{}: {} fields, the header has {}", n + 1, f.len(), header.len()));
+                return Err(format!(
+                    "{file}:{}: {} fields, the header has {}",
+                    n + 1,
+                    f.len(),
+                    header.len()
+                ));
             }
             for (c, s) in cols.iter_mut().zip(&f) {
                 let s = s.trim();
@@ -176,7 +190,10 @@ impl FlightData {
             ),
         };
         let ti = header.iter().position(|h| h == tcol).ok_or_else(|| {
-            format!("{file}: the column map names `{tcol}` as the time, but there is no such column (columns: {})", header.join(", "))
+            format!(
+                "{file}: the column map names `{tcol}` as the time, but there is no such column (columns: {})",
+                header.join(", ")
+            )
         })?;
         let time: Vec<f64> = cols[ti].iter().map(|t| t * tscale).collect();
         let columns: Vec<(String, Vec<f64>)> = header
@@ -220,7 +237,9 @@ impl FlightData {
 
     /// The samples from `t0` to `t1` (s), both included.
     pub fn window(&self, t0: f64, t1: f64) -> Self {
-        let keep: Vec<usize> = (0..self.len()).filter(|&k| self.time[k] >= t0 && self.time[k] <= t1).collect();
+        let keep: Vec<usize> = (0..self.len())
+            .filter(|&k| self.time[k] >= t0 && self.time[k] <= t1)
+            .collect();
         Self {
             name: format!("{} [{t0}, {t1}] s", self.name),
             time: keep.iter().map(|&k| self.time[k]).collect(),

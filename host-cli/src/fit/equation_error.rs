@@ -131,7 +131,12 @@ pub fn fit(data: &[FlightData], t: &Template, opt: &EeOptions) -> Result<EeResul
     let ncand = opt.candidates.len() + opt.extra.len();
     for d in data {
         let mut need: Vec<&str> = NEEDED.to_vec();
-        need.extend(t.controls.iter().filter(|c| d.channels.contains_key(*c)).map(|c| c.as_str()));
+        need.extend(
+            t.controls
+                .iter()
+                .filter(|c| d.channels.contains_key(*c))
+                .map(|c| c.as_str()),
+        );
         need.extend(opt.extra.iter().map(|c| c.as_str()));
         d.check(&need, 1 + ncand.min(10))?;
         let part = measure(d, t, opt.hold, &mut warnings)?;

@@ -92,9 +92,12 @@ pub fn parse_axes(text: &str) -> Result<Vec<usize>, String> {
     }
     text.split(',')
         .map(|a| {
-            AXES.iter()
-                .position(|x| x == &a.trim())
-                .ok_or_else(|| format!("`{a}` is not a coefficient; use {} (or all, longitudinal, lateral)", AXES.join(", ")))
+            AXES.iter().position(|x| x == &a.trim()).ok_or_else(|| {
+                format!(
+                    "`{a}` is not a coefficient; use {} (or all, longitudinal, lateral)",
+                    AXES.join(", ")
+                )
+            })
         })
         .collect()
 }
@@ -148,7 +151,9 @@ pub fn run(req: &FitRequest) -> Result<(FitReport, Polynomial), String> {
                 .into_iter()
                 .filter(|(m, a)| {
                     // Unexcited terms keep their values (equation error said so).
-                    !warnings.iter().any(|w| w.starts_with(&format!("{}: `{}` does not vary", AXES[*a], m.name)))
+                    !warnings
+                        .iter()
+                        .any(|w| w.starts_with(&format!("{}: `{}` does not vary", AXES[*a], m.name)))
                 })
                 .collect(),
         };

@@ -219,9 +219,14 @@ pub struct Template {
 fn coeffs_of(v: Option<&toml::Value>, what: &str) -> Result<[f64; 6], String> {
     let mut c = [0.0; 6];
     if let Some(v) = v {
-        let t = v.as_table().ok_or(format!("{what} must be a table like {{ CY = -0.16 }}"))?;
+        let t = v
+            .as_table()
+            .ok_or(format!("{what} must be a table like {{ CY = -0.16 }}"))?;
         for (k, x) in t {
-            let a = AXES.iter().position(|a| a == k).ok_or(format!("{what}: unknown coefficient `{k}`"))?;
+            let a = AXES
+                .iter()
+                .position(|a| a == k)
+                .ok_or(format!("{what}: unknown coefficient `{k}`"))?;
             c[a] = x
                 .as_float()
                 .or(x.as_integer().map(|i| i as f64))
@@ -274,10 +279,11 @@ impl Template {
             let m = Monomial::parse(r[0].as_str().unwrap_or(""), &controls)?;
             let mut k = [0.0; 6];
             for (a, x) in k.iter_mut().zip(&r[1..]) {
-                *a = x
-                    .as_float()
-                    .or(x.as_integer().map(|i| i as f64))
-                    .ok_or(format!("{}: polynomial row {}: identification needs numbers", path.display(), i + 1))?;
+                *a = x.as_float().or(x.as_integer().map(|i| i as f64)).ok_or(format!(
+                    "{}: polynomial row {}: identification needs numbers",
+                    path.display(),
+                    i + 1
+                ))?;
             }
             poly.terms.push(m);
             poly.coef.push(k);
@@ -331,8 +337,8 @@ fn with_aero(b: &DataAircraft<0, 12>, aero: FitAero) -> FitAircraft {
         geometry: b.geometry,
         atmosphere: b.atmosphere,
         aerodynamics: aero,
-        propulsion: b.propulsion.clone(),
-        mass: b.mass.clone(),
+        propulsion: b.propulsion,
+        mass: b.mass,
         controls: b.controls,
         engine_states: b.engine_states,
         envelope: b.envelope,

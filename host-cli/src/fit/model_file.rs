@@ -24,14 +24,20 @@ pub fn fitted_text(t: &Template, poly: &Polynomial, name: &str, note: &str) -> R
         .find("\npolynomial = [")
         .map(|i| i + 1)
         .ok_or_else(|| format!("{}: no `polynomial = [` line to replace", t.path.display()))?;
-    let end = text[start..]
-        .find("\n]")
-        .map(|i| start + i + 2)
-        .ok_or_else(|| format!("{}: the polynomial's closing `]` is not on a line of its own", t.path.display()))?;
+    let end = text[start..].find("\n]").map(|i| start + i + 2).ok_or_else(|| {
+        format!(
+            "{}: the polynomial's closing `]` is not on a line of its own",
+            t.path.display()
+        )
+    })?;
     let mut rows = String::from("polynomial = [\n");
     for (m, k) in poly.terms.iter().zip(&poly.coef) {
         let cells: Vec<String> = k.iter().map(|v| num(*v)).collect();
-        rows.push_str(&format!("  [{:<18} {}],\n", format!("\"{}\",", m.name), cells.join(", ")));
+        rows.push_str(&format!(
+            "  [{:<18} {}],\n",
+            format!("\"{}\",", m.name),
+            cells.join(", ")
+        ));
     }
     rows.push(']');
     let mut out = String::new();
@@ -41,7 +47,10 @@ pub fn fitted_text(t: &Template, poly: &Polynomial, name: &str, note: &str) -> R
             out.push_str(&format!("name = \"{name}\"\n"));
             named = true;
         } else if line.starts_with("description = ") {
-            out.push_str(&format!("description = \"identified from flight data by dasmat fit ({})\"\n", t.path.display()));
+            out.push_str(&format!(
+                "description = \"identified from flight data by dasmat fit ({})\"\n",
+                t.path.display()
+            ));
         } else {
             out.push_str(line);
             out.push('\n');
@@ -58,7 +67,11 @@ pub fn fitted_text(t: &Template, poly: &Polynomial, name: &str, note: &str) -> R
 
 /// Writes the fitted file atomically after checking that it loads.
 pub fn write_fitted(t: &Template, poly: &Polynomial, path: &Path, note: &str) -> Result<(), String> {
-    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fitted").to_string();
+    let name = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("fitted")
+        .to_string();
     let text = fitted_text(t, poly, &name, note)?;
     let check = std::env::temp_dir().join(format!("dasmat-fit-check-{}-{name}.toml", std::process::id()));
     crate::files::write_atomic(&check, text.as_bytes()).map_err(|e| format!("{}: {e}", check.display()))?;

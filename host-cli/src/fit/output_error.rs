@@ -26,7 +26,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 /// The state channels, in the model's state order (V, α, β, p, q, r, ψ, θ, φ, xe, ye, H).
-const STATE_CHANNELS: [&str; 12] = ["V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H"];
+const STATE_CHANNELS: [&str; 12] = [
+    "V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H",
+];
 
 /// What to fit.
 #[derive(Clone, Debug)]
@@ -105,10 +107,14 @@ pub fn prepare<'a>(d: &'a FlightData, t: &Template, outputs: &[String], params: 
     let mut signals = Vec::new();
     let mut z = Vec::new();
     for o in outputs {
-        let name = d.sources.get(o).filter(|s| dasmat_core::outputs::find(s).is_some()).unwrap_or(o);
-        let id = dasmat_core::outputs::find(name).map(|s| s.id).ok_or_else(|| {
-            format!("output `{o}`: the model has no such output (`dasmat signals` lists them)")
-        })?;
+        let name = d
+            .sources
+            .get(o)
+            .filter(|s| dasmat_core::outputs::find(s).is_some())
+            .unwrap_or(o);
+        let id = dasmat_core::outputs::find(name)
+            .map(|s| s.id)
+            .ok_or_else(|| format!("output `{o}`: the model has no such output (`dasmat signals` lists them)"))?;
         signals.push(Column::Output(id));
         z.push(d.get(o)?.to_vec());
     }
@@ -123,7 +129,11 @@ pub fn prepare<'a>(d: &'a FlightData, t: &Template, outputs: &[String], params: 
             }
         }
     }
-    let first = |c: &str| -> f64 { d.channels.get(c).map_or(0.0, |v| v[..m.min(n)].iter().sum::<f64>() / m.min(n) as f64) };
+    let first = |c: &str| -> f64 {
+        d.channels
+            .get(c)
+            .map_or(0.0, |v| v[..m.min(n)].iter().sum::<f64>() / m.min(n) as f64)
+    };
     let x0: Vec<f64> = STATE_CHANNELS.iter().map(|c| first(c)).collect();
     let state_of = outputs
         .iter()
@@ -136,10 +146,16 @@ pub fn prepare<'a>(d: &'a FlightData, t: &Template, outputs: &[String], params: 
     for (i, c) in t.controls.iter().enumerate() {
         if let Some(v) = d.channels.get(c) {
             if v.iter().any(|x| !x.is_finite()) {
-                return Err(format!("{}: the control `{c}` has samples that are not numbers", d.name));
+                return Err(format!(
+                    "{}: the control `{c}` has samples that are not numbers",
+                    d.name
+                ));
             }
             u0[i] = 0.0;
-            inputs.push((i, HostSignal::table(d.time.iter().map(|x| x - t0).collect(), v.clone())?));
+            inputs.push((
+                i,
+                HostSignal::table(d.time.iter().map(|x| x - t0).collect(), v.clone())?,
+            ));
         }
     }
     let dt = d.dt();

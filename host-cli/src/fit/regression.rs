@@ -90,7 +90,7 @@ pub fn least_squares(x: &DMatrix<f64>, z: &[f64]) -> Result<LsFit, String> {
     let sv = rm.clone().svd(false, false).singular_values;
     let (smax, smin) = (sv.max(), sv.min());
     let condition = if smin > 0.0 { smax / smin } else { f64::INFINITY };
-    if !(condition < 1e12) {
+    if condition.is_nan() || condition >= 1e12 {
         return Err(format!(
             "the regressors are linearly dependent (condition number {condition:.3e}): the manoeuvre does not excite them independently; fly inputs that move them apart or remove some"
         ));
@@ -115,7 +115,9 @@ pub fn least_squares(x: &DMatrix<f64>, z: &[f64]) -> Result<LsFit, String> {
     // The coloured-residual estimate uses the sample autocorrelation (divisor N): scaled by
     // N/(N − p) like s², and never below the white-residual value.
     let k = n as f64 / (n - p) as f64;
-    let se: Vec<f64> = (0..p).map(|i| (k * cov[(i, i)]).max(0.0).sqrt().max(se_white[i])).collect();
+    let se: Vec<f64> = (0..p)
+        .map(|i| (k * cov[(i, i)]).max(0.0).sqrt().max(se_white[i]))
+        .collect();
     let mean = z.iter().sum::<f64>() / n as f64;
     let sst: f64 = z.iter().map(|v| (v - mean) * (v - mean)).sum();
     Ok(LsFit {

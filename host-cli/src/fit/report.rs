@@ -47,7 +47,11 @@ impl FitReport {
                     "\n  {}: R² = {:.4}, s = {:.3e}, PSE = {:.3e}, cond = {:.1}, max |r| = {:.3}",
                     a.coefficient, a.r2, a.s, a.pse, a.condition, a.max_correlation
                 );
-                let _ = writeln!(s, "    {:<18} {:>13} {:>11} {:>7} {:>13}", "term", "estimate", "s.e.", "|t|", "template");
+                let _ = writeln!(
+                    s,
+                    "    {:<18} {:>13} {:>11} {:>7} {:>13}",
+                    "term", "estimate", "s.e.", "|t|", "template"
+                );
                 for t in &a.terms {
                     let _ = writeln!(
                         s,
@@ -69,7 +73,11 @@ impl FitReport {
                 oe.iterations,
                 if oe.converged { "" } else { " (NOT converged)" }
             );
-            let _ = writeln!(s, "    {:<22} {:>13} {:>11} {:>11} {:>13}", "parameter", "estimate", "CRB", "CRB white", "start");
+            let _ = writeln!(
+                s,
+                "    {:<22} {:>13} {:>11} {:>11} {:>13}",
+                "parameter", "estimate", "CRB", "CRB white", "start"
+            );
             for p in &oe.params {
                 let _ = writeln!(
                     s,
@@ -80,12 +88,20 @@ impl FitReport {
             let _ = writeln!(
                 s,
                 "    noise std: {}",
-                oe.noise.iter().map(|(o, v)| format!("{o} {v:.3e}")).collect::<Vec<_>>().join(", ")
+                oe.noise
+                    .iter()
+                    .map(|(o, v)| format!("{o} {v:.3e}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             );
         }
         for v in &self.validation {
             let _ = writeln!(s, "\nprediction of {}", v.data);
-            let _ = writeln!(s, "    {:<10} {:>8} {:>12} {:>12} {:>8}", "output", "Theil", "mean res.", "std res.", "lag-1 r");
+            let _ = writeln!(
+                s,
+                "    {:<10} {:>8} {:>12} {:>12} {:>8}",
+                "output", "Theil", "mean res.", "std res.", "lag-1 r"
+            );
             for o in &v.outputs {
                 let _ = writeln!(
                     s,

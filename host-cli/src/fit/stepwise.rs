@@ -24,7 +24,8 @@ use serde::Serialize;
 pub fn f_threshold(significance: f64) -> f64 {
     let p = (significance / 2.0).clamp(1e-300, 0.5);
     let t = (-2.0 * p.ln()).sqrt();
-    let z = t - (2.515517 + 0.802853 * t + 0.010328 * t * t) / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
+    let z = t
+        - (2.515517 + 0.802853 * t + 0.010328 * t * t) / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
     z * z
 }
 
@@ -107,7 +108,7 @@ pub fn stepwise(cand: &DMatrix<f64>, z: &[f64], opt: Options) -> Result<Selectio
         let mean = c.sum() / n as f64;
         let rms = (c.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
         let sd = (c.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n as f64).sqrt();
-        if !(sd > 1e-9 * rms.max(1e-300)) || !(rms > 0.0) {
+        if sd.is_nan() || sd <= 1e-9 * rms.max(1e-300) || rms.is_nan() || rms <= 0.0 {
             unusable.push(j);
         } else {
             scale[j + 1] = 1.0 / rms;

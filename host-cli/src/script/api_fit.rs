@@ -40,9 +40,9 @@ fn sensors(s: &mut SimH, m: &Map) -> R<()> {
             continue;
         }
         let what = format!("sensor `{name}`");
-        let sm = v
-            .read_lock::<Map>()
-            .ok_or(format!("{what}: give a map, e.g. #{{ noise: deg(0.1), bias: deg(0.2) }}"))?;
+        let sm = v.read_lock::<Map>().ok_or(format!(
+            "{what}: give a map, e.g. #{{ noise: deg(0.1), bias: deg(0.2) }}"
+        ))?;
         only_keys(&sm, &["noise", "bias", "scale", "delay", "rate", "position"], &what)?;
         let model = SensorModel {
             noise: num_or(&sm, "noise", 0.0, &what)?,
@@ -136,9 +136,9 @@ fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitReque
     };
     let mut template = lift(Template::load(&path))?;
     if let Some(sv) = field(m, "sensors") {
-        let sm = sv
-            .read_lock::<Map>()
-            .ok_or(format!("{what}: sensors must be a map of name: [x, y, z] (datum frame, m)"))?;
+        let sm = sv.read_lock::<Map>().ok_or(format!(
+            "{what}: sensors must be a map of name: [x, y, z] (datum frame, m)"
+        ))?;
         for (k, v) in sm.iter() {
             let p = super::convert::numbers(v, &format!("{what}.sensors.{k}"))?;
             if p.len() != 3 {
@@ -147,7 +147,9 @@ fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitReque
             lift(template.place_sensor(k, [p[0], p[1], p[2]]))?;
         }
     }
-    let axes = lift(parse_axes(&str_opt(m, "coefficients", what)?.unwrap_or_else(|| "all".into())))?;
+    let axes = lift(parse_axes(
+        &str_opt(m, "coefficients", what)?.unwrap_or_else(|| "all".into()),
+    ))?;
     let candidates = match field(m, "candidates") {
         Some(c) => lift(
             strings(c, "candidates")?
@@ -185,10 +187,14 @@ fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitReque
     };
     let significance = num_or(m, "significance", 0.001, what)?;
     if !(significance > 0.0 && significance < 0.5) {
-        return fail(format!("{what}: significance {significance}: give a probability between 0 and 0.5"));
+        return fail(format!(
+            "{what}: significance {significance}: give a probability between 0 and 0.5"
+        ));
     }
     let biases = match field(m, "biases") {
-        Some(b) => b.as_bool().map_err(|_| format!("{what}: biases must be true or false"))?,
+        Some(b) => b
+            .as_bool()
+            .map_err(|_| format!("{what}: biases must be true or false"))?,
         None => true,
     };
     Ok(FitRequest {
@@ -248,7 +254,13 @@ fn param_map(name: &str, value: f64, se: f64, template: f64) -> Dynamic {
 }
 
 fn validate_on(f: &mut FitH, d: &DataH, outputs: &[String]) -> R<Map> {
-    let v = lift(validate::validate(&d.0, &f.template, &f.poly, outputs, &f.report.biases))?;
+    let v = lift(validate::validate(
+        &d.0,
+        &f.template,
+        &f.poly,
+        outputs,
+        &f.report.biases,
+    ))?;
     let mut m = Map::new();
     for o in &v.outputs {
         m.insert(o.output.as_str().into(), o.theil.into());
@@ -265,7 +277,12 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_fn("flight_data", |r: ResultsH| -> R<DataH> {
         let rec = &r.0;
         let cols = rec.names.iter().cloned().zip(rec.data.iter().cloned()).collect();
-        Ok(DataH(Arc::new(lift(FlightData::from_columns("simulation", rec.time.clone(), cols, &[]))?)))
+        Ok(DataH(Arc::new(lift(FlightData::from_columns(
+            "simulation",
+            rec.time.clone(),
+            cols,
+            &[],
+        ))?)))
     });
     e.register_fn("flight_data", |r: ResultsH, m: Map| -> R<DataH> {
         only_keys(&m, &["map", "from", "to", "name"], "flight_data")?;
@@ -287,9 +304,13 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     e.register_fn("samples", |d: &mut DataH| d.0.len() as i64);
     let c = ctx.clone();
-    e.register_fn("fit_equation_error", move |d: Dynamic, m: Map| run_fit(&c, &d, &m, Method::EquationError));
+    e.register_fn("fit_equation_error", move |d: Dynamic, m: Map| {
+        run_fit(&c, &d, &m, Method::EquationError)
+    });
     let c = ctx.clone();
-    e.register_fn("fit_output_error", move |d: Dynamic, m: Map| run_fit(&c, &d, &m, Method::OutputError));
+    e.register_fn("fit_output_error", move |d: Dynamic, m: Map| {
+        run_fit(&c, &d, &m, Method::OutputError)
+    });
     // Every estimate: #{ name, value, se (standard error or Cramér–Rao bound), template }.
     e.register_fn("params", |f: &mut FitH| -> Array {
         let mut out = Array::new();
@@ -309,7 +330,12 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         } else if let Some(ee) = &f.report.equation_error {
             for a in &ee.axes {
                 for t in &a.terms {
-                    out.push(param_map(&format!("{}:{}", a.coefficient, t.term), t.value, t.se, t.template));
+                    out.push(param_map(
+                        &format!("{}:{}", a.coefficient, t.term),
+                        t.value,
+                        t.se,
+                        t.template,
+                    ));
                 }
             }
         }
@@ -317,7 +343,11 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     // The chosen terms of a coefficient (equation error).
     e.register_fn("chosen", |f: &mut FitH, coefficient: &str| -> R<Array> {
-        let ee = f.report.equation_error.as_ref().ok_or("chosen: not an equation-error fit")?;
+        let ee = f
+            .report
+            .equation_error
+            .as_ref()
+            .ok_or("chosen: not an equation-error fit")?;
         let a = ee
             .axes
             .iter()
@@ -339,7 +369,10 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     let c = ctx.clone();
     e.register_fn("write_model", move |f: &mut FitH, file: &str| -> R<()> {
-        let note = format!("The polynomial below was identified by a script's fit from {}.", f.report.fitted.join(", "));
+        let note = format!(
+            "The polynomial below was identified by a script's fit from {}.",
+            f.report.fitted.join(", ")
+        );
         lift(c.write_file(file, |p| model_file::write_fitted(&f.template, &f.poly, p, &note)))
     });
     let c = ctx.clone();
@@ -350,7 +383,9 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         lift(c.write_file(&format!("{stem}.txt"), |p| crate::sim::record::write_text(p, &text)))?;
         for (k, v) in f.report.validation.iter().enumerate() {
             let stem_k = format!("{stem}_prediction_{}", k + 1);
-            let files = lift(c.write_file(&format!("{stem_k}.png"), |p| validate::plot_validation(v, &p.with_extension(""))))?;
+            let files = lift(c.write_file(&format!("{stem_k}.png"), |p| {
+                validate::plot_validation(v, &p.with_extension(""))
+            }))?;
             for p in files {
                 c.wrote(p);
             }
