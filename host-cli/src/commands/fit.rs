@@ -25,7 +25,7 @@ pub struct Args {
     /// propulsion, mass and geometry are taken as known.
     #[arg(long, default_value = "beaver-file", value_name = "FILE|NAME")]
     aircraft: String,
-    /// Column map CHANNEL=COLUMN[*SCALE],… (channels: t, V, alpha, beta, p, q, r, phi, theta,
+    /// Column map `CHANNEL=COLUMN*SCALE,…` (the scale optional; channels: t, V, alpha, beta, p, q, r, phi, theta,
     /// psi, H, Ax, Ay, Az and the controls by name).
     #[arg(long, value_name = "MAP")]
     map: Option<String>,
