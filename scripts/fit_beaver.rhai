@@ -122,3 +122,9 @@ oe.write_model("fitted_beaver.toml");
 let fitted = aircraft("fitted_beaver.toml");
 let t2 = fitted.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 print(`trim alpha fitted ${to_deg(t2.get("alpha"))} deg, true ${to_deg(trim.get("alpha"))} deg`);
+
+// 4. Data compatibility: an extended Kalman filter and smoother on the kinematic equations
+// finds the instruments' biases (printed as `bias CHANNEL VALUE SD TRUE`).
+let rec = reconstruct(calm[0], #{ sensors: places });
+let truth = #{ Ax: 0.05, Ay: -0.04, Az: 0.08, p: deg(0.2), q: deg(-0.15), r: deg(0.1), alpha: deg(0.4), beta: deg(-0.3) };
+for k in truth.keys() { print(`bias ${k} ${rec.biases[k].value} ${rec.biases[k].sd} ${truth[k]}`); }

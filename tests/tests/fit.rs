@@ -272,3 +272,20 @@ fn bad_flight_data_is_refused_with_what_to_do() {
         "no collinearity warning:\n{stderr}"
     );
 }
+
+#[test]
+fn flight_path_reconstruction_finds_the_rate_gyro_biases() {
+    let (_, stdout) = beaver_run();
+    let biases = estimates(stdout, "bias");
+    assert_eq!(biases.len(), 8, "{stdout}");
+    // The gyro biases are observable from the attitudes; the accelerometer and vane biases
+    // trade off against the attitude biases, which the kinematic model does not estimate.
+    for ch in ["p", "q", "r"] {
+        let (_, value, sd, truth) = biases.iter().find(|b| b.0 == ch).unwrap();
+        assert!(*sd > 0.0 && *sd < 0.5 * truth.abs(), "{ch}: sd {sd}");
+        assert!(
+            ((value - truth) / sd).abs() < 3.0,
+            "{ch} bias {value} ± {sd}, true {truth}"
+        );
+    }
+}

@@ -9,6 +9,7 @@
 //!   coloured residuals, partial-F stepwise selection stopped by the PSE;
 //! - [`equation_error`]: stepwise regression of every coefficient;
 //! - [`output_error`]: maximum likelihood with the nonlinear model in the loop;
+//! - [`reconstruction`]: data compatibility, an EKF and RTS smoother on the kinematics;
 //! - [`validate`]: prediction of held-out manoeuvres, Theil's inequality, residuals, plots;
 //! - [`model_file`]: the fitted model as a definition file; [`report`]: JSON and tables.
 
@@ -18,6 +19,7 @@ pub mod equation_error;
 pub mod model;
 pub mod model_file;
 pub mod output_error;
+pub mod reconstruction;
 pub mod regression;
 pub mod report;
 pub mod stepwise;

@@ -303,6 +303,58 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         Ok(DataH(Arc::new(window(d, &m, "read_flight_data")?)))
     });
     e.register_fn("samples", |d: &mut DataH| d.0.len() as i64);
+    // Flight-path reconstruction: #{ data: the reconstructed data, biases: #{ Ax: #{ value, sd }, … } }.
+    e.register_fn("reconstruct", |d: DataH, m: Map| -> R<Map> {
+        only_keys(&m, &["sensors", "noise"], "reconstruct")?;
+        let mut pos = [[0.0; 3]; 3];
+        if let Some(sv) = field(&m, "sensors") {
+            let sm = sv
+                .read_lock::<Map>()
+                .ok_or("reconstruct: sensors must be a map of name: [x, y, z] (from the c.g., m)")?;
+            for (k, v) in sm.iter() {
+                let p = super::convert::numbers(v, &format!("reconstruct.sensors.{k}"))?;
+                let i = ["alpha_vane", "beta_vane", "accelerometer"]
+                    .iter()
+                    .position(|n| *n == k.as_str())
+                    .ok_or(format!(
+                        "reconstruct.sensors: `{k}`; use alpha_vane, beta_vane, accelerometer"
+                    ))?;
+                if p.len() != 3 {
+                    return fail(format!("reconstruct.sensors.{k}: give [x, y, z]"));
+                }
+                pos[i] = [p[0], p[1], p[2]];
+            }
+        }
+        let mut noise = crate::fit::reconstruction::Noise::default();
+        if let Some(nv) = field(&m, "noise") {
+            let nm = nv.read_lock::<Map>().ok_or("reconstruct: noise must be a map")?;
+            only_keys(
+                &nm,
+                &["accel", "gyro", "airspeed", "vane", "attitude", "altitude"],
+                "reconstruct.noise",
+            )?;
+            noise.accel = num_or(&nm, "accel", noise.accel, "reconstruct.noise")?;
+            noise.gyro = num_or(&nm, "gyro", noise.gyro, "reconstruct.noise")?;
+            noise.airspeed = num_or(&nm, "airspeed", noise.airspeed, "reconstruct.noise")?;
+            noise.vane = num_or(&nm, "vane", noise.vane, "reconstruct.noise")?;
+            noise.attitude = num_or(&nm, "attitude", noise.attitude, "reconstruct.noise")?;
+            noise.altitude = num_or(&nm, "altitude", noise.altitude, "reconstruct.noise")?;
+        }
+        let r = lift(crate::fit::reconstruction::reconstruct(
+            &d.0, &noise, pos[0], pos[1], pos[2],
+        ))?;
+        let mut b = Map::new();
+        for x in &r.biases {
+            let mut e = Map::new();
+            e.insert("value".into(), x.value.into());
+            e.insert("sd".into(), x.sd.into());
+            b.insert(x.channel.into(), e.into());
+        }
+        let mut out = Map::new();
+        out.insert("data".into(), Dynamic::from(DataH(Arc::new(r.data))));
+        out.insert("biases".into(), b.into());
+        Ok(out)
+    });
     let c = ctx.clone();
     e.register_fn("fit_equation_error", move |d: Dynamic, m: Map| {
         run_fit(&c, &d, &m, Method::EquationError)

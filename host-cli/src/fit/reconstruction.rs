@@ -1,0 +1,336 @@
+//! Data compatibility (flight-path reconstruction): the kinematic equations driven by the
+//! accelerometers and rate gyros, checked against the air data and attitudes by an extended
+//! Kalman filter and a Rauch–Tung–Striebel smoother (Klein & Morelli, ch. 10).
+//!
+//! State x = [u, v, w (m/s, body), φ, θ, ψ (rad), h (m), bₐₓ, bₐᵧ, bₐ𝓏 (m/s²), b_p, b_q, b_r
+//! (rad/s), b_α, b_β (rad)], inputs the measured specific force a and rates ω (corrected
+//! a − bₐ, ω − b_ω), flat earth, calm air (a constant wind is not modelled):
+//!
+//! u̇ = r v − q w − g sin θ + aₓ,  v̇ = p w − r u + g cos θ sin φ + aᵧ,
+//! ẇ = q u − p v + g cos θ cos φ + a𝓏,  Euler-angle rates from p, q, r,
+//! ḣ = u sin θ − v sin φ cos θ − w cos φ cos θ,  biases constant;
+//!
+//! measurements V = |(u, v, w)|, α = atan(w/u) + b_α, β = asin(v/V) + b_β, φ, θ, h. The
+//! filter's process noise comes from the accelerometer and gyro noise through the input
+//! Jacobian; the transition and measurement Jacobians are central differences. The smoother
+//! gives the reconstructed states and the biases with their standard deviations.
+
+use super::data::FlightData;
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+const NX: usize = 15;
+const NY: usize = 6;
+const G: f64 = 9.80665;
+
+/// Noise standard deviations of the instruments (SI, rad).
+#[derive(Clone, Copy, Debug)]
+pub struct Noise {
+    /// Accelerometers (m/s²).
+    pub accel: f64,
+    /// Rate gyros (rad/s).
+    pub gyro: f64,
+    /// Airspeed (m/s).
+    pub airspeed: f64,
+    /// Vanes (rad).
+    pub vane: f64,
+    /// Attitudes (rad).
+    pub attitude: f64,
+    /// Altitude (m).
+    pub altitude: f64,
+}
+
+impl Default for Noise {
+    fn default() -> Self {
+        Self {
+            accel: 0.02,
+            gyro: 0.1f64.to_radians(),
+            airspeed: 0.2,
+            vane: 0.1f64.to_radians(),
+            attitude: 0.1f64.to_radians(),
+            altitude: 1.0,
+        }
+    }
+}
+
+/// An estimated instrument bias.
+#[derive(Clone, Debug, Serialize)]
+pub struct Bias {
+    /// The channel.
+    pub channel: &'static str,
+    /// Estimate (the channel's unit).
+    pub value: f64,
+    /// Standard deviation.
+    pub sd: f64,
+}
+
+/// The reconstruction.
+#[derive(Clone, Debug)]
+pub struct Reconstruction {
+    /// The data with the reconstructed V, α, β, φ, θ, ψ, H and the bias-corrected rates and
+    /// accelerations (at the c.g.).
+    pub data: FlightData,
+    /// The biases.
+    pub biases: Vec<Bias>,
+}
+
+fn f(x: &[f64], a: [f64; 3], w: [f64; 3]) -> [f64; NX] {
+    let (u, v, ww, phi, th) = (x[0], x[1], x[2], x[3], x[4]);
+    let (ax, ay, az) = (a[0] - x[7], a[1] - x[8], a[2] - x[9]);
+    let (p, q, r) = (w[0] - x[10], w[1] - x[11], w[2] - x[12]);
+    let (sp, cp, st, ct) = (phi.sin(), phi.cos(), th.sin(), th.cos());
+    let mut d = [0.0; NX];
+    d[0] = r * v - q * ww - G * st + ax;
+    d[1] = p * ww - r * u + G * ct * sp + ay;
+    d[2] = q * u - p * v + G * ct * cp + az;
+    d[3] = p + st / ct * (q * sp + r * cp);
+    d[4] = q * cp - r * sp;
+    d[5] = (q * sp + r * cp) / ct;
+    d[6] = u * st - v * sp * ct - ww * cp * ct;
+    d
+}
+
+fn h(x: &[f64]) -> [f64; NY] {
+    let vt = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+    [
+        vt,
+        x[2].atan2(x[0]) + x[13],
+        (x[1] / vt).asin() + x[14],
+        x[3],
+        x[4],
+        x[6],
+    ]
+}
+
+/// One step of the state over `dt` (RK2 with the inputs held).
+fn step(x: &[f64], a: [f64; 3], w: [f64; 3], dt: f64) -> Vec<f64> {
+    let k1 = f(x, a, w);
+    let mid: Vec<f64> = (0..NX).map(|i| x[i] + 0.5 * dt * k1[i]).collect();
+    let k2 = f(&mid, a, w);
+    (0..NX).map(|i| x[i] + dt * k2[i]).collect()
+}
+
+/// Reconstructs the flight path of `d`, its vanes and accelerometer at `alpha_vane`,
+/// `beta_vane`, `accelerometer` from the c.g. (body axes, m) where the data's channels come
+/// from those sensors (their readings are first brought to the c.g.).
+pub fn reconstruct(
+    d: &FlightData,
+    noise: &Noise,
+    alpha_vane: [f64; 3],
+    beta_vane: [f64; 3],
+    accelerometer: [f64; 3],
+) -> Result<Reconstruction, String> {
+    let need = [
+        "V", "alpha", "beta", "p", "q", "r", "phi", "theta", "H", "Ax", "Ay", "Az",
+    ];
+    d.check(&need, NX)?;
+    let n = d.len();
+    let c = |s: &str| d.get(s).map(|v| v.to_vec());
+    let (vm, am, bm) = (c("V")?, c("alpha")?, c("beta")?);
+    let (pm, qm, rm) = (c("p")?, c("q")?, c("r")?);
+    let (phim, thm, hm) = (c("phi")?, c("theta")?, c("H")?);
+    let psim = d.channels.get("psi").cloned().unwrap_or_else(|| vec![0.0; n]);
+    let (mut axm, mut aym, mut azm) = (c("Ax")?, c("Ay")?, c("Az")?);
+    let dt = d.dt();
+    let from = |ch: &str, s: &str| d.sources.get(ch).is_some_and(|c| c == s);
+    let (mut am, mut bm) = (am, bm);
+    if from("alpha", "alpha_vane") {
+        (0..n).for_each(|k| am[k] += qm[k] * alpha_vane[0] / vm[k]);
+    }
+    if from("beta", "beta_vane") {
+        (0..n).for_each(|k| bm[k] -= (rm[k] * beta_vane[0] - pm[k] * beta_vane[2]) / vm[k]);
+    }
+    if from("Ax", "Ax_s") {
+        let dv = |x: &[f64]| -> Vec<f64> {
+            (0..n)
+                .map(|k| {
+                    (x[(k + 1).min(n - 1)] - x[k.saturating_sub(1)])
+                        / (dt * ((k + 1).min(n - 1) - k.saturating_sub(1)) as f64)
+                })
+                .collect()
+        };
+        let (pd, qd, rd) = (dv(&pm), dv(&qm), dv(&rm));
+        let r = nalgebra::Vector3::from(accelerometer);
+        for k in 0..n {
+            let w = nalgebra::Vector3::new(pm[k], qm[k], rm[k]);
+            let wd = nalgebra::Vector3::new(pd[k], qd[k], rd[k]);
+            let e = wd.cross(&r) + w.cross(&w.cross(&r));
+            axm[k] -= e.x;
+            aym[k] -= e.y;
+            azm[k] -= e.z;
+        }
+    }
+    let y = |k: usize| DVector::from_column_slice(&[vm[k], am[k], bm[k], phim[k], thm[k], hm[k]]);
+    // Start: the first sample, biases zero with a broad prior.
+    let (ca, sa, cb, sb) = (am[0].cos(), am[0].sin(), bm[0].cos(), bm[0].sin());
+    let mut x = DVector::from_column_slice(&[
+        vm[0] * ca * cb,
+        vm[0] * sb,
+        vm[0] * sa * cb,
+        phim[0],
+        thm[0],
+        psim[0],
+        hm[0],
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ]);
+    let prior = [
+        1.0, 1.0, 1.0, 0.01, 0.01, 0.01, 5.0, 0.3, 0.3, 0.3, 0.02, 0.02, 0.02, 0.02, 0.02,
+    ];
+    let mut pm_ = DMatrix::from_diagonal(&DVector::from_iterator(NX, prior.iter().map(|s| s * s)));
+    let rmat = DMatrix::from_diagonal(&DVector::from_column_slice(&[
+        noise.airspeed.powi(2),
+        noise.vane.powi(2),
+        noise.vane.powi(2),
+        noise.attitude.powi(2),
+        noise.attitude.powi(2),
+        noise.altitude.powi(2),
+    ]));
+    let mut xf = Vec::with_capacity(n);
+    let mut pf = Vec::with_capacity(n);
+    let mut xp = Vec::with_capacity(n);
+    let mut pp = Vec::with_capacity(n);
+    let mut fk = Vec::with_capacity(n);
+    for k in 0..n {
+        if k > 0 {
+            let a = [axm[k - 1], aym[k - 1], azm[k - 1]];
+            let w = [pm[k - 1], qm[k - 1], rm[k - 1]];
+            let xs: Vec<f64> = x.iter().copied().collect();
+            let xn = step(&xs, a, w, dt);
+            // Jacobians by central differences: of the state and of the inputs.
+            let mut fm = DMatrix::<f64>::zeros(NX, NX);
+            for j in 0..NX {
+                let e = 1e-6 * xs[j].abs().max(1e-3);
+                let (mut a1, mut a2) = (xs.clone(), xs.clone());
+                a1[j] += e;
+                a2[j] -= e;
+                let (s1, s2) = (step(&a1, a, w, dt), step(&a2, a, w, dt));
+                for i in 0..NX {
+                    fm[(i, j)] = (s1[i] - s2[i]) / (2.0 * e);
+                }
+            }
+            let mut gm = DMatrix::<f64>::zeros(NX, 6);
+            for j in 0..6 {
+                let e = 1e-6;
+                let (mut a1, mut a2, mut w1, mut w2) = (a, a, w, w);
+                if j < 3 {
+                    a1[j] += e;
+                    a2[j] -= e;
+                } else {
+                    w1[j - 3] += e;
+                    w2[j - 3] -= e;
+                }
+                let (s1, s2) = (step(&xs, a1, w1, dt), step(&xs, a2, w2, dt));
+                for i in 0..NX {
+                    gm[(i, j)] = (s1[i] - s2[i]) / (2.0 * e);
+                }
+            }
+            let sig = DMatrix::from_diagonal(&DVector::from_column_slice(&[
+                noise.accel.powi(2),
+                noise.accel.powi(2),
+                noise.accel.powi(2),
+                noise.gyro.powi(2),
+                noise.gyro.powi(2),
+                noise.gyro.powi(2),
+            ]));
+            let mut q = &gm * sig * gm.transpose();
+            for i in 7..NX {
+                q[(i, i)] += 1e-14;
+            }
+            pm_ = &fm * &pm_ * fm.transpose() + q;
+            x = DVector::from_vec(xn);
+            fk.push(fm);
+        }
+        xp.push(x.clone());
+        pp.push(pm_.clone());
+        // Measurement update.
+        let xs: Vec<f64> = x.iter().copied().collect();
+        let y0 = h(&xs);
+        let mut hm_ = DMatrix::<f64>::zeros(NY, NX);
+        for j in 0..NX {
+            let e = 1e-6 * xs[j].abs().max(1e-3);
+            let (mut a1, mut a2) = (xs.clone(), xs.clone());
+            a1[j] += e;
+            a2[j] -= e;
+            let (h1, h2) = (h(&a1), h(&a2));
+            for i in 0..NY {
+                hm_[(i, j)] = (h1[i] - h2[i]) / (2.0 * e);
+            }
+        }
+        let innov = y(k) - DVector::from_column_slice(&y0);
+        let s = &hm_ * &pm_ * hm_.transpose() + &rmat;
+        let sinv = s
+            .try_inverse()
+            .ok_or("reconstruction: singular innovation covariance")?;
+        let gain = &pm_ * hm_.transpose() * sinv;
+        x += &gain * innov;
+        let ikh = DMatrix::<f64>::identity(NX, NX) - &gain * &hm_;
+        // Joseph form: stays symmetric and positive.
+        pm_ = &ikh * &pm_ * ikh.transpose() + &gain * &rmat * gain.transpose();
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(format!(
+                "{}: the reconstruction diverged at t = {} s: the data are not compatible with the kinematics (check units and signs of the channels)",
+                d.name, d.time[k]
+            ));
+        }
+        xf.push(x.clone());
+        pf.push(pm_.clone());
+    }
+    // Rauch–Tung–Striebel smoother.
+    let mut xs = xf.clone();
+    let mut ps = pf.clone();
+    for k in (0..n - 1).rev() {
+        let ppinv = pp[k + 1]
+            .clone()
+            .try_inverse()
+            .ok_or("reconstruction: singular predicted covariance")?;
+        let ck = &pf[k] * fk[k].transpose() * ppinv;
+        xs[k] = &xf[k] + &ck * (&xs[k + 1] - &xp[k + 1]);
+        ps[k] = &pf[k] + &ck * (&ps[k + 1] - &pp[k + 1]) * ck.transpose();
+    }
+    let mut out = d.clone();
+    for (ch, v) in [("Ax", &axm), ("Ay", &aym), ("Az", &azm)] {
+        out.channels.insert(ch.to_string(), v.clone());
+    }
+    out.name = format!("{} (reconstructed)", d.name);
+    let col = |i: usize| -> Vec<f64> { xs.iter().map(|x| x[i]).collect() };
+    let (u, v, w) = (col(0), col(1), col(2));
+    let vt: Vec<f64> = (0..n)
+        .map(|k| (u[k] * u[k] + v[k] * v[k] + w[k] * w[k]).sqrt())
+        .collect();
+    let set = |o: &mut FlightData, ch: &str, vals: Vec<f64>| {
+        o.channels.insert(ch.to_string(), vals);
+        o.sources.insert(ch.to_string(), ch.to_string());
+    };
+    set(&mut out, "alpha", (0..n).map(|k| w[k].atan2(u[k])).collect());
+    set(&mut out, "beta", (0..n).map(|k| (v[k] / vt[k]).asin()).collect());
+    set(&mut out, "V", vt);
+    set(&mut out, "phi", col(3));
+    set(&mut out, "theta", col(4));
+    set(&mut out, "psi", col(5));
+    set(&mut out, "H", col(6));
+    let last = &xs[0];
+    let sd = |i: usize| ps[0][(i, i)].max(0.0).sqrt();
+    let names = ["Ax", "Ay", "Az", "p", "q", "r", "alpha", "beta"];
+    let mut biases = Vec::new();
+    for (j, ch) in names.iter().enumerate() {
+        let i = 7 + j;
+        biases.push(Bias {
+            channel: ch,
+            value: last[i],
+            sd: sd(i),
+        });
+        if j < 6 {
+            let b = last[i];
+            let src = out.channels.get(*ch).cloned().unwrap_or_default();
+            set(&mut out, ch, src.iter().map(|x| x - b).collect());
+        }
+    }
+    Ok(Reconstruction { data: out, biases })
+}
