@@ -23,6 +23,7 @@ mod commands;
 mod definition;
 mod envelope;
 mod files;
+mod fit;
 mod flightgear;
 mod fuzz;
 mod hil;
@@ -89,6 +90,8 @@ enum Command {
     /// Write one self-contained HTML page that replays a run, a `.hil` recording or a batch:
     /// a 3-D view, flight instruments, synchronised plots, play, pause, speed, a time slider.
     View(commands::view::Args),
+    /// Identifies an aircraft's aerodynamic model from flight data (equation error, output error).
+    Fit(commands::fit::Args),
 }
 
 /// The heap, counted (for the scripts' memory budget).
@@ -113,6 +116,7 @@ fn main() -> ExitCode {
         Command::Linearize(a) => commands::linearize::run(&a),
         Command::Modes(a) => commands::modes::run(&a),
         Command::Aircraft(a) => commands::aircraft::run(&a),
+        Command::Fit(a) => commands::fit::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,7 +3,9 @@
 pub mod aircraft;
 pub mod bench;
 pub mod bench_firmware;
+pub mod bench_fit;
 pub mod fc_sil;
+pub mod fit;
 pub mod hil;
 pub mod linearize;
 pub mod mat_out;
