@@ -483,9 +483,12 @@ fn vor_nav_leg_captures_passes_the_station_and_tracks_outbound() {
     assert!(dir.join("vor_nav.png").exists());
 }
 
-/// The firmware flight computer in QEMU (the emulated UART on a pseudo-terminal) flies each
-/// approach: the same bands, and the same flight as the host's logic, byte for byte (the same
-/// f32 code); its stack peak is printed for the closing note.
+/// The firmware flight computer in QEMU (the emulated UART on a pseudo-terminal) flies the
+/// calm-air approach (the tightest bands): the same bands, and the same flight as the host's
+/// logic, byte for byte (the same f32 code); its stack peak is printed for the closing note.
+/// The crosswind and turbulence cases are flown by that same logic in process and over
+/// `fc-sil` (above); each QEMU flight takes minutes (22,000 frames over the emulated UART), so
+/// `DASMAT_QEMU_ALL_CASES=1` flies all three here.
 #[test]
 fn firmware_in_qemu_flies_the_ils_approach_within_the_bands() {
     use dasmat_tests::qemu::{firmware, firmware_available, pinned, Qemu, Serial};
@@ -493,7 +496,12 @@ fn firmware_in_qemu_flies_the_ils_approach_within_the_bands() {
         return;
     }
     let s = workspace_root().join("scripts/ils_approach.rhai");
-    for case in ["calm", "crosswind", "turbulence"] {
+    let cases: &[&str] = if std::env::var_os("DASMAT_QEMU_ALL_CASES").is_some() {
+        &["calm", "crosswind", "turbulence"]
+    } else {
+        &["calm"]
+    };
+    for &case in cases {
         let qemu = Qemu::boot(&firmware("flight_computer"), Serial::Pty, false);
         let dev = qemu.pty.clone().unwrap();
         let dir = scratch_dir(&format!("nav_ils_qemu_{case}"));
