@@ -36,6 +36,8 @@ pub trait Model<const N: usize, const M: usize>: Send + Sync {
     fn nav(&self) -> &dasmat_core::nav::NavAids<f64>;
     /// One evaluation.
     fn evaluate(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<Evaluation<f64, N>, ModelError>;
+    /// The state derivatives alone (what an integrator needs: no output-only terms).
+    fn derivatives(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<[f64; N], ModelError>;
     /// All observation outputs.
     fn observe(&self, x: &[f64; N], e: &Evaluation<f64, N>) -> Outputs<f64>;
     /// A trim.
@@ -112,6 +114,9 @@ where
     }
     fn evaluate(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<Evaluation<f64, N>, ModelError> {
         Aircraft::evaluate(self, x, u, w)
+    }
+    fn derivatives(&self, x: &[f64; N], u: &[f64; M], w: &WindInput<f64>) -> Result<[f64; N], ModelError> {
+        Aircraft::derivatives(self, x, u, w)
     }
     fn observe(&self, x: &[f64; N], e: &Evaluation<f64, N>) -> Outputs<f64> {
         Aircraft::observe(self, x, e)

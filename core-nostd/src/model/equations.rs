@@ -92,7 +92,9 @@ where
     /// The state derivatives ẋ = f(x, u, wind).
     #[inline]
     pub fn derivatives(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<[S; N], ModelError> {
-        self.evaluate(x, u, wind).map(|e| e.xdot)
+        // The gust terms' share is an output only: not computed here (it would evaluate the
+        // aerodynamics a second time in every step through turbulence).
+        self.evaluate_with(x, u, wind, false).map(|e| e.xdot)
     }
 
     /// Evaluates the model at state `x`, controls `u` and wind `wind`.
@@ -112,8 +114,25 @@ where
     /// (see [`crate::aero`]), so the α̇ and β̇ equations form a 2×2 linear system, solved exactly:
     /// \[1 − eα·Fα̇, −eα·Fβ̇; −eβ·Fα̇, 1 − eβ·Fβ̇\] (α̇, β̇) = (α̇₀, β̇₀), with eα, eβ the rows
     /// of the α̇ and β̇ equations and Fα̇, Fβ̇ the force per unit α̇, β̇.
+    ///
+    /// The evaluation includes the gust terms' share of the aerodynamics (an output:
+    /// [`Evaluation::gust_force`]), which costs a second evaluation of the aerodynamics while a
+    /// gust acts; [`Aircraft::derivatives`] leaves it out.
     #[inline]
     pub fn evaluate(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<Evaluation<S, N>, ModelError> {
+        self.evaluate_with(x, u, wind, true)
+    }
+
+    /// [`Aircraft::evaluate`], with the gust terms' share computed or (`gust_share` false) left
+    /// zero.
+    #[inline(always)]
+    fn evaluate_with(
+        &self,
+        x: &[S; N],
+        u: &[S; M],
+        wind: &WindInput<S>,
+        gust_share: bool,
+    ) -> Result<Evaluation<S, N>, ModelError> {
         #[allow(clippy::let_unit_value)]
         let () = Self::STATE_SIZE_OK;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -206,15 +225,16 @@ where
         let (fa0, ma0) = dimensional(&base, qs, geo.span, geo.chord, &to_body, arm);
         // The gust terms' part (DASMAT's gust coefficients and forces): the base coefficients
         // less those without the gust inputs, evaluated only while a gust acts.
-        let gusty = [
-            aero_in.u_gust,
-            aero_in.alpha_gust,
-            aero_in.beta_gust,
-            aero_in.u_gust_asym,
-            aero_in.alpha_gust_asym,
-        ]
-        .iter()
-        .any(|g| *g != S::ZERO);
+        let gusty = gust_share
+            && [
+                aero_in.u_gust,
+                aero_in.alpha_gust,
+                aero_in.beta_gust,
+                aero_in.u_gust_asym,
+                aero_in.alpha_gust_asym,
+            ]
+            .iter()
+            .any(|g| *g != S::ZERO);
         let (gust_force, gust_moment) = if gusty {
             let calm = AeroInput {
                 u_gust: S::ZERO,

@@ -419,16 +419,13 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         let u_step = controls_at(t, &held_now);
         let mut f_held = |ts: f64, xs: &[f64; N]| -> Result<[f64; N], String> {
             let w = wind_at(xs, ts, &tr.at((ts - t) / dt));
-            ac.evaluate(xs, &u_step, &w)
-                .map(|e| e.xdot)
+            ac.derivatives(xs, &u_step, &w)
                 .map_err(|e| format!("t = {ts:.4} s: {e}"))
         };
         let mut f = |ts: f64, xs: &[f64; N]| -> Result<[f64; N], String> {
             let u = controls_at(ts, &held_now);
             let w = wind_at(xs, ts, &tr.at((ts - t) / dt));
-            ac.evaluate(xs, &u, &w)
-                .map(|e| e.xdot)
-                .map_err(|e| format!("t = {ts:.4} s: {e}"))
+            ac.derivatives(xs, &u, &w).map_err(|e| format!("t = {ts:.4} s: {e}"))
         };
         x = match (spec.method, &dp) {
             (Method::Euler, _) => euler_step(&mut f_held, t, &x, dt)?,
