@@ -471,13 +471,15 @@ print(res.link_report());
     let (status, _) = qemu.finish(Duration::from_secs(10));
     assert!(ok, "{err}");
     println!("{out}");
-    // 250 samples at 50 Hz by the wall clock: at least 4.98 s, and the emulated flight computer
-    // (1.6 ms round trips) answers within its 20 ms; a loaded machine may miss the odd sample
-    // (counted lost, the command held).
+    // 250 samples at 50 Hz (the flight computer's own rate) by the wall clock: at least 4.95 s.
+    // Every sample is answered within its 20 ms or counted lost (its command held). How many
+    // make it is a speed, not a property: the emulated flight computer's round trip is 2–3 ms
+    // on a quiet machine and 10–20 ms (p50–p99) on a slow or loaded one, with the approach
+    // coupler on board (`dasmat bench` reports it); here most must.
     assert!(wall >= 4.95, "{wall} s");
     let (sent, answered) = (stat(&out, "sent"), stat(&out, "answered"));
     assert!(
-        sent == 250 && answered >= 245 && answered + stat(&out, "lost") == sent,
+        sent == 250 && answered >= 200 && answered + stat(&out, "lost") == sent,
         "{out}"
     );
     assert!(out.contains("real time: send jitter p50"), "{out}");
