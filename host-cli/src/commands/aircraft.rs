@@ -70,7 +70,7 @@ enum Cmd {
 
 /// Resolves a name or path to a definition file.
 pub fn definition_path(name: &str) -> Result<PathBuf, String> {
-    if name.ends_with(".toml") || name.contains('/') {
+    if name.ends_with(".toml") || name.contains('/') || name.contains('\\') {
         return Ok(PathBuf::from(name));
     }
     let files = crate::aircraft::builtin_files();

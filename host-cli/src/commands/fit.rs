@@ -78,24 +78,9 @@ pub struct Args {
     out: PathBuf,
 }
 
-/// The path of a template named by file or built-in name.
+/// The path of a template named by file or built-in name (as `dasmat aircraft` resolves it).
 pub fn template_path(name: &str) -> Result<PathBuf, String> {
-    if name.ends_with(".toml") || name.contains('/') || name.contains('\\') {
-        return Ok(PathBuf::from(name));
-    }
-    let files = crate::aircraft::builtin_files();
-    files
-        .iter()
-        .find(|(n, _)| n.eq_ignore_ascii_case(name))
-        .map(|(_, p)| p.clone())
-        .ok_or_else(|| {
-            let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
-            format!(
-                "--aircraft: no definition file `{name}`{}; the built-in ones are {} (or give a path)",
-                crate::aircraft::suggest(name, &names),
-                names.join(", ")
-            )
-        })
+    super::aircraft::definition_path(name).map_err(|e| format!("--aircraft: {e}"))
 }
 
 fn read(path: &Path, map: &[MapEntry], from: Option<f64>, to: Option<f64>) -> Result<FlightData, String> {

@@ -664,13 +664,8 @@ impl<'a> Compiler<'a> {
                     free.insert(reg[t]);
                 }
             }
-            let mut dead: Vec<usize> = reads(i)
-                .into_iter()
-                .filter_map(temp)
-                .filter(|&t| last[t] == Some(i))
-                .collect();
-            dead.dedup();
-            for t in dead {
+            // A register the operation reads twice is freed twice: the set holds it once.
+            for t in reads(i).into_iter().filter_map(temp).filter(|&t| last[t] == Some(i)) {
                 if reg[t] != u32::MAX {
                     free.insert(reg[t]);
                 }
