@@ -1,14 +1,15 @@
 // System identification of the Beaver (the workflow of Klein & Morelli and NASA's SIDPAC):
 // flight tests simulated from the Beaver's definition file with 3211 and doublet inputs on all
-// three axes, measured by instrumentation with noise and biases, identified by
+// three axes in light turbulence, measured by instrumentation with noise and biases,
+// identified by
 //   1. equation error — stepwise regression chooses each coefficient's terms among candidates
-//      (first-order terms, two squares and a noise-only channel), from manoeuvres flown in
-//      light turbulence;
-//   2. output error — maximum likelihood with the nonlinear model in the loop, the main
-//      longitudinal and lateral-directional derivatives and the output biases free, Cramér–Rao
-//      bounds corrected for coloured residuals, from manoeuvres flown in calm air (output error
-//      has no process noise in its model; in turbulence its estimates are biased);
-// then the identified model predicts a manoeuvre it was not fitted on.
+//      (first-order terms, two squares and a noise-only channel);
+//   2. filter error — maximum likelihood with the nonlinear model and a steady-state Kalman
+//      filter in the loop (process noise: the turbulence), the main longitudinal and
+//      lateral-directional derivatives, the output biases and the noise free, Cramér–Rao bounds
+//      corrected for coloured innovations (output error, without process noise, is biased in
+//      turbulence: docs/fitting.md);
+// then the identified model predicts a manoeuvre it was not fitted on (also in turbulence).
 //
 //   dasmat run scripts/fit_beaver.rhai [-- SECONDS TURBULENCE_SIGMA_M_S SEED]
 //
@@ -87,30 +88,32 @@ ee.write_report("fit_beaver_ee");
 for c in ["CX", "CY", "CZ", "Cl", "Cm", "Cn"] { print(`chosen ${c} ${ee.chosen(c)}`); }
 for p in ee.params() { print(`ee ${p.name} ${p.value} ${p.se} ${p.template}`); }
 
-// 2. Output error in calm air, from the equation-error estimates; the higher-order terms and
-// the unexcited flap terms stay at the file's values, and so do the zero-angle terms CX0, CZ0,
-// Cm0, which a constant vane bias cannot be told apart from.
-let calm = [flight_data(flight(ac, trim, inputs1, seed + 10, seconds, 0.0, instruments), #{ name: "m1" }),
-            flight_data(flight(ac, trim, inputs2, seed + 11, seconds, 0.0, instruments), #{ name: "m2" })];
-let lon = fit_output_error(calm, #{
-    aircraft: "beaver-file", sensors: places, start: ee, max_iter: 8,
+// 2. Filter error on the same turbulent manoeuvres, from the equation-error estimates; the
+// higher-order terms and the unexcited flap terms stay at the file's values, and so do the
+// zero-angle terms CX0, CZ0, Cm0, which a constant vane bias cannot be told apart from. The
+// airspeed is compared (its bias found): left out, the bias stays in the initial airspeed and
+// the dynamic pressure, and the coefficients come out 1–3 % small. The lateral fit compares
+// the longitudinal outputs too, so that the filter keeps V, α, q, θ on the turbulent flight
+// instead of flying them open loop (docs/fitting.md has the figures).
+let lon = fit_filter_error(rough, #{
+    aircraft: "beaver-file", sensors: places, start: ee, max_iter: 20,
     free: ["CX:alpha^2", "CZ:alpha", "CZ:q_hat", "CZ:deltae", "Cm:alpha", "Cm:q_hat", "Cm:deltae"],
     outputs: ["V", "alpha", "q", "theta", "Ax", "Az"],
 });
-let oe = fit_output_error(calm, #{
-    aircraft: "beaver-file", sensors: places, start: lon, max_iter: 8,
+let oe = fit_filter_error(rough, #{
+    aircraft: "beaver-file", sensors: places, start: lon, max_iter: 20,
     free: ["CY:beta", "CY:r_hat", "CY:deltar", "Cl:beta", "Cl:p_hat", "Cl:r_hat", "Cl:deltaa",
            "Cn:beta", "Cn:p_hat", "Cn:r_hat", "Cn:deltar"],
-    outputs: ["beta", "p", "r", "phi", "Ay"],
+    outputs: ["V", "alpha", "q", "theta", "beta", "p", "r", "phi", "Ay"],
 });
 // The fitted lateral model on the fitted longitudinal one: the whole model, written out.
 for f in [lon, oe] {
     for p in f.params() { print(`param ${p.name} ${p.value} ${p.se} ${p.template}`); }
 }
 
-// 3. Prediction of a manoeuvre not fitted on (calm air, other inputs, other noise).
+// 3. Prediction of a manoeuvre not fitted on (other inputs, other turbulence, other noise).
 // Its measurements are written as the project's CSV (dasmat fit reads it).
-let m3 = flight(ac, trim, inputs3, seed + 12, seconds, 0.0, instruments);
+let m3 = flight(ac, trim, inputs3, seed + 12, seconds, sigma, instruments);
 m3.write_csv("fit_beaver_m3.csv");
 let theil = oe.validate(flight_data(m3, #{ name: "m3 (held out)" }), ["alpha", "q", "beta", "p", "r", "V", "theta", "phi"]);
 for k in theil.keys() { print(`theil ${k} ${theil[k]}`); }
@@ -124,7 +127,27 @@ let t2 = fitted.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } })
 print(`trim alpha fitted ${to_deg(t2.get("alpha"))} deg, true ${to_deg(trim.get("alpha"))} deg`);
 
 // 4. Data compatibility: an extended Kalman filter and smoother on the kinematic equations
-// finds the instruments' biases (printed as `bias CHANNEL VALUE SD TRUE`).
-let rec = reconstruct(calm[0], #{ sensors: places });
-let truth = #{ Ax: 0.05, Ay: -0.04, Az: 0.08, p: deg(0.2), q: deg(-0.15), r: deg(0.1), alpha: deg(0.4), beta: deg(-0.3) };
+// finds the instruments' biases, the vanes' scale factors and a constant wind (printed as
+// `bias NAME VALUE SD TRUE`) from a calm manoeuvre in a 5 m/s wind from 240°, with satellite
+// positions (1.5 m noise) and the attitudes of an inertial system (unbiased: the reconstruction
+// takes them as its reference; a pitch bias trades with the Ax and vane biases).
+let sim = simulation(ac, trim);
+for i in inputs1 { sim.input(i[0], i[1]); }
+sim.integrator("rk4", 0.04);
+sim.wind(5.0, deg(240.0));
+sim.record(["deltae", "deltaa", "deltar", "deltaf", "n", "pz", "V", "alpha", "beta", "p", "q", "r", "phi", "theta", "psi", "H", "Ax", "Ay", "Az", "xe", "ye"]);
+let s = instruments;
+s.seed = seed + 20;
+s.theta = #{ noise: deg(0.1) };
+s.phi = #{ noise: deg(0.1) };
+s.xe = #{ noise: 1.5 };
+s.ye = #{ noise: 1.5 };
+sim.sensors(s);
+let compat = flight_data(sim.run(seconds), #{ name: "compatibility" });
+// The sensors from the c.g. (body axes, x forward, z down; the Beaver's c.g. is its datum).
+// The accelerometers' noise is the noisiest axis's (Az 0.05 m/s²): one figure for the three.
+let rec = reconstruct(compat, #{ sensors: #{ alpha_vane: [2.0, 0.0, -0.3], beta_vane: [2.0, 0.0, -0.3], accelerometer: [0.5, 0.0, 0.0] },
+                                noise: #{ accel: 0.05 } });
+let truth = #{ Ax: 0.05, Ay: -0.04, Az: 0.08, p: deg(0.2), q: deg(-0.15), r: deg(0.1), alpha: deg(0.4), beta: deg(-0.3),
+               V: 0.3, alpha_scale: 0.0, beta_scale: 0.0, wind_north: 5.0 * cos(deg(60.0)), wind_east: 5.0 * sin(deg(60.0)) };
 for k in truth.keys() { print(`bias ${k} ${rec.biases[k].value} ${rec.biases[k].sd} ${truth[k]}`); }

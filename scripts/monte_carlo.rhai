@@ -23,10 +23,15 @@ b.metric("max_abs", "phi");
 b.metric("min", "H");
 b.metric("max", "V");
 b.metric("final", "H");
-let r = b.run();
+b.metric("final", "xe");
+let seconds = 60.0;
+let r = b.run(seconds);
 r.write_csv("monte_carlo.csv");
 
 let phi = r.metric("max_abs:phi");
 let worst = 0.0;
 for p in phi { if p > worst { worst = p; } }
-print(`${r.len} of ${r.jobs} runs done here; worst bank excursion ${to_deg(worst)} deg`);
+let north = r.metric("final:xe");
+let flown = 0.0;
+for x in north { flown += x / north.len(); }
+print(`${r.len} of ${r.jobs} runs done here, ${seconds} s each; worst bank excursion ${to_deg(worst)} deg; mean distance north ${flown} m`);

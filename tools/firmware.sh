@@ -24,7 +24,7 @@ printf '%-16s %-14s %10s %10s   (bytes)\n' firmware board flash RAM
 for board in mps2-an386 netduinoplus2; do
   release=target/thumbv7em-none-eabihf/release
   [ "$board" = netduinoplus2 ] && release=target/netduinoplus2/thumbv7em-none-eabihf/release
-  for bin in step_check step_check_f16 flight_computer; do
+  for bin in step_check step_check_f16 step_check_twin flight_computer; do
     "$size_tool" -A "$release/$bin" | awk -v bin="$bin" -v board="$board" '
         $1 == ".vector_table" || $1 == ".text" || $1 == ".rodata" { flash += $2 }
         $1 == ".data" { flash += $2; ram += $2 }

@@ -3,7 +3,7 @@
 # formatting and lint checks, the no_std build of dasmat-core for the Cortex-M4F, and every test.
 #
 # Needs: a Rust toolchain from rustup and Python 3 with venv. Installs: the thumbv7em-none-eabihf
-# target and llvm-tools (rustup); qemu-system-arm and socat (apt-get, when run as root); a Python
+# target and llvm-tools (rustup); qemu-system-arm, socat and slurm-wlm (apt-get, when run as root); a Python
 # virtual environment target/interop-venv with pymavlink, pyserial, flightgear-python, numpy and
 # scipy (pip), the real protocol clients of the interop tests; the npm packages of host-cli/view
 # (the libraries dasmat view embeds) and tests/js (playwright-core), and chromium (apt-get, as
@@ -38,6 +38,18 @@ if [ -n "$missing" ]; then
 fi
 command -v qemu-system-arm >/dev/null 2>&1 && qemu-system-arm --version | head -n 1
 command -v socat >/dev/null 2>&1 && socat -V | sed -n 2p
+
+step "Slurm (slurm-wlm: a single-node cluster for the job-array test of tests/tests/cluster.rs)"
+if ! command -v sbatch >/dev/null 2>&1 || ! command -v slurmd >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm >/dev/null \
+            || echo "apt-get could not install slurm-wlm: the Slurm test will skip (or fail under CI)"
+    else
+        echo "slurm-wlm missing and cannot be installed here (needs root and apt-get): the Slurm test will skip (or fail under CI)"
+    fi
+fi
+command -v slurmd >/dev/null 2>&1 && slurmd -V
 
 step "Python clients: target/interop-venv (pymavlink, pyserial, flightgear-python, scipy, numpy)"
 venv=target/interop-venv

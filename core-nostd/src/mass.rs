@@ -1,4 +1,10 @@
-//! Mass models: mass, c.g. and inertia tensor, constant over an integration step.
+//! Mass models: mass, c.g. and inertia tensor, evaluated with the rest of the model at every
+//! evaluation (of the controls and, for an aircraft with a fuel state, of that state).
+//!
+//! The equations of motion take the mass as quasi-steady: a mass that changes as fuel burns
+//! enters through m, the c.g. and I at each evaluation, without the ṁV and İω terms (the burnt
+//! fuel leaves with the aircraft's own velocity; the change of the inertia over a step is
+//! negligible against the aerodynamic moments).
 
 use crate::math::{Mat3, Vec3};
 use crate::Scalar;
@@ -51,11 +57,12 @@ impl<S: Scalar> MassProperties<S> {
     }
 }
 
-/// A mass model: the mass properties for the current step.
+/// A mass model: the mass properties for the current evaluation.
 pub trait MassModel<S: Scalar> {
-    /// Mass, c.g. and inertia now, for the control inputs `u` (a fuel quantity or a payload
-    /// may be one); an error when they describe no rigid body.
-    fn properties(&self, u: &[S]) -> Result<MassProperties<S>, MassError>;
+    /// Mass, c.g. and inertia now, for the control inputs `u` (a payload may be one) and the
+    /// states after the 12 rigid-body ones `x` (engine states, then the fuel state of an
+    /// aircraft that has one, kg); an error when they describe no rigid body.
+    fn properties(&self, u: &[S], x: &[S]) -> Result<MassProperties<S>, MassError>;
 }
 
 /// Constant mass properties.
@@ -64,35 +71,42 @@ pub struct ConstantMass<S>(pub MassProperties<S>);
 
 impl<S: Scalar> MassModel<S> for ConstantMass<S> {
     #[inline(always)]
-    fn properties(&self, _: &[S]) -> Result<MassProperties<S>, MassError> {
+    fn properties(&self, _: &[S], _: &[S]) -> Result<MassProperties<S>, MassError> {
         Ok(self.0)
     }
 }
 
 /// Mass properties computed by a program ([`crate::calc::Program`], at most `R` registers) of
-/// the control inputs (loaded at register [`crate::calc::CONDITION_INPUTS`] on): the mass of an
-/// aircraft whose fuel or payload is an input. `outputs` names the registers of m (kg), the
-/// c.g. x, y, z (datum frame, m) and Ix, Iy, Iz, Jxy, Jxz, Jyz (kg m²). When the program reads
-/// no control, `constant` holds its result and nothing is computed per step.
+/// the control inputs (loaded at register [`crate::calc::CONDITION_INPUTS`] on) and the states
+/// after the 12 rigid-body ones (loaded at register `first_state` on): the mass of an aircraft
+/// whose fuel is a state (m = m_empty + m_fuel, its c.g. and inertia tables of the fuel) or
+/// whose payload is an input. `outputs` names the registers of m (kg), the c.g. x, y, z (datum
+/// frame, m) and Ix, Iy, Iz, Jxy, Jxz, Jyz (kg m²). When the program reads neither, `constant`
+/// holds its result and nothing is computed per step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProgramMass<'a, S, const R: usize> {
     /// The calculation.
     pub program: crate::calc::Program<'a, S>,
     /// Registers of m, c.g. (3), Ix, Iy, Iz, Jxy, Jxz, Jyz.
     pub outputs: [u16; 10],
-    /// The properties when they do not depend on the controls.
+    /// The properties when they depend on neither the controls nor the states.
     pub constant: Option<MassProperties<S>>,
+    /// Register of the first state after the 12 rigid-body ones (the others follow it).
+    pub first_state: u16,
 }
 
 impl<S: Scalar, const R: usize> MassModel<S> for ProgramMass<'_, S, R> {
     #[inline]
-    fn properties(&self, u: &[S]) -> Result<MassProperties<S>, MassError> {
+    fn properties(&self, u: &[S], x: &[S]) -> Result<MassProperties<S>, MassError> {
         if let Some(c) = self.constant {
             return Ok(c);
         }
         let v = self.program.with_registers::<R, _>(
             |r| {
                 for (dst, &x) in r.iter_mut().skip(crate::calc::CONDITION_INPUTS).zip(u) {
+                    *dst = x;
+                }
+                for (dst, &x) in r.iter_mut().skip(self.first_state as usize).zip(x) {
                     *dst = x;
                 }
             },

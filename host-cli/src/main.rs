@@ -31,6 +31,7 @@ mod mavlink;
 mod memory;
 mod model;
 mod nav_flags;
+mod nesc;
 mod plot;
 mod plot_xy;
 mod script;
@@ -92,6 +93,9 @@ enum Command {
     View(commands::view::Args),
     /// Identifies an aircraft's aerodynamic model from flight data (equation error, output error).
     Fit(commands::fit::Args),
+    /// NASA's NESC six-degree-of-freedom check cases (1-13.4, 15, 16) on the rotating Earth: per
+    /// case and output, the largest distance outside the participants' spread; CSV and plots.
+    Nesc(commands::nesc::Args),
 }
 
 /// The heap, counted (for the scripts' memory budget).
@@ -117,6 +121,7 @@ fn main() -> ExitCode {
         Command::Modes(a) => commands::modes::run(&a),
         Command::Aircraft(a) => commands::aircraft::run(&a),
         Command::Fit(a) => commands::fit::run(&a),
+        Command::Nesc(a) => commands::nesc::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -170,7 +170,7 @@ where
             alpha,
             beta: 0.0,
             qdyn,
-            cg: self.mass.properties(u).map(|m| m.cg).unwrap_or_default(),
+            cg: self.mass.properties(u, x_engine).map(|m| m.cg).unwrap_or_default(),
             altitude: h,
         };
         Ok(self.propulsion.evaluate(&input, u, x_engine, dx))
@@ -190,6 +190,8 @@ pub enum AnyAircraft {
     Data1(Box<DataAircraft<1, 13>>),
     /// An aircraft from a definition file, two engine states.
     Data2(Box<DataAircraft<2, 14>>),
+    /// An aircraft from a definition file, three engine states (or two and the fuel).
+    Data3(Box<DataAircraft<3, 15>>),
 }
 
 /// Largest number of controls of an aircraft loaded from a definition file.
@@ -218,6 +220,7 @@ macro_rules! dispatch {
             $crate::model::AnyAircraft::Data0($ac) => $body,
             $crate::model::AnyAircraft::Data1($ac) => $body,
             $crate::model::AnyAircraft::Data2($ac) => $body,
+            $crate::model::AnyAircraft::Data3($ac) => $body,
         }
     };
 }

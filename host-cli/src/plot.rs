@@ -161,7 +161,8 @@ where
     let areas = root.split_evenly((spec.panels.len(), 1));
     for (k, (area, panel)) in areas.iter().zip(&spec.panels).enumerate() {
         let shown = panel.unit.unwrap_or(spec.unit);
-        let series: Vec<(&str, Vec<f64>, String)> = panel
+        // Each series: its recorded column (borrowed, not copied), its display scale and unit.
+        let series: Vec<(&str, &[f64], f64, String)> = panel
             .signals
             .iter()
             .map(|s| {
@@ -171,15 +172,14 @@ where
                     rec.column(s).map(|c| rec.units[c].as_str()).unwrap_or("")
                 };
                 let (k, unit) = shown.convert(unit);
-                let v = rec.get(s).unwrap_or(&[]).iter().map(|x| x * k).collect();
-                (s.as_str(), v, unit)
+                (s.as_str(), rec.get(s).unwrap_or(&[]), k, unit)
             })
             .collect();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (_, v, _) in &series {
-            for x in v.iter().filter(|x| x.is_finite()) {
-                lo = lo.min(*x);
-                hi = hi.max(*x);
+        for (_, v, k, _) in &series {
+            for x in v.iter().map(|x| x * k).filter(|x| x.is_finite()) {
+                lo = lo.min(x);
+                hi = hi.max(x);
             }
         }
         if !lo.is_finite() {
@@ -191,14 +191,14 @@ where
             0.5 * lo.abs().max(1e-3)
         };
         let (lo, hi) = (lo - pad, hi + pad);
-        let units: Vec<&str> = series.iter().map(|s| s.2.as_str()).collect();
+        let units: Vec<&str> = series.iter().map(|s| s.3.as_str()).collect();
         let label = panel.label.clone().unwrap_or_else(|| {
             if units.iter().all(|u| *u == units[0]) {
                 format!("{} [{}]", panel.signals.join(", "), units[0])
             } else {
                 series
                     .iter()
-                    .map(|(n, _, u)| format!("{n} [{u}]"))
+                    .map(|(n, _, _, u)| format!("{n} [{u}]"))
                     .collect::<Vec<_>>()
                     .join(", ")
             }
@@ -222,14 +222,18 @@ where
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(err)?;
-        for (i, (name, v, _)) in series.iter().enumerate() {
+        // The samples drawn: per pixel column its first, last, smallest and largest (a long
+        // run draws what a short one does, every peak kept), not a copy of the column.
+        let width = area.dim_in_pixel().0 as usize;
+        for (i, (name, v, k, _)) in series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
+            let n = v.len().min(rec.time.len());
+            let drawn = crate::view::decimate::indices(n, &[&v[..n]], width.max(1));
             chart
                 .draw_series(LineSeries::new(
-                    rec.time
+                    drawn
                         .iter()
-                        .copied()
-                        .zip(v.iter().copied())
+                        .map(|&j| (rec.time[j as usize], v[j as usize] * k))
                         .filter(|p| p.1.is_finite()),
                     color.stroke_width(2),
                 ))

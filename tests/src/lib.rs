@@ -151,6 +151,37 @@ pub fn run_dasmat(dir: &std::path::Path, args: &[&str]) -> (bool, String, String
     outcome(&out)
 }
 
+/// Runs the script `script` with `dasmat run SCRIPT --quiet --out DIR` in `dir` (its files go
+/// to `dir`); returns (exit success, stdout, stderr).
+pub fn run_script(dir: &std::path::Path, script: &std::path::Path) -> (bool, String, String) {
+    let (s, o) = (script.display().to_string(), dir.display().to_string());
+    run_dasmat(dir, &["run", &s, "--quiet", "--out", &o])
+}
+
+/// Flies NESC check cases with `dasmat nesc` (no plots; every case of `scripts/nesc` when
+/// `cases` is empty) into `dir`, and returns its `summary.json`.
+pub fn fly_nesc(dir: &std::path::Path, cases: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "nesc".to_string(),
+        "--no-plots".into(),
+        "--cases".into(),
+        repo_root().join("scripts/nesc").display().to_string(),
+        "--data".into(),
+        reference_dir().join("nesc").display().to_string(),
+        "--out".into(),
+        dir.display().to_string(),
+    ];
+    for c in cases {
+        args.push("--case".into());
+        args.push(c.to_string());
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (ok, out, err) = run_dasmat(dir, &args);
+    assert!(ok, "dasmat nesc failed:\n{out}\n{err}");
+    println!("{out}");
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
 /// A finished process as (exit success, stdout, stderr).
 pub fn outcome(out: &std::process::Output) -> (bool, String, String) {
     (

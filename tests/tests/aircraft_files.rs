@@ -255,7 +255,7 @@ fn bad_definition_files_are_refused_with_their_location() {
         (
             "mass_from_the_flight_condition",
             format!("{}{AERO}", HEAD.replace("mass_kg = 500.0", "mass_kg = \"500 + V\"")),
-            &["bad.toml:8:18", "`V` cannot be used here", "the mass may depend on the controls"],
+            &["bad.toml:8:18", "`V` cannot be used here", "the mass may depend on the fuel state and the controls"],
         ),
         (
             "aero_reads_an_engine_state",
@@ -525,8 +525,9 @@ fn a_definition_written_out_and_read_back_computes_the_same_bits() {
 
 #[test]
 fn the_twins_mass_follows_its_fuel() {
-    // The twin's mass is 1900 kg + the fuel (a control): trimmed at 60 m/s with 50 and 350 kg,
-    // the lift (linear below the stall: CL = 0.30 + 0.084/deg · α) follows the weight.
+    // The twin's mass is 1900 kg + the fuel (a state, held by the trim): trimmed at 60 m/s with
+    // 50 and 350 kg, the lift (linear below the stall: CL = 0.30 + 0.084/deg · α) follows the
+    // weight.
     let dir = scratch_dir("aircraft_twin_fuel");
     let alpha = |fuel: &str| -> f64 {
         let (ok, out, err) = run_dasmat(
@@ -539,11 +540,16 @@ fn the_twins_mass_follows_its_fuel() {
                 "60",
                 "--altitude-m",
                 "1000",
-                "--set",
-                &format!("fuel_kg={fuel}"),
+                "--fuel-kg",
+                fuel,
             ],
         );
         assert!(ok, "{err}");
+        assert!(
+            out.lines()
+                .any(|l| l.split_whitespace().collect::<Vec<_>>() == ["fuel_kg", &format!("{fuel}.000000"), "kg"]),
+            "the trim holds the fuel at {fuel} kg: {out}"
+        );
         trim_state_deg(&out, "alpha")
     };
     let (light, heavy) = (alpha("50"), alpha("350"));

@@ -219,7 +219,7 @@ b.monte_carlo(runs, seed);
 b.vary("x0.phi", "normal", 0.0, deg(5.0));
 b.metric("max_abs", "phi");
 b.metric("min", "H");
-b.run().write_csv("mc.csv");
+b.run(10.0).write_csv("mc.csv");
 "#;
 
 fn crc_line(body: &str) -> String {

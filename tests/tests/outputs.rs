@@ -97,6 +97,25 @@ fn every_signal_is_computed_at_a_flight_condition() {
         "vor_dev_dots",
         "vor_valid",
         "vor_distance",
+        // The Beaver's propulsion is one engine (engine 1 carries the totals), burning no
+        // fuel; its c.g. is the datum origin.
+        "fuel_flow",
+        "fuel_flow_1",
+        "thrust_2",
+        "thrust_3",
+        "thrust_4",
+        "P_2",
+        "P_3",
+        "P_4",
+        "fuel_flow_2",
+        "fuel_flow_3",
+        "fuel_flow_4",
+        "running_2",
+        "running_3",
+        "running_4",
+        "x_cg",
+        "y_cg",
+        "z_cg",
     ];
     println!("zero here: {zeros:?}");
     for z in &zeros {

@@ -19,7 +19,7 @@ const TRIM: &str = "let ac = aircraft(\"beaver\");\nlet t = ac.trim(#{ tas: 45.0
 #[test]
 fn errors_name_file_line_column_and_suggest() {
     let batch = |setup: &str| {
-        format!("{TRIM}let s = simulation(ac, t);\n{setup}\nlet b = batch(s);\nb.sweep(\"x0.theta\", [0.1, 0.2]);\nb.metric(\"max\", \"H\");\nb.run();\n")
+        format!("{TRIM}let s = simulation(ac, t);\n{setup}\nlet b = batch(s);\nb.sweep(\"x0.theta\", [0.1, 0.2]);\nb.metric(\"max\", \"H\");\nb.run(10.0);\n")
     };
     let cases: [(&str, String, &str); 12] = [
         (

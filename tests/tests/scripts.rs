@@ -10,12 +10,14 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
 
 /// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
-const CHECKED: [&str; 18] = [
+const CHECKED: [&str; 19] = [
     // Checked in tests/tests/nav.rs (approach bands, fc-sil, VOR-NAV).
     "ils_approach",
     "vor_nav",
     // Checked in tests/tests/fit.rs (identification of the Beaver).
     "fit_beaver",
+    // Checked in tests/tests/file_laws.rs (NESC case 13.1 against the participants).
+    "f16_autopilot",
     // Checked in tests/tests/hil_udp.rs and firmware_qemu.rs, with a flight computer running.
     "hil_udp_sil",
     // Checked in tests/tests/mavlink_hil.rs, with the pymavlink flight computer.
@@ -223,7 +225,7 @@ fn altitude_hold_captures_the_altitude_step() {
 #[test]
 fn monte_carlo_batch_is_deterministic_and_shards_merge_to_the_whole() {
     let (full, stdout) = run("monte_carlo", &["--", "24"]);
-    assert!(stdout.contains("24 of 24 runs"), "{stdout}");
+    assert!(stdout.contains("24 of 24 runs done here, 60.0 s each"), "{stdout}");
     let whole = std::fs::read_to_string(full.join("monte_carlo.csv")).unwrap();
     let csv = Csv::read(&full.join("monte_carlo.csv"));
     assert_eq!(csv.rows.len(), 24);
@@ -232,6 +234,24 @@ fn monte_carlo_batch_is_deterministic_and_shards_merge_to_the_whole() {
     assert!(
         phi.iter().all(|p| *p > 0.0) && phi.windows(2).any(|w| w[0] != w[1]),
         "the runs differ"
+    );
+    // Each job flies the script's 60 s (not a default 10 s: 450 m): about 45 m/s north, give or
+    // take a wind of up to 8 m/s and the disturbed heading.
+    let xe = csv.column("final:xe");
+    assert!(
+        xe.iter().all(|x| (2000.0..3300.0).contains(x)),
+        "final north positions {xe:?}"
+    );
+    let mean = xe.iter().sum::<f64>() / xe.len() as f64;
+    let printed: f64 = stdout
+        .split("mean distance north ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no mean distance in {stdout}"));
+    assert!(
+        (printed - mean).abs() < 1e-9 * mean,
+        "printed {printed}, the table's mean {mean}"
     );
     // Again: the same bits.
     let (again, _) = run("monte_carlo", &["--", "24", "x"]);
@@ -417,4 +437,53 @@ fn twin_engine_out_flies_the_user_written_aircraft() {
         .and_then(|l| l.split_whitespace().next()?.parse().ok())
         .unwrap_or_else(|| panic!("no engine-out trim in {out}"));
     assert!((-15.0..-3.0).contains(&rudder), "rudder {rudder} deg");
+    // Per engine: engine 1 (left) gives no thrust and burns no fuel from the failure on, engine
+    // 2 goes on; the engines add up to the totals; the fuel falls by what they burn.
+    let (t1, t2, total) = (csv.column("thrust_1"), csv.column("thrust_2"), csv.column("thrust"));
+    let (f1, f2, ff) = (
+        csv.column("fuel_flow_1"),
+        csv.column("fuel_flow_2"),
+        csv.column("fuel_flow"),
+    );
+    let fuel = csv.column("fuel_kg");
+    for i in 0..t.len() {
+        assert!(
+            (t1[i] + t2[i] - total[i]).abs() <= 1e-9 * total[i].abs().max(1.0),
+            "t = {}",
+            t[i]
+        );
+        assert!((f1[i] + f2[i] - ff[i]).abs() <= 1e-15, "t = {}", t[i]);
+        if fail[i] >= 0.5 {
+            assert!(
+                t1[i] == 0.0 && f1[i] == 0.0 && csv.num(i, "running_1") == 0.0,
+                "t = {}",
+                t[i]
+            );
+        } else {
+            assert!(
+                t1[i] > 500.0 && f1[i] > 0.0 && csv.num(i, "running_1") == 1.0,
+                "t = {}",
+                t[i]
+            );
+        }
+        assert!(t2[i] > 500.0 && f2[i] > 0.0 && csv.num(i, "running_2") == 1.0);
+        assert!((csv.num(i, "m") - (1900.0 + fuel[i])).abs() < 1e-9);
+    }
+    assert!(
+        fuel[0] == 200.0 && fuel[last] < fuel[0] && fuel[0] - fuel[last] < 0.2,
+        "{fuel:?}"
+    );
+    // The tank run dry: both engines stop, the fuel stays at zero (less at most one step's burn).
+    let dry = Csv::read(&dir.join("twin_fuel_exhaustion.csv"));
+    let (fuel, n) = (dry.column("fuel_kg"), dry.column("fuel_kg").len());
+    assert!(
+        fuel[0] == 0.1 && fuel[n - 1] <= 0.0 && fuel[n - 1] > -2.0 * 0.012 * 0.01,
+        "{:?}",
+        fuel[n - 1]
+    );
+    for k in ["thrust_1", "thrust_2", "fuel_flow", "running_1", "running_2"] {
+        assert_eq!(dry.num(n - 1, k), 0.0, "{k} with the tanks empty");
+        assert!(dry.num(0, k) > 0.0, "{k} at the start");
+    }
+    assert!((dry.num(n - 1, "m") - 1900.0).abs() < 1e-3);
 }

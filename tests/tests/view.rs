@@ -446,7 +446,7 @@ b.monte_carlo(4, 7);
 b.vary("x0.phi", "normal", 0.0, deg(5.0));
 b.metric("max_abs", "phi");
 b.record_runs("runs");
-let r = b.run();
+let r = b.run(10.0);
 r.write_csv("mc.csv");
 "#,
     )

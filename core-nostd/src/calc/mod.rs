@@ -189,6 +189,68 @@ pub struct Program<'a, S> {
     /// Bit k set: the program reads input register k (k < 32), so the caller must compute it;
     /// the inputs it does not read may be left unset.
     pub uses: u32,
+    /// Machine code for these operations, if a host made it ([`Native`]); `None` interprets
+    /// them (always so on a flight computer).
+    pub native: Option<Native<S>>,
+}
+
+/// Machine code made from a program's operations by a host (a just-in-time compiler), run by
+/// [`Program::with_registers`] in place of the interpreter.
+///
+/// It is made only through the `unsafe` [`Native::new`], whose caller vouches for the code, and
+/// it remembers the program it was made for (its register count and the addresses of its
+/// operations, terms and numbers): a program whose copy was changed afterwards — another
+/// register count, other operations or data — is interpreted, never run by stale code.
+#[derive(Clone, Copy, Debug)]
+pub struct Native<S> {
+    entry: unsafe extern "C" fn(*mut S, usize) -> u32,
+    context: usize,
+    made_for: [usize; 4],
+}
+
+/// Two are equal when made from the same compilation (the same data) for the same program.
+impl<S> PartialEq for Native<S> {
+    fn eq(&self, other: &Self) -> bool {
+        self.context == other.context && self.made_for == other.made_for
+    }
+}
+
+impl<S> Native<S> {
+    /// Machine code `entry` with its data `context`, made for `program`.
+    ///
+    /// # Safety
+    ///
+    /// `entry(registers, context)` must be safe to call with `registers` pointing at a register
+    /// file of at least `program.registers` values holding the inputs and constants, and must
+    /// compute every register exactly as the interpreter does (the same operations in the same
+    /// order, bit for bit), returning 1 when a table was looked up outside its breakpoints,
+    /// else 0; `context` must stay valid as long as the code can be called. The program must
+    /// have passed [`Program::validate`], so that no register outside its file is named.
+    pub unsafe fn new(
+        entry: unsafe extern "C" fn(*mut S, usize) -> u32,
+        context: usize,
+        program: &Program<'_, S>,
+    ) -> Self {
+        Native {
+            entry,
+            context,
+            made_for: Self::fingerprint(program),
+        }
+    }
+
+    fn fingerprint(p: &Program<'_, S>) -> [usize; 4] {
+        [
+            p.registers as usize,
+            p.ops.as_ptr() as usize ^ p.ops.len().rotate_left(48),
+            p.terms.as_ptr() as usize ^ p.terms.len().rotate_left(48),
+            p.numbers.as_ptr() as usize ^ p.numbers.len().rotate_left(48),
+        ]
+    }
+
+    /// True when this code was made for `program` as it is now.
+    pub fn is_for(&self, program: &Program<'_, S>) -> bool {
+        self.made_for == Self::fingerprint(program)
+    }
 }
 
 impl<S: Scalar> Program<'_, S> {
@@ -206,6 +268,7 @@ impl<S: Scalar> Program<'_, S> {
             pairs: &[],
             terms: &[],
             uses: 0,
+            native: None,
         }
     }
 
@@ -376,6 +439,14 @@ impl<S: Scalar> Program<'_, S> {
         if let Some(dst) = regs.get_mut(first..first + self.constants.len()) {
             // One copy of the contiguous constant block (the lengths are equal by construction).
             dst.copy_from_slice(self.constants);
+        }
+        if let Some(n) = self.native {
+            if n.is_for(self) && (self.registers as usize) <= C {
+                // SAFETY: `Native::new`'s caller vouched that the code is safe to call with a
+                // register file of the program's size, which `regs` (C ≥ registers) is; the
+                // fingerprint says the program is the one the code was made for.
+                return unsafe { (n.entry)(regs.as_mut_ptr(), n.context) } != 0;
+            }
         }
         let mut outside = false;
         for op in self.ops {
@@ -563,9 +634,9 @@ impl Srcs {
 }
 
 /// aᵇ: repeated multiplication for small integer exponents (exact, and what hand-written
-/// polynomials compute), libm's `pow` otherwise.
+/// polynomials compute), libm's `pow` otherwise ([`Op::Pow`]).
 #[inline]
-fn pow<S: Scalar>(a: S, b: S) -> S {
+pub fn pow<S: Scalar>(a: S, b: S) -> S {
     let bf = b.to_f64();
     if bf == libm::floor(bf) && libm::fabs(bf) <= 8.0 {
         let n = libm::fabs(bf) as u32;

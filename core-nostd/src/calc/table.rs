@@ -116,7 +116,7 @@ impl TableDef {
     fn cell<S: Scalar>(&self, regs: &[S], k: usize) -> (usize, S) {
         let at = self.located[k] as usize;
         let i = regs.get(at).map_or(0, |v| v.to_f64() as usize);
-        (i, regs.get(at + 1).copied().unwrap_or(S::ZERO))
+        (i, regs.get(at.saturating_add(1)).copied().unwrap_or(S::ZERO))
     }
 
     #[inline(always)]
@@ -131,7 +131,7 @@ impl TableDef {
         let second = if self.lengths[0] > 1 { 1 } else { 0 };
         let mut y = S::ZERO;
         y += (S::ONE - t) * v(i);
-        y += t * v(i + second);
+        y += t * v(i.saturating_add(second));
         y
     }
 
@@ -152,7 +152,7 @@ impl TableDef {
         y += u0 * u1 * v(0);
         y += t0 * u1 * v(s0);
         y += u0 * t1 * v(s1);
-        y += t0 * t1 * v(s0 + s1);
+        y += t0 * t1 * v(s0.saturating_add(s1));
         y
     }
 

@@ -158,7 +158,8 @@ where
             return Err(ModelError::PitchSingular);
         }
         let atmosphere = self.atmosphere.at(x[H])?;
-        let mass = self.mass.properties(u).map_err(ModelError::Mass)?;
+        let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
+        let mass = self.mass.properties(u, x_eng).map_err(ModelError::Mass)?;
         let m = mass.mass;
         let geo = &self.geometry;
         let omega = Vec3::new(x[P], x[Q], x[R]);
@@ -168,7 +169,6 @@ where
 
         // Propulsion first: its thrust coefficient can drive slipstream aerodynamics.
         let mut xdot = [S::ZERO; N];
-        let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
         let prop_in = PropulsionInput {
             atmosphere,
             v,

@@ -56,6 +56,8 @@ pub enum Group {
     GustCoefficients,
     /// The gust terms' part of the aerodynamic forces and moments (DASMAT's y15).
     GustForces,
+    /// Each engine's thrust, power, fuel flow and state, and the total fuel flow.
+    Engines,
 }
 
 impl Group {
@@ -88,6 +90,7 @@ impl Group {
             Self::Flags => "flags",
             Self::GustCoefficients => "gust_coefficients",
             Self::GustForces => "gust_forces",
+            Self::Engines => "engines",
         }
     }
 }
@@ -377,6 +380,30 @@ catalogue! {
         Lg: "Lg", "N m", "gust part of the aerodynamic rolling moment about the c.g.";
         Mg: "Mg", "N m", "gust part of the aerodynamic pitching moment about the c.g.";
         Ng: "Ng", "N m", "gust part of the aerodynamic yawing moment about the c.g.";
+    }
+    Engines {
+        Thrust1: "thrust_1", "N", "thrust of engine 1 along its axis (engines in the definition's order, the first four; a propulsion without engines, as the Beaver's coefficients or the F-16's body force, is engine 1 with the totals)";
+        Thrust2: "thrust_2", "N", "thrust of engine 2 along its axis";
+        Thrust3: "thrust_3", "N", "thrust of engine 3 along its axis";
+        Thrust4: "thrust_4", "N", "thrust of engine 4 along its axis";
+        Power1: "P_1", "W", "shaft power of engine 1";
+        Power2: "P_2", "W", "shaft power of engine 2";
+        Power3: "P_3", "W", "shaft power of engine 3";
+        Power4: "P_4", "W", "shaft power of engine 4";
+        FuelFlow1: "fuel_flow_1", "kg/s", "fuel flow of engine 1: zero while it is failed or the tanks are empty";
+        FuelFlow2: "fuel_flow_2", "kg/s", "fuel flow of engine 2: zero while it is failed or the tanks are empty";
+        FuelFlow3: "fuel_flow_3", "kg/s", "fuel flow of engine 3: zero while it is failed or the tanks are empty";
+        FuelFlow4: "fuel_flow_4", "kg/s", "fuel flow of engine 4: zero while it is failed or the tanks are empty";
+        Running1: "running_1", "-", "engine 1 state: 1 running, 0 failed (failure input >= 0.5) or out of fuel";
+        Running2: "running_2", "-", "engine 2 state: 1 running, 0 failed (failure input >= 0.5) or out of fuel";
+        Running3: "running_3", "-", "engine 3 state: 1 running, 0 failed (failure input >= 0.5) or out of fuel";
+        Running4: "running_4", "-", "engine 4 state: 1 running, 0 failed (failure input >= 0.5) or out of fuel";
+        FuelFlow: "fuel_flow", "kg/s", "total fuel flow of all engines: the rate at which the fuel state falls";
+    }
+    Mass {
+        Xcg: "x_cg", "m", "c.g. position in the datum frame, x (aft); moves with the fuel where the definition says so";
+        Ycg: "y_cg", "m", "c.g. position in the datum frame, y (right)";
+        Zcg: "z_cg", "m", "c.g. position in the datum frame, z (up)";
     }
 }
 

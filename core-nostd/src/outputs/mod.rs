@@ -5,6 +5,7 @@
 //! f_s = f_cg + ω̇ × r + ω × (ω × r), a vane at r sees the local air velocity v + ω × r.
 
 mod catalogue;
+pub mod nesc;
 mod observe;
 
 pub use catalogue::{find, Group, SignalId, SignalInfo, COUNT, SIGNALS};

@@ -7,7 +7,7 @@ use crate::mass::MassModel;
 use crate::math::Vec3;
 use crate::model::state::{ALPHA, BETA, H, P, PHI, PSI, Q, R, THETA, V, XE, YE};
 use crate::model::{Aircraft, Evaluation};
-use crate::propulsion::Propulsion;
+use crate::propulsion::{Propulsion, REPORTED_ENGINES};
 use crate::Scalar;
 
 impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
@@ -278,6 +278,32 @@ where
             },
         );
         o.set(Id::ThrustCoef, pr.thrust_coefficient);
+        // Engine by engine; a propulsion without engines is one engine with the totals.
+        const PER_ENGINE: [[Id; 4]; REPORTED_ENGINES] = [
+            [Id::Thrust1, Id::Power1, Id::FuelFlow1, Id::Running1],
+            [Id::Thrust2, Id::Power2, Id::FuelFlow2, Id::Running2],
+            [Id::Thrust3, Id::Power3, Id::FuelFlow3, Id::Running3],
+            [Id::Thrust4, Id::Power4, Id::FuelFlow4, Id::Running4],
+        ];
+        let flag = |b: bool| if b { S::ONE } else { S::ZERO };
+        if pr.engine_count == 0 {
+            let thrust = o.get(Id::Thrust);
+            o.set(Id::Thrust1, thrust);
+            o.set(Id::Power1, pr.power);
+            o.set(Id::FuelFlow1, pr.fuel_flow);
+            o.set(Id::Running1, flag(thrust != S::ZERO || pr.power != S::ZERO));
+        } else {
+            for (ids, en) in PER_ENGINE.iter().zip(&pr.engines).take(pr.engine_count) {
+                o.set(ids[0], en.thrust);
+                o.set(ids[1], en.power);
+                o.set(ids[2], en.fuel_flow);
+                o.set(ids[3], flag(en.running));
+            }
+        }
+        o.set(Id::FuelFlow, pr.fuel_flow);
+        o.set(Id::Xcg, e.mass.cg.x);
+        o.set(Id::Ycg, e.mass.cg.y);
+        o.set(Id::Zcg, e.mass.cg.z);
 
         // Gravity, wind, totals.
         o.set(Id::Xgr, e.gravity_force.x);

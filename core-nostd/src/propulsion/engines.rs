@@ -193,7 +193,16 @@ impl<S: Scalar, E: EngineModel<S, M>, const NE: usize, const M: usize> Propulsio
                 Some(d) => d,
                 None => &mut none,
             };
-            let e = self.model.evaluate(i, input, u, !mount.failed(u), xi, dxi);
+            let running = !mount.failed(u);
+            let e = self.model.evaluate(i, input, u, running, xi, dxi);
+            if let Some(slot) = out.engines.get_mut(i) {
+                *slot = super::PerEngine {
+                    thrust: e.thrust,
+                    power: e.power,
+                    fuel_flow: S::ZERO,
+                    running,
+                };
+            }
             let f = mount.direction().scale(e.thrust);
             let r = datum_to_body_offset(mount.position, input.cg);
             out.force += f;
@@ -201,6 +210,7 @@ impl<S: Scalar, E: EngineModel<S, M>, const NE: usize, const M: usize> Propulsio
             out.power += e.power;
             out.thrust += e.thrust;
         }
+        out.engine_count = NE;
         out
     }
 }

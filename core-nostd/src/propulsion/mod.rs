@@ -13,6 +13,34 @@ pub use engines::{
 };
 pub use program::{ProgramEngine, ProgramPropulsion, NO_REGISTERS};
 
+/// How many engines [`PropulsionOutput::engines`] reports one by one (the totals count all).
+pub const REPORTED_ENGINES: usize = 4;
+
+/// What one engine delivers, as the outputs report it (engine k of the definition's order).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PerEngine<S> {
+    /// Thrust along the engine's axis (N).
+    pub thrust: S,
+    /// Shaft power (W).
+    pub power: S,
+    /// Fuel flow ṁ_f (kg/s): zero for a failed engine and with the tanks empty.
+    pub fuel_flow: S,
+    /// False while the engine is failed (its failure input ≥ 0.5) or has no fuel.
+    pub running: bool,
+}
+
+/// The fuel on board of an aircraft with a fuel state: the last of its propulsion states, m_f
+/// (kg), with ṁ_f = −Σ engine fuel flows. Hosts and the trim read it; it has no steady value,
+/// so a trim holds it ([`crate::trim`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FuelTank<S> {
+    /// Usable capacity (kg), > 0.
+    pub capacity: S,
+    /// Fuel on board at the start (kg), 0 ≤ initial ≤ capacity: the trim's value when the
+    /// request gives none.
+    pub initial: S,
+}
+
 use crate::aero::Coeffs6;
 use crate::atmosphere::AtmosphereState;
 use crate::math::Vec3;
@@ -55,6 +83,13 @@ pub struct PropulsionOutput<S> {
     pub thrust_coefficient: S,
     /// True when the model looked up a table outside its breakpoints.
     pub outside_data: bool,
+    /// Total fuel flow of all engines (kg/s).
+    pub fuel_flow: S,
+    /// The first [`REPORTED_ENGINES`] engines one by one; the slots past `engine_count` are
+    /// zero.
+    pub engines: [PerEngine<S>; REPORTED_ENGINES],
+    /// Number of engines the system has (0 for propulsion given as coefficients or forces).
+    pub engine_count: usize,
 }
 
 /// A propulsion system for an aircraft with `M` control inputs.
@@ -64,6 +99,11 @@ pub trait Propulsion<S: Scalar, const M: usize> {
     /// Forces, moments and coefficients, and the time derivatives `dx` of the engine states `x`
     /// (both of length [`Propulsion::STATES`]).
     fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], x: &[S], dx: &mut [S]) -> PropulsionOutput<S>;
+    /// The fuel tank when the last of the system's states is the fuel on board (kg); `None`
+    /// (the default) when the system has no fuel state.
+    fn fuel(&self) -> Option<FuelTank<S>> {
+        None
+    }
 }
 
 /// No propulsion (gliders, ballistic flight, tests).

@@ -1,7 +1,7 @@
 //! Propulsion from a compiled calculation ([`crate::calc::Program`]): engines loaded from a
 //! definition file, with their thrust, their states and their slipstream effects.
 
-use super::{EngineMount, Propulsion, PropulsionInput, PropulsionOutput};
+use super::{EngineMount, FuelTank, PerEngine, Propulsion, PropulsionInput, PropulsionOutput};
 use crate::aero::Coeffs6;
 use crate::calc::{ModelInput as I, Program, CONDITION_INPUTS, NONE};
 use crate::frames::datum_to_body_offset;
@@ -9,7 +9,7 @@ use crate::math::Vec3;
 use crate::Scalar;
 
 /// One engine of a [`ProgramPropulsion`]: where it is mounted, and which registers hold its
-/// thrust (N, along its axis) and shaft power (W).
+/// thrust (N, along its axis), shaft power (W), fuel flow (kg/s) and whether it runs (≠ 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProgramEngine<S> {
     /// Position, toe, tilt (its failure input is applied by the program itself).
@@ -18,6 +18,10 @@ pub struct ProgramEngine<S> {
     pub thrust: u16,
     /// Register of the shaft power (W), or [`NONE`].
     pub power: u16,
+    /// Register of the fuel flow (kg/s), or [`NONE`] (no fuel flow).
+    pub fuel_flow: u16,
+    /// Register that is 0 while the engine is failed or out of fuel, or [`NONE`] (always runs).
+    pub running: u16,
 }
 
 /// A propulsion system computed by a program over at most `R` registers, with `K` engine states.
@@ -30,7 +34,10 @@ pub struct ProgramEngine<S> {
 ///   `reference_point` (datum frame), for models that give body forces directly (DAVE-ML);
 /// - optionally coefficient increments (body axes, about the c.g., dimensioned like the
 ///   aerodynamic ones), for slipstream models such as the FDC Beaver's;
-/// - the thrust coefficient handed to the aerodynamics, and the `K` state derivatives.
+/// - the thrust coefficient handed to the aerodynamics, and the `K` state derivatives;
+/// - with a fuel tank ([`FuelTank`]), the last state is the fuel on board (kg), its derivative
+///   −Σ fuel flows (the program computes it), each engine's thrust, power and fuel flow zero
+///   while the fuel is not above zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProgramPropulsion<'a, S, const K: usize, const R: usize> {
     /// The calculation.
@@ -53,10 +60,15 @@ pub struct ProgramPropulsion<'a, S, const K: usize, const R: usize> {
     pub state_derivatives: [u16; K],
     /// Register of the first engine state (the states follow it).
     pub first_state: u16,
+    /// The fuel tank, when the last state is the fuel on board.
+    pub fuel: Option<FuelTank<S>>,
 }
 
 impl<S: Scalar, const K: usize, const R: usize, const M: usize> Propulsion<S, M> for ProgramPropulsion<'_, S, K, R> {
     const STATES: usize = K;
+    fn fuel(&self) -> Option<FuelTank<S>> {
+        self.fuel
+    }
     #[inline]
     fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], x: &[S], dx: &mut [S]) -> PropulsionOutput<S> {
         let a = &input.atmosphere;
@@ -96,14 +108,25 @@ impl<S: Scalar, const K: usize, const R: usize, const M: usize> Propulsion<S, M>
                 outside_data: outside,
                 ..Default::default()
             };
-            for e in self.engines {
+            out.engine_count = self.engines.len();
+            for (i, e) in self.engines.iter().enumerate() {
                 let t = g(e.thrust);
+                let (p, ff) = (g(e.power), g(e.fuel_flow));
+                if let Some(slot) = out.engines.get_mut(i) {
+                    *slot = PerEngine {
+                        thrust: t,
+                        power: p,
+                        fuel_flow: ff,
+                        running: e.running == NONE || g(e.running) != S::ZERO,
+                    };
+                }
+                out.fuel_flow += ff;
                 let f = e.mount.direction().scale(t);
                 let arm = datum_to_body_offset(e.mount.position, input.cg);
                 out.force += f;
                 out.moment += arm.cross(f);
                 out.thrust += t;
-                out.power += g(e.power);
+                out.power += p;
             }
             let f = Vec3::new(g(self.force[0]), g(self.force[1]), g(self.force[2]));
             let m = Vec3::new(g(self.moment[0]), g(self.moment[1]), g(self.moment[2]));

@@ -15,6 +15,11 @@
 //!   the body axis: (p, 0, 0). Pull-up and roll are instantaneous (quasi-steady) conditions:
 //!   gravity turns the flight path, so they stay steady only as long as the attitude allows.
 //!
+//! The fuel state of an aircraft that has one ([`crate::propulsion::FuelTank`]) is held, not
+//! trimmed: it has no steady value (ṁ_f = −Σ fuel flows ≠ 0 in powered flight). The trim puts
+//! it at [`TrimRequest::fuel`] (or the tank's initial fuel), computes the mass from it, and
+//! leaves its derivative, the fuel flow, out of the residuals.
+//!
 //! A coordinated turn has no lateral specific force at the c.g. (the ball centred); a turn can
 //! instead be flown at a given sideslip.
 //!
@@ -130,6 +135,9 @@ pub struct TrimRequest<S, const M: usize> {
     pub max_iterations: usize,
     /// Allow a trim outside the aircraft's data envelope (it is still flagged in the result).
     pub allow_outside_envelope: bool,
+    /// The fuel on board (kg) for an aircraft with a fuel state, held during the trim; `None`:
+    /// the tank's initial fuel. Must be `None` for an aircraft without one.
+    pub fuel: Option<S>,
 }
 
 impl<S: Scalar, const M: usize> TrimRequest<S, M> {
@@ -151,6 +159,7 @@ impl<S: Scalar, const M: usize> TrimRequest<S, M> {
             tolerance,
             max_iterations: 50,
             allow_outside_envelope: false,
+            fuel: None,
         }
     }
 }
@@ -354,9 +363,26 @@ where
             }
         }
 
+        // The fuel state (the last state), held.
+        let tank = Propulsion::<S, M>::fuel(&self.propulsion);
+        let fuel = match (tank, req.fuel) {
+            (Some(t), Some(f)) if !(f >= S::ZERO && f <= t.capacity) => {
+                return Err(TrimError::BadRequest(
+                    "the fuel on board must be between 0 and the tank's capacity",
+                ))
+            }
+            (Some(_), Some(f)) => f,
+            (Some(t), None) => t.initial,
+            (None, Some(_)) => {
+                return Err(TrimError::BadRequest(
+                    "the aircraft has no fuel state: do not give the fuel on board",
+                ))
+            }
+            (None, None) => S::ZERO,
+        };
         // Unknowns: α, [β], [φ, or ψ̇ when the bank angle is given], δe, δa, δr,
-        // power-or-γ, engine states.
-        let engines = N - RIGID_BODY_STATES;
+        // power-or-γ, engine states (not the fuel).
+        let engines = (N - RIGID_BODY_STATES).saturating_sub(usize::from(tank.is_some()));
         let mut n = 1;
         let beta = if matches!(req.kind, TrimKind::Turn { sideslip: Some(_), .. }) {
             None
@@ -491,7 +517,7 @@ where
             x[PHI] = phi;
             x[H] = req.altitude;
             for (k, xk) in x.iter_mut().skip(RIGID_BODY_STATES).enumerate() {
-                *xk = zk(layout.engines + k);
+                *xk = if k < engines { zk(layout.engines + k) } else { fuel };
             }
             Ok((x, u, gamma, turn_rate))
         };
@@ -505,7 +531,11 @@ where
                 r[k] = (e.aero_force.y + e.propulsion.force.y) / e.mass.mass;
                 k += 1;
             }
-            for (dst, src) in r.iter_mut().skip(k).zip(e.xdot.iter().skip(RIGID_BODY_STATES)) {
+            for (dst, src) in r
+                .iter_mut()
+                .skip(k)
+                .zip(e.xdot.iter().skip(RIGID_BODY_STATES).take(engines))
+            {
                 *dst = *src;
             }
             Ok(r)

@@ -283,6 +283,7 @@ const AERO: Program<'static, f32> = Program {
     pairs: &AERO_PAIRS,
     terms: &AERO_TERMS,
     uses: 0x1c0003f,
+    native: None,
 };
 
 static PROP_OPS: [Op; 26] = [
@@ -352,6 +353,7 @@ const PROP: Program<'static, f32> = Program {
     pairs: &PROP_PAIRS,
     terms: &PROP_TERMS,
     uses: 0x2001200,
+    native: None,
 };
 
 static ENGINES: [ProgramEngine<f32>; 0] = [
@@ -386,8 +388,9 @@ pub fn aircraft() -> Model {
             power: 65535,
             state_derivatives: [],
             first_state: 26,
+            fuel: None,
         },
-        mass: ProgramMass { program: Program::empty(0), outputs: [u16::MAX; 10], constant: Some(mass) },
+        mass: ProgramMass { program: Program::empty(0), outputs: [u16::MAX; 10], constant: Some(mass), first_state: 26 },
         controls: [
         ControlSpec {
             name: "elevator",

@@ -19,7 +19,9 @@
 //! library (polynomial, Table1 and table models, their sum, AeroVar, Monomial, Coeffs6), the
 //! propulsion library (engine sets of static, first-order and feed-through engines, the Beaver's
 //! powerplant), mass properties, the lagged Beaver's trim, linearization and modes (13 states),
-//! and the error texts (`Display`) of `ModelError`, `SignalError`, `BlockError` and `FrameError`.
+//! the Earth models and the rotating-Earth equations (`earth`, `earth::eom`, the NESC outputs),
+//! and the error texts (`Display`) of `ModelError`, `SignalError`, `BlockError`, `FrameError` and
+//! `EarthError`.
 //! Not covered: `TrimError`'s text, which formats floats (`{:.3e}`, `{:.5}`): core's float
 //! formatting (`core::num::flt2dec`) has panic paths of its own that no caller can remove.
 //!
@@ -167,6 +169,7 @@ fn aero_program() -> Program<'static, f32> {
         pairs: bb(&PAIRS[..]),
         terms: bb(&TERMS[..]),
         uses: bb(0xffff_ffff),
+        native: None,
     }
 }
 
@@ -183,6 +186,7 @@ fn prop_program() -> Program<'static, f32> {
         pairs: &[],
         terms: &[],
         uses: bb(0xffff_ffff),
+        native: None,
     }
 }
 
@@ -195,6 +199,8 @@ static ENGINES: [ProgramEngine<f32>; 1] = [ProgramEngine {
     },
     thrust: 45,
     power: 41,
+    fuel_flow: 44,
+    running: 42,
 }];
 
 /// The Beaver's state, controls and so on, opaque to the optimiser.
@@ -743,6 +749,11 @@ fn calc_programs() {
         power: bb(NONE),
         state_derivatives: bb([43]),
         first_state: bb(28),
+        // The one state is a fuel tank: the trim below holds it.
+        fuel: bb(Some(dasmat_core::propulsion::FuelTank {
+            capacity: 100.0,
+            initial: 50.0,
+        })),
     };
     let input = bb(AeroInput::<f32>::default());
     out(Aerodynamics::<f32, NU>::coefficients(&pa, &input, &bb([0.0; NU])));
@@ -785,6 +796,10 @@ fn calc_programs() {
         &x,
         bb(0.01),
     ));
+    // A trim with the fuel state held (at a given fuel, checked against the tank).
+    let mut req = dasmat_core::trim::TrimRequest::level(bb(40.0f32), bb(1000.0), 0.0, u);
+    req.fuel = bb(Some(60.0));
+    out(ac.trim(&bb(req)).is_ok());
 }
 
 fn aero_propulsion_mass_library() {
@@ -901,15 +916,16 @@ fn aero_propulsion_mass_library() {
     ));
     let mp = MassProperties::new(bb(2288.0f32), Vec3::ZERO, 5368.0, 6928.0, 11158.0, 0.0, 117.0, 0.0);
     if let Ok(mp) = mp {
-        out(ConstantMass(mp).properties(&[]).unwrap_or_default());
+        out(ConstantMass(mp).properties(&[], &[]).unwrap_or_default());
     }
     // A mass computed from the controls (here a program of nothing: no rigid body, an error).
     let pm = dasmat_core::mass::ProgramMass::<'static, f32, 64> {
         program: Program::empty(bb(24)),
         outputs: [bb(NONE); 10],
         constant: None,
+        first_state: bb(26),
     };
-    out(pm.properties(&[bb(1.0f32), 2.0]).is_ok());
+    out(pm.properties(&[bb(1.0f32), 2.0], &[bb(50.0f32)]).is_ok());
     out(dasmat_core::model::Envelope::<f32>::unlimited());
     out(bb(ControlRole::Flaps).name());
     out(dasmat_core::model::Evaluation::<f32, NX>::omega(&point().0));
@@ -935,6 +951,8 @@ fn error_texts(uart: &mut impl Write) {
     let _ = writeln!(uart, "{}", bb(SignalError::NotIncreasing(bb(2))));
     let _ = writeln!(uart, "{}", bb(BlockError::TooLong));
     let _ = writeln!(uart, "{}", bb(FrameError::Crc));
+    let _ = writeln!(uart, "{}", bb(dasmat_core::earth::EarthError::NonFiniteState(bb(3))));
+    let _ = writeln!(uart, "{}", bb(dasmat_core::earth::EarthError::OutsideAtmosphere));
 }
 
 /// Radio navigation and the approach coupler (APILOT2, APILOT3).
@@ -992,6 +1010,77 @@ fn navigation() {
     out(dasmat_core::fc::Vertical::from_code(bb(4)).map(|l| l.name()));
 }
 
+/// The Earth models and the rotating-Earth equations (`dasmat_core::earth`), in f32, with the
+/// NESC outputs and the error texts.
+fn earth_models() {
+    use dasmat_core::earth::eom::{
+        rates_wrt_inertial, FlightCondition, InertialState, Loads, RotatingEarthEom, StillAir, VehicleLoads, WindNed,
+        WindProfile, STATES,
+    };
+    use dasmat_core::earth::{
+        dcm_ecef_to_ned, ecef_to_geodetic, euler_wrt_ned, geodetic_to_ecef, gravitation_j2, gravitation_point,
+        normalized, quaternion_from_dcm, quaternion_rate, EarthError, EarthModel, Geodetic, Gravitation,
+    };
+    use dasmat_core::mass::MassProperties;
+    use dasmat_core::outputs::nesc::nesc_values;
+    struct Drag;
+    impl VehicleLoads<f32> for Drag {
+        fn loads(&self, c: &FlightCondition<f32>) -> Loads<f32> {
+            Loads::aerodynamic(
+                c.air_velocity * (-c.dynamic_pressure * 0.02),
+                c.rates_wrt_inertial * -0.01,
+            )
+        }
+    }
+    let g = bb(Geodetic {
+        latitude: 0.6f32,
+        longitude: -1.2,
+        height: 3000.0,
+    });
+    let grav = bb(Gravitation::from_name(bb("j2")).unwrap_or_default());
+    out(grav.name());
+    let earth = bb(EarthModel::from_name(bb("wgs84"), grav).unwrap_or(EarthModel::WGS84));
+    out((earth.name(), earth.is_flat(), earth.rotation_rate::<f32>()));
+    let r = geodetic_to_ecef(&g);
+    out(ecef_to_geodetic(&r));
+    out((gravitation_j2(&r), gravitation_point(&r), earth.gravitation_at(&r)));
+    out((earth.to_ecef(&g), earth.to_geodetic(&r)));
+    let c_ne = dcm_ecef_to_ned(g.latitude, g.longitude);
+    let e = bb(EulerAngles::new(0.3f32, 0.1, -0.2));
+    let c_be = e.dcm_earth_to_body().mul_mat(&c_ne);
+    let q = quaternion_from_dcm(&c_be);
+    out((
+        normalized(&q),
+        quaternion_rate(&q, bb(Vec3::new(0.1, 0.2, 0.3)), 1.0),
+        euler_wrt_ned(&c_be, &c_ne),
+    ));
+    out(rates_wrt_inertial(&earth, &c_be, Vec3::ZERO));
+    out((
+        earth.radii_of_curvature(g.latitude),
+        earth.transport_rate(&g, Vec3::new(100.0, 50.0, 0.0)),
+    ));
+    let wind = bb(WindProfile::steady(Vec3::new(0.0f32, 5.0, 0.0)));
+    out(wind.wind_ned(0.0, &g));
+    out(WindNed::<f32>::wind_ned(&StillAir, 0.0, &g));
+    let mass = MassProperties::new(bb(10.0f32), Vec3::ZERO, 1.0, 2.0, 2.5, 0.0, 0.1, 0.0);
+    if let (Ok(mass), Ok(s)) = (
+        mass,
+        InertialState::from_geodetic(&earth, &g, bb(Vec3::new(100.0, 0.0, 0.0)), &e, Vec3::ZERO),
+    ) {
+        let eom = RotatingEarthEom { earth, mass };
+        let isa = Isa1976::new();
+        let x: [f32; STATES] = s.to_array();
+        out(InertialState::from_array(&x));
+        if let Ok(ev) = eom.evaluate(0.0, &x, &isa, &wind, &Drag) {
+            out((ev.local_gravity(), ev.altitude_rate()));
+            out(nesc_values(&ev));
+        }
+        let mut f = |t: f32, x: &[f32; STATES]| eom.derivatives(t, x, &isa, &wind, &Drag);
+        out(rk4_step(&mut f, 0.0, &x, bb(0.01)));
+    }
+    out(bb(EarthError::ZeroQuaternion));
+}
+
 #[entry]
 fn main() -> ! {
     let mut uart = uart::Uart::uart0();
@@ -1005,6 +1094,7 @@ fn main() -> ! {
     navigation();
     calc_programs();
     aero_propulsion_mass_library();
+    earth_models();
     error_texts(&mut uart);
     // A few results as integers (core's float formatting carries panic paths): the f32 cruise
     // trim's elevator and iterations, and the frames the flight-computer session answered.

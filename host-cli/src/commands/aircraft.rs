@@ -169,6 +169,17 @@ fn summary(d: &Definition, load_ms: f64) {
     .collect();
     names.extend(d.states.iter().map(|s| format!("{} [{}]", s.name, s.unit)));
     println!("  states ({}): {}", names.len(), names.join(", "));
+    if let Some(f) = &d.fuel {
+        let burners = d
+            .engines
+            .iter()
+            .filter(|e| e.fuel_flow != dasmat_core::calc::NONE)
+            .count();
+        println!(
+            "  fuel: state `{}`, capacity {} kg, initial {} kg, burnt by {burners} engine(s); held by trims",
+            f.name, f.capacity, f.initial
+        );
+    }
     println!("  controls ({}):", d.controls.len());
     for c in &d.controls {
         println!(
@@ -372,10 +383,12 @@ pub fn run(a: &Args) -> Result<(), String> {
                 (0, true) => eval_as::<f32, 0, 12>(&def, &x, &u, *rk4_step, hex32),
                 (1, true) => eval_as::<f32, 1, 13>(&def, &x, &u, *rk4_step, hex32),
                 (2, true) => eval_as::<f32, 2, 14>(&def, &x, &u, *rk4_step, hex32),
+                (3, true) => eval_as::<f32, 3, 15>(&def, &x, &u, *rk4_step, hex32),
                 (0, false) => eval_as::<f64, 0, 12>(&def, &x, &u, *rk4_step, hex64),
                 (1, false) => eval_as::<f64, 1, 13>(&def, &x, &u, *rk4_step, hex64),
                 (2, false) => eval_as::<f64, 2, 14>(&def, &x, &u, *rk4_step, hex64),
-                (n, _) => Err(format!("{n} engine states; 0, 1 or 2 are supported")),
+                (3, false) => eval_as::<f64, 3, 15>(&def, &x, &u, *rk4_step, hex64),
+                (n, _) => Err(format!("{n} engine and fuel states; 0 to 3 are supported")),
             }
         }
         Cmd::Export { file, toml } => {

@@ -1,8 +1,11 @@
-//! `dasmat bench`: figures for the speed of the core, measured on one core.
+//! `dasmat bench`: figures for the speed of the core, measured on one thread unless a figure
+//! says otherwise (the link: two threads; the batch: one thread and every CPU).
 //!
 //! Each figure is the best of several timed repetitions (the least disturbed by the machine's
-//! other work), of a loop long enough (≥ 0.2 s) for the clock to be exact.
+//! other work), of a loop long enough (≥ 0.05 s) for the clock to be exact, printed with the
+//! median and the range of the repetitions ([`Spread`]).
 
+use super::bench_spread::{Spread, Value};
 use dasmat_core::aircraft::beaver::{beaver, cruise_request, fdc_cruise_trim, Beaver, NU, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
@@ -16,9 +19,13 @@ pub struct Args {
     /// Print the figures as JSON (one object) instead of a table.
     #[arg(long)]
     json: bool,
-    /// Seconds to spend on each figure (more: steadier figures).
-    #[arg(long, default_value_t = 1.0)]
+    /// Seconds to spend on each figure (more: steadier figures), more than 0 and at most 600.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     seconds: f64,
+    /// Only these groups of figures, comma-separated: model (derivatives, RK4, trim,
+    /// linearization), script, sim, fit, link, batch, files (aircraft from files).
+    #[arg(long, value_name = "GROUPS", value_delimiter = ',')]
+    only: Vec<String>,
     /// Also measure the example firmware under qemu-system-arm: the folder with its release
     /// ELF files (`flight_computer`, `step_check`), normally
     /// firmware-example/target/thumbv7em-none-eabihf/release.
@@ -31,16 +38,27 @@ struct Figure {
     key: &'static str,
     label: &'static str,
     value: f64,
+    /// The repetitions' spread, when repeated.
+    spread: Option<Spread>,
     unit: &'static str,
     target: Option<Target>,
 }
 
-/// A figure: machine key, label, value, unit, target.
-fn fig(key: &'static str, label: &'static str, value: f64, unit: &'static str, target: Option<Target>) -> Figure {
+/// A figure: machine key, label, value (a number, or a [`Spread`] whose best is the value),
+/// unit, target.
+fn fig(
+    key: &'static str,
+    label: &'static str,
+    value: impl Into<Value>,
+    unit: &'static str,
+    target: Option<Target>,
+) -> Figure {
+    let v = value.into();
     Figure {
         key,
         label,
-        value,
+        value: v.value,
+        spread: v.spread,
         unit,
         target,
     }
@@ -55,9 +73,9 @@ enum Target {
     AtMost(f64),
 }
 
-/// Runs `work(n)` (which does n operations) for about `seconds`, in repetitions, and returns
-/// the best rate in operations per second.
-fn rate(seconds: f64, mut work: impl FnMut(u64)) -> f64 {
+/// Runs `work(n)` (which does n operations) for about `seconds`, in repetitions (at least
+/// three), and returns their rates in operations per second.
+fn rate(seconds: f64, mut work: impl FnMut(u64)) -> Spread {
     // Calibrate the batch size to about 0.05 s.
     let mut n = 1000u64;
     loop {
@@ -70,28 +88,42 @@ fn rate(seconds: f64, mut work: impl FnMut(u64)) -> f64 {
         n *= 2;
     }
     let deadline = Instant::now() + Duration::from_secs_f64(seconds.max(0.1));
-    let mut best = 0.0f64;
-    while Instant::now() < deadline || best == 0.0 {
+    let mut rates = vec![];
+    while Instant::now() < deadline || rates.len() < 3 {
         let t = Instant::now();
         work(n);
-        best = best.max(n as f64 / t.elapsed().as_secs_f64());
+        rates.push(n as f64 / t.elapsed().as_secs_f64());
     }
-    best
+    repeated(&rates)
 }
 
-fn derivative_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
+/// The spread of repeated rates (never empty: the loops above measure at least once).
+fn repeated(rates: &[f64]) -> Spread {
+    Spread::of_rates(rates).unwrap_or(Spread {
+        best: f64::NAN,
+        median: f64::NAN,
+        worst: f64::NAN,
+        n: 0,
+    })
+}
+
+fn derivative_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> Spread {
     let (x, u) = fdc_cruise_trim::<S>();
     eval_rate(x, seconds, |x| ac.derivatives(x, &u, &WindInput::CALM))
 }
 
-fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> f64 {
+fn rk4_rate<S: Scalar>(ac: &Beaver<S>, seconds: f64) -> Spread {
     let (x0, u) = fdc_cruise_trim::<S>();
     step_rate(x0, seconds, |_t, x: &[S; NX]| ac.derivatives(x, &u, &WindInput::CALM))
 }
 
 /// Derivative evaluations per second of any model `f` about the point `x` (its pitch rate
 /// varied so nothing is hoisted out of the loop).
-fn eval_rate<S: Scalar, const N: usize, E>(x: [S; N], seconds: f64, f: impl Fn(&[S; N]) -> Result<[S; N], E>) -> f64 {
+fn eval_rate<S: Scalar, const N: usize, E>(
+    x: [S; N],
+    seconds: f64,
+    f: impl Fn(&[S; N]) -> Result<[S; N], E>,
+) -> Spread {
     rate(seconds, |n| {
         let mut acc = S::ZERO;
         for i in 0..n {
@@ -107,11 +139,11 @@ fn eval_rate<S: Scalar, const N: usize, E>(x: [S; N], seconds: f64, f: impl Fn(&
 
 /// RK4 steps (0.01 s) per second of any model `f` from `x0` (restarted every 100 s of flight
 /// so the state stays in the envelope).
-fn step_rate<S: Scalar, const N: usize>(
+fn step_rate<S: Scalar, const N: usize, E>(
     x0: [S; N],
     seconds: f64,
-    mut f: impl FnMut(S, &[S; N]) -> Result<[S; N], dasmat_core::model::ModelError>,
-) -> f64 {
+    mut f: impl FnMut(S, &[S; N]) -> Result<[S; N], E>,
+) -> Spread {
     let h = S::c(0.01);
     rate(seconds, |n| {
         let mut x = black_box(x0);
@@ -142,6 +174,9 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
     let mut u = [0.0; MAX_CONTROLS];
     u[..NU].copy_from_slice(&u6);
     let beaver_rate = eval_rate(x, seconds, |x| bf.derivatives(x, &u, &WindInput::CALM));
+    // The same file with the core's interpreter instead of the machine code made at load.
+    let interpreted = crate::definition::jit::interpreted(&bf);
+    let interpreted_rate = eval_rate(x, seconds, |x| interpreted.derivatives(x, &u, &WindInput::CALM));
     let (_, f16) = build::load(&dir.join("f16.toml"))?;
     let AnyAircraft::Data0(f16) = f16 else {
         return Err("aircraft/f16.toml: expected no engine states".into());
@@ -155,15 +190,18 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
     let t = f16.trim(&req).map_err(|e| format!("F-16 trim: {e}"))?;
     let f16_rate = eval_rate(t.x, seconds, |x| f16.derivatives(x, &t.u, &WindInput::CALM));
     let f16_rk4 = step_rate(t.x, seconds, |_, x| f16.derivatives(x, &t.u, &WindInput::CALM));
+    let f16_wgs84_rk4 =
+        crate::nesc::aircraft_loads::rotating_rk4_rate(&f16, &t.x, &t.u, seconds, |x0, f| step_rate(x0, seconds, f))?;
     // Loading: read, parse (TOML and three DAVE-ML files), check, compile; best of several.
     let path = dir.join("f16.toml");
-    let mut load_ms = f64::INFINITY;
+    let mut loads = vec![];
     let deadline = Instant::now() + Duration::from_secs_f64(seconds.min(2.0));
-    while Instant::now() < deadline || load_ms.is_infinite() {
+    while Instant::now() < deadline || loads.len() < 3 {
         let t0 = Instant::now();
         black_box(native::load(&path).map_err(|p| p.to_string())?);
-        load_ms = load_ms.min(t0.elapsed().as_secs_f64() * 1e3);
+        loads.push(1.0 / t0.elapsed().as_secs_f64());
     }
+    let load_ms = repeated(&loads).per(1e3);
     Ok(vec![
         fig(
             "beaver_file_derivatives_per_s_f64",
@@ -173,6 +211,13 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
             Some(Target::AtLeast(0.8 * rust_beaver_rate)),
         ),
         fig(
+            "beaver_file_interpreted_derivatives_per_s_f64",
+            "Beaver from its file, interpreted (as DASMAT_JIT=0, and on board)",
+            interpreted_rate,
+            "1/s",
+            None,
+        ),
+        fig(
             "f16_derivatives_per_s_f64",
             "F-16 from DAVE-ML (aircraft/f16.toml), f64",
             f16_rate,
@@ -180,6 +225,13 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
             Some(Target::AtLeast(2e6)),
         ),
         fig("f16_rk4_steps_per_s_f64", "F-16 RK4 steps, f64", f16_rk4, "1/s", None),
+        fig(
+            "f16_wgs84_rk4_steps_per_s_f64",
+            "F-16 RK4 steps on the WGS-84 rotating Earth (J2, quaternion), f64",
+            f16_wgs84_rk4,
+            "1/s",
+            Some(Target::AtLeast(f16_rk4.best / 1.3)),
+        ),
         fig(
             "f16_load_check_ms",
             "Load and check aircraft/f16.toml (+ 3 DAVE-ML)",
@@ -196,33 +248,39 @@ pub fn cruise_trim(ac: &Beaver<f64>) -> Result<dasmat_core::trim::TrimResult<f64
 }
 
 /// Microseconds per trim of the cruise condition (from the default initial guess).
-fn trim_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
+fn trim_us(ac: &Beaver<f64>, seconds: f64) -> Spread {
     let req = cruise_request();
-    1e6 / rate(seconds, |n| {
+    rate(seconds, |n| {
         for _ in 0..n {
             black_box(ac.trim(black_box(&req)).ok());
         }
     })
+    .per(1e6)
 }
 
 /// Microseconds per linearization (A 12×12, B 12×6 and the 12×6 wind-input matrix) about the
 /// cruise trim.
-fn linearize_us(ac: &Beaver<f64>, seconds: f64) -> f64 {
+fn linearize_us(ac: &Beaver<f64>, seconds: f64) -> Spread {
     let (x, u) = fdc_cruise_trim::<f64>();
-    1e6 / rate(seconds, |n| {
+    rate(seconds, |n| {
         for _ in 0..n {
             black_box(ac.linearize(black_box(&x), &u, []).ok());
         }
     })
+    .per(1e6)
 }
 
 /// Steps per second of a Beaver open-loop run made by a Rhai script (RK4, 0.01 s, block inputs
 /// on three controls, recording once a second), with or without a per-step script closure as
-/// the controller. The script's set-up (trim) is timed separately and subtracted.
-fn script_steps_per_s(seconds: f64, closure: bool) -> Result<f64, String> {
+/// the controller. Each repetition is one whole `dasmat run` of a script that flies its 100 s
+/// run (10,000 steps: the aircraft stays in its envelope) as many times as fill about 0.2 s,
+/// timed from start to end with nothing subtracted: the script's own set-up (engine, trim,
+/// each run's set-up) counts, so the figure cannot exceed the core's RK4 rate, whose work is a
+/// part of it.
+fn script_steps_per_s(seconds: f64, closure: bool) -> Result<Spread, String> {
     let dir = std::env::temp_dir().join(format!("dasmat-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let run = |t_end: f64| -> Result<f64, String> {
+    let run = |runs: u64| -> Result<f64, String> {
         let ctl = if closure {
             "let th0 = trim.get(\"theta\");\nsim.controller(0.01, |t, y| #{ deltae: 0.5 * (y.theta - th0) });"
         } else {
@@ -231,7 +289,8 @@ fn script_steps_per_s(seconds: f64, closure: bool) -> Result<f64, String> {
         let src = format!(
             "let ac = aircraft(\"beaver\");\nlet trim = ac.trim(#{{ tas: 45.0, altitude: 1828.8 }});\nlet sim = simulation(ac, trim);\n\
              sim.input(\"deltae\", block(1.0, 2.0, deg(3.0)));\nsim.input(\"deltaa\", block(1.0, 2.0, deg(3.0)));\n\
-             sim.input(\"deltar\", block(1.0, 2.0, deg(3.0)));\n{ctl}\nsim.integrator(\"rk4\", 0.01);\nsim.record([\"V\", \"H\"], 1.0);\nlet r = sim.run({t_end:.1});\n"
+             sim.input(\"deltar\", block(1.0, 2.0, deg(3.0)));\n{ctl}\nsim.integrator(\"rk4\", 0.01);\nsim.record([\"V\", \"H\"], 1.0);\n\
+             for i in 0..{runs} {{ let r = sim.run(100.0); }}\n"
         );
         let path = dir.join("bench.rhai");
         std::fs::write(&path, src).map_err(|e| e.to_string())?;
@@ -251,27 +310,20 @@ fn script_steps_per_s(seconds: f64, closure: bool) -> Result<f64, String> {
         crate::script::run(&path, ctx, &[])?;
         Ok(t.elapsed().as_secs_f64())
     };
-    // Runs of 100 s (10,000 steps: the aircraft stays in its envelope), repeated for the time
-    // given; the set-up time of a zero-length run is subtracted from each.
-    let setup = (0..3)
-        .map(|_| run(0.0))
-        .collect::<Result<Vec<_>, _>>()?
-        .into_iter()
-        .fold(f64::INFINITY, f64::min);
+    let runs = ((0.2 / run(1)?).ceil() as u64).clamp(1, 1000);
     let deadline = Instant::now() + Duration::from_secs_f64(seconds);
-    let mut best = 0.0f64;
-    while Instant::now() < deadline || best == 0.0 {
-        let total = run(100.0)?;
-        best = best.max(10_000.0 / (total - setup).max(1e-9));
+    let mut rates = vec![];
+    while Instant::now() < deadline || rates.len() < 3 {
+        rates.push(runs as f64 * 10_000.0 / run(runs)?);
     }
     let _ = std::fs::remove_dir_all(&dir);
-    Ok(best)
+    Ok(repeated(&rates))
 }
 
 /// Steps per second of the native simulation loop (Beaver cruise, RK4 0.01 s, 30 s runs,
 /// recording once a second), with or without moderate Dryden turbulence following the
 /// airspeed.
-fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<f64, String> {
+fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<Spread, String> {
     // 30 s runs: unflown, the Beaver's lightly damped phugoid grows in moderate turbulence.
     use crate::sim::{simulate, Column, SimSpec, TurbulenceSpec};
     use dasmat_core::turbulence::{AirspeedMode, Intensity, Severity};
@@ -294,65 +346,13 @@ fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<f64, String> {
         });
     }
     let deadline = Instant::now() + Duration::from_secs_f64(seconds);
-    let mut best = 0.0f64;
-    while Instant::now() < deadline || best == 0.0 {
+    let mut rates = vec![];
+    while Instant::now() < deadline || rates.len() < 3 {
         let t0 = Instant::now();
         black_box(simulate(&ac, black_box(&spec), None, &|_| {})?);
-        best = best.max(3_000.0 / t0.elapsed().as_secs_f64());
+        rates.push(3_000.0 / t0.elapsed().as_secs_f64());
     }
-    Ok(best)
-}
-
-/// Lockstep round trips per second over UDP loopback with the stand-in flight computer (in a
-/// thread of this process), one sensor/actuator exchange every simulation step.
-fn hil_round_trips_per_s(seconds: f64) -> Result<(f64, f64), String> {
-    use crate::hil::transport::Udp;
-    use crate::hil::{LinkController, LinkOptions, RestartPolicy, TimeoutPolicy};
-    use crate::sim::{simulate, SimSpec};
-    let sock = std::net::UdpSocket::bind("127.0.0.1:0").map_err(|e| e.to_string())?;
-    let addr = sock.local_addr().map_err(|e| e.to_string())?.to_string();
-    let args = crate::commands::fc_sil::Args {
-        bind: addr.clone(),
-        period: 0.01,
-        drop_every: 0,
-        corrupt_every: 0,
-        restart_after: 0,
-        delay_every: 0,
-        delay_ms: 0.0,
-        announce: false,
-        serial_pty: false,
-        tcp: false,
-    };
-    let server = std::thread::spawn(move || crate::commands::fc_sil::serve(&sock, &args));
-    let ac = beaver::<f64>();
-    let t = cruise_trim(&ac)?;
-    let udp = Udp::new("127.0.0.1:0", &addr)?;
-    let opt = LinkOptions {
-        on_timeout: TimeoutPolicy::Abort,
-        on_restart: RestartPolicy::Stop,
-        ..LinkOptions::lockstep(0.01)
-    };
-    let mut lc = LinkController::new(udp, opt, t.u.to_vec(), t.x[7], vec![], None);
-    lc.connect(Duration::from_secs(5))?;
-    let mut spec = SimSpec::new(t.x.to_vec(), t.u.to_vec());
-    spec.t_end = 20.0;
-    let deadline = Instant::now() + Duration::from_secs_f64(seconds);
-    let (mut best, mut p50) = (0.0f64, f64::NAN);
-    while Instant::now() < deadline || best == 0.0 {
-        lc.stats = crate::hil::LinkStats::default();
-        let t0 = Instant::now();
-        simulate(&ac, &spec, Some(&mut lc), &|_| {})?;
-        let rate = 2000.0 / t0.elapsed().as_secs_f64();
-        if rate > best {
-            best = rate;
-            p50 = lc.stats.latency(0.5);
-        }
-    }
-    lc.shutdown()?;
-    server
-        .join()
-        .map_err(|_| "the stand-in flight computer thread failed".to_string())??;
-    Ok((best, p50))
+    Ok(repeated(&rates))
 }
 
 /// The firmware's figures under QEMU (see [`super::bench_firmware`]).
@@ -448,125 +448,353 @@ fn firmware_figures(dir: &std::path::Path) -> Result<Vec<Figure>, String> {
     ])
 }
 
+/// The groups of figures `--only` picks from.
+const GROUPS: [&str; 8] = ["model", "script", "sim", "fit", "link", "batch", "files", "nesc"];
+
 /// Runs the benchmark and prints its figures.
 pub fn run(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
-        return Err(format!("--seconds must be between 0 and 600, got {}", a.seconds));
+        return Err(format!(
+            "--seconds {}: give the time to spend on each figure, more than 0 and at most 600 seconds, e.g. --seconds 1",
+            a.seconds
+        ));
     }
+    for g in &a.only {
+        if !GROUPS.contains(&g.as_str()) {
+            return Err(format!(
+                "--only {g}: no such group of figures{}; the groups are {}",
+                crate::aircraft::suggest(g, &GROUPS),
+                GROUPS.join(", ")
+            ));
+        }
+    }
+    let want = |g: &str| a.only.is_empty() || a.only.iter().any(|x| x == g);
     let s = a.seconds;
     let (b64, b32) = (beaver::<f64>(), beaver::<f32>());
+    let mut figures = vec![];
+    // The core's rates: the model group's, or measured anyway for the ratios that need them.
     let rust_beaver = derivative_rate(&b64, s);
-    let mut figures = vec![
-        fig(
-            "derivatives_per_s_f64",
-            "Beaver derivative evaluations, f64",
-            rust_beaver,
-            "1/s",
-            Some(Target::AtLeast(2e6)),
-        ),
-        fig(
-            "derivatives_per_s_f32",
-            "Beaver derivative evaluations, f32",
-            derivative_rate(&b32, s),
-            "1/s",
-            None,
-        ),
-        fig(
-            "rk4_steps_per_s_f64",
-            "Beaver RK4 steps, f64",
-            rk4_rate(&b64, s),
-            "1/s",
-            Some(Target::AtLeast(5e5)),
-        ),
-        fig(
-            "rk4_steps_per_s_f32",
-            "Beaver RK4 steps, f32",
-            rk4_rate(&b32, s),
-            "1/s",
-            None,
-        ),
-        fig(
+    let rk4_64 = if want("model") || want("script") {
+        rk4_rate(&b64, s)
+    } else {
+        repeated(&[])
+    };
+    if want("model") {
+        figures.extend([
+            fig(
+                "derivatives_per_s_f64",
+                "Beaver derivative evaluations, f64",
+                rust_beaver,
+                "1/s",
+                Some(Target::AtLeast(2e6)),
+            ),
+            fig(
+                "derivatives_per_s_f32",
+                "Beaver derivative evaluations, f32",
+                derivative_rate(&b32, s),
+                "1/s",
+                None,
+            ),
+            fig(
+                "rk4_steps_per_s_f64",
+                "Beaver RK4 steps, f64",
+                rk4_64,
+                "1/s",
+                Some(Target::AtLeast(5e5)),
+            ),
+            fig(
+                "rk4_steps_per_s_f32",
+                "Beaver RK4 steps, f32",
+                rk4_rate(&b32, s),
+                "1/s",
+                None,
+            ),
+        ]);
+    }
+    if want("script") {
+        let open = script_steps_per_s(s, false)?;
+        figures.push(fig(
             "script_open_loop_steps_per_s",
-            "Script open-loop run (native signals), RK4",
-            script_steps_per_s(s, false)?,
+            "Script open-loop runs (native signals), RK4, whole script",
+            open,
             "1/s",
             None,
-        ),
-        fig(
+        ));
+        figures.push(fig(
             "script_closure_steps_per_s",
-            "Script run, closure controller every step",
+            "Script runs, closure controller every step",
             script_steps_per_s(s, true)?,
             "1/s",
             None,
-        ),
+        ));
+        figures.push(fig(
+            "script_vs_core_rk4",
+            "Script open-loop steps / core RK4 steps (medians)",
+            open.median / rk4_64.median,
+            "-",
+            Some(Target::AtLeast(0.8)),
+        ));
+    }
+    if want("model") {
+        figures.extend([
+            fig(
+                "trim_us_f64",
+                "Beaver cruise trim, f64",
+                trim_us(&b64, s),
+                "us",
+                Some(Target::AtMost(100.0)),
+            ),
+            fig(
+                "linearize_us_f64",
+                "Beaver linearization 12x6 (+ wind), f64",
+                linearize_us(&b64, s),
+                "us",
+                Some(Target::AtMost(100.0)),
+            ),
+            fig(
+                "beaver_model_bytes_f64",
+                "Beaver model size, f64",
+                std::mem::size_of::<Beaver<f64>>() as f64,
+                "bytes",
+                None,
+            ),
+            fig(
+                "beaver_model_bytes_f32",
+                "Beaver model size, f32",
+                std::mem::size_of::<Beaver<f32>>() as f64,
+                "bytes",
+                None,
+            ),
+        ]);
+    }
+    if want("sim") {
+        let (calm, turb) = (sim_steps_per_s(s, false)?, sim_steps_per_s(s, true)?);
+        figures.push(fig("sim_steps_per_s", "Simulation loop, calm air", calm, "1/s", None));
+        figures.push(fig(
+            "sim_turbulence_steps_per_s",
+            "Simulation loop, moderate Dryden turbulence",
+            turb,
+            "1/s",
+            None,
+        ));
+        figures.push(fig(
+            "turbulence_extra_cost",
+            "Extra cost of turbulence per step (medians)",
+            calm.median / turb.median - 1.0,
+            "-",
+            Some(Target::AtMost(0.25)),
+        ));
+    }
+    if want("fit") {
+        figures.push(fig(
+            "fit_equation_error_s",
+            "Stepwise regression, 1e5 samples x 30 candidates",
+            super::bench_fit::equation_error_seconds()?,
+            "s",
+            Some(Target::AtMost(0.5)),
+        ));
+        figures.push(fig(
+            "fit_output_error_s",
+            "Output error, longitudinal Beaver, 8 parameters, 60 s at 50 Hz, one core",
+            super::bench_fit::output_error_seconds()?,
+            "s",
+            Some(Target::AtMost(5.0)),
+        ));
+        figures.push(fig(
+            "fit_filter_error_s",
+            "Filter error, the same case in light turbulence (process and measurement noise estimated), one core",
+            super::bench_fit::filter_error_seconds()?,
+            "s",
+            None,
+        ));
+    }
+    if want("link") {
+        figures.extend(link_figures(s)?);
+    }
+    if want("batch") {
+        let b = super::bench_batch::measure(s)?;
+        figures.push(fig(
+            "batch_runs_per_s_1_thread",
+            "Monte Carlo batch (monte_carlo.rhai, 60 s runs), 1 thread",
+            b.one,
+            "1/s",
+            None,
+        ));
+        figures.push(fig(
+            "batch_runs_per_s_all_cpus",
+            "  the same on every CPU (threads: batch_threads)",
+            b.all,
+            "1/s",
+            None,
+        ));
+        figures.push(fig("batch_threads", "  threads", b.threads as f64, "-", None));
+        figures.push(fig(
+            "batch_parallel_efficiency",
+            "  parallel efficiency, rate / (threads x 1-thread rate), medians",
+            b.all.median / (b.threads as f64 * b.one.median),
+            "-",
+            None,
+        ));
+    }
+    if want("files") {
+        figures.extend(file_aircraft_figures(s, rust_beaver.best)?);
+    }
+    if want("nesc") {
+        figures.extend(nesc_figures()?);
+    }
+    if let Some(dir) = &a.firmware {
+        figures.extend(firmware_figures(dir)?);
+    }
+    if a.json {
+        let mut obj = serde_json::Map::new();
+        for f in &figures {
+            obj.insert(f.key.into(), serde_json::json!(f.value));
+            if let Some(sp) = f.spread {
+                let (lo, hi) = sp.min_max();
+                obj.insert(
+                    format!("{}_spread", f.key),
+                    serde_json::json!({ "median": sp.median, "min": lo, "max": hi, "repetitions": sp.n }),
+                );
+            }
+        }
+        obj.insert("threads".into(), serde_json::json!(1));
+        obj.insert("link_threads".into(), serde_json::json!(2));
+        println!("{}", serde_json::Value::Object(obj));
+        return Ok(());
+    }
+    println!(
+        "dasmat bench — one thread per figure unless it says (link: 2 threads, simulator and flight computer; batch: 1 thread and every CPU); \
+         the best of repeated runs over {s} s per figure, with the median and range of the repetitions; operating point: Beaver 45 m/s, 1828.8 m\n"
+    );
+    let digits = |v: f64| {
+        if v.abs() < 10.0 {
+            3
+        } else if v.abs() < 1000.0 {
+            2
+        } else {
+            0
+        }
+    };
+    for f in &figures {
+        let verdict = |ok: bool| if ok { "met" } else { "NOT met" };
+        let target = match f.target {
+            Some(Target::AtLeast(t)) => format!("(target >= {t}: {})", verdict(f.value >= t)),
+            Some(Target::AtMost(t)) => format!("(target <= {t}: {})", verdict(f.value <= t)),
+            None => String::new(),
+        };
+        let spread = match f.spread {
+            Some(sp) => {
+                let (lo, hi) = sp.min_max();
+                format!(
+                    "median {:.*}, min {:.*}, max {:.*} of {}",
+                    digits(sp.median),
+                    sp.median,
+                    digits(lo),
+                    lo,
+                    digits(hi),
+                    hi,
+                    sp.n
+                )
+            }
+            None => String::new(),
+        };
+        println!(
+            "  {:<50} {:>14.*} {:<6} {:<46} {}",
+            f.label,
+            digits(f.value),
+            f.value,
+            f.unit,
+            spread,
+            target
+        );
+    }
+    Ok(())
+}
+
+/// The NESC check-case suite (in the repository: scripts/nesc, tests/data/nesc), flown once:
+/// its wall time and RK4 steps per second (outputs included); nothing when the folders are
+/// absent (an installed binary without the repository).
+fn nesc_figures() -> Result<Vec<Figure>, String> {
+    let repo = crate::aircraft::builtin_dir().join("..");
+    let (cases, data) = (repo.join("scripts/nesc"), repo.join("tests/data/nesc"));
+    if !(cases.is_dir() && data.is_dir()) {
+        return Ok(vec![]);
+    }
+    let (n, steps, wall) = super::nesc::fly_suite(&cases, &data)?;
+    Ok(vec![
         fig(
-            "trim_us_f64",
-            "Beaver cruise trim, f64",
-            trim_us(&b64, s),
-            "us",
-            Some(Target::AtMost(100.0)),
-        ),
-        fig(
-            "linearize_us_f64",
-            "Beaver linearization 12x6 (+ wind), f64",
-            linearize_us(&b64, s),
-            "us",
-            Some(Target::AtMost(100.0)),
-        ),
-        fig(
-            "beaver_model_bytes_f64",
-            "Beaver model size, f64",
-            std::mem::size_of::<Beaver<f64>>() as f64,
-            "bytes",
+            "nesc_suite_wall_s",
+            if n == 18 {
+                "NESC check cases 1-13.4, 15, 16 (18 cases), wall time"
+            } else {
+                "NESC check cases (scripts/nesc), wall time"
+            },
+            wall,
+            "s",
             None,
         ),
         fig(
-            "beaver_model_bytes_f32",
-            "Beaver model size, f32",
-            std::mem::size_of::<Beaver<f32>>() as f64,
-            "bytes",
+            "nesc_suite_rk4_steps_per_s",
+            "NESC check cases, RK4 steps (outputs included)",
+            steps as f64 / wall,
+            "1/s",
             None,
         ),
-    ];
-    let (calm, turb) = (sim_steps_per_s(s, false)?, sim_steps_per_s(s, true)?);
-    figures.push(fig("sim_steps_per_s", "Simulation loop, calm air", calm, "1/s", None));
-    figures.push(fig(
-        "fit_equation_error_s",
-        "Stepwise regression, 1e5 samples x 30 candidates",
-        super::bench_fit::equation_error_seconds()?,
-        "s",
-        Some(Target::AtMost(0.5)),
-    ));
-    figures.push(fig(
-        "fit_output_error_s",
-        "Output error, longitudinal Beaver, 8 parameters, 60 s at 50 Hz, one core",
-        super::bench_fit::output_error_seconds()?,
-        "s",
-        Some(Target::AtMost(5.0)),
-    ));
-    figures.push(fig(
-        "sim_turbulence_steps_per_s",
-        "Simulation loop, moderate Dryden turbulence",
-        turb,
-        "1/s",
-        None,
-    ));
-    figures.push(fig(
-        "turbulence_extra_cost",
-        "Extra cost of turbulence per step",
-        calm / turb - 1.0,
-        "-",
-        Some(Target::AtMost(0.25)),
-    ));
-    let (rt, p50) = hil_round_trips_per_s(s)?;
-    figures.push(fig(
-        "hil_udp_round_trips_per_s",
-        "Lockstep round trips/s, UDP loopback, stand-in FC",
-        rt,
-        "1/s",
-        Some(Target::AtLeast(20_000.0)),
-    ));
-    figures.push(fig("hil_udp_latency_p50_us", "  round trip p50", p50 * 1e6, "us", None));
+    ])
+}
+
+/// The link's figures ([`super::bench_link`]): with every CPU and with both ends on one.
+fn link_figures(s: f64) -> Result<Vec<Figure>, String> {
+    let mut figures = vec![];
+    for (one_cpu, keys) in [
+        (
+            false,
+            [
+                "hil_udp_ping_pong_per_s",
+                "hil_udp_round_trips_per_s",
+                "hil_udp_latency_p50_us",
+                "hil_udp_vs_ping_pong",
+            ],
+        ),
+        (
+            true,
+            [
+                "hil_udp_ping_pong_per_s_one_cpu",
+                "hil_udp_round_trips_per_s_one_cpu",
+                "hil_udp_latency_p50_us_one_cpu",
+                "hil_udp_vs_ping_pong_one_cpu",
+            ],
+        ),
+    ] {
+        let Some(l) = super::bench_link::measure(s, one_cpu)? else {
+            continue;
+        };
+        let (a, b, c, d) = if one_cpu {
+            (
+                "Plain UDP ping-pong, 2 threads pinned to 1 CPU",
+                "Lockstep round trips/s, stand-in FC, 1 CPU",
+                "  round trip p50, 1 CPU",
+                "  lockstep / ping-pong (medians), 1 CPU",
+            )
+        } else {
+            (
+                "Plain UDP ping-pong, 2 threads (baseline)",
+                "Lockstep round trips/s, UDP, stand-in FC, 2 threads",
+                "  round trip p50",
+                "  lockstep / ping-pong (medians)",
+            )
+        };
+        figures.push(fig(keys[0], a, l.ping_pong, "1/s", None));
+        figures.push(fig(keys[1], b, l.lockstep, "1/s", Some(Target::AtLeast(20_000.0))));
+        figures.push(fig(keys[2], c, l.latency_p50 * 1e6, "us", None));
+        figures.push(fig(
+            keys[3],
+            d,
+            l.lockstep.median / l.ping_pong.median,
+            "-",
+            Some(Target::AtLeast(0.7)),
+        ));
+    }
     let mut frame = [0u8; dasmat_core::link::MAX_WIRE];
     let bytes = dasmat_core::link::encode(
         &dasmat_core::link::Header::default(),
@@ -588,44 +816,5 @@ pub fn run(a: &Args) -> Result<(), String> {
         "Hz",
         None,
     ));
-    figures.extend(file_aircraft_figures(s, rust_beaver)?);
-    if let Some(dir) = &a.firmware {
-        figures.extend(firmware_figures(dir)?);
-    }
-    let value = |k: &str| figures.iter().find(|f| f.key == k).map(|f| f.value).unwrap_or(f64::NAN);
-    let ratio = value("script_open_loop_steps_per_s") / value("rk4_steps_per_s_f64");
-    figures.push(fig(
-        "script_vs_core_rk4",
-        "Script open-loop steps / core RK4 steps",
-        ratio,
-        "-",
-        Some(Target::AtLeast(0.8)),
-    ));
-    if a.json {
-        let mut obj = serde_json::Map::new();
-        for f in &figures {
-            obj.insert(f.key.into(), serde_json::json!(f.value));
-        }
-        obj.insert("threads".into(), serde_json::json!(1));
-        println!("{}", serde_json::Value::Object(obj));
-        return Ok(());
-    }
-    println!("dasmat bench — one core, best of repeated runs over {s} s per figure, operating point: Beaver 45 m/s, 1828.8 m\n");
-    for f in &figures {
-        let verdict = |ok: bool| if ok { "met" } else { "NOT met" };
-        let target = match f.target {
-            Some(Target::AtLeast(t)) => format!("(target >= {t}: {})", verdict(f.value >= t)),
-            Some(Target::AtMost(t)) => format!("(target <= {t}: {})", verdict(f.value <= t)),
-            None => String::new(),
-        };
-        let digits = if f.value < 10.0 {
-            3
-        } else if f.value < 1000.0 {
-            2
-        } else {
-            0
-        };
-        println!("  {:<44} {:>14.*} {:<6} {}", f.label, digits, f.value, f.unit, target);
-    }
-    Ok(())
+    Ok(figures)
 }

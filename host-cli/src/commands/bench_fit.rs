@@ -1,6 +1,6 @@
 //! `dasmat bench`'s identification figures: stepwise regression on 10⁵ samples × 30 candidate
-//! regressors, and one output-error fit of the longitudinal Beaver (8 parameters, 60 s at
-//! 50 Hz), each on one core.
+//! regressors, and one output-error and one filter-error fit of the longitudinal Beaver (8
+//! coefficients, 60 s at 50 Hz), each on one core.
 
 use crate::fit::data::FlightData;
 use crate::fit::model::{Monomial, Template};
@@ -44,6 +44,19 @@ pub fn equation_error_seconds() -> Result<f64, String> {
 /// file): 8 coefficients of CX, CZ, Cm started 10 % off, outputs V, α, q, θ with noise, 60 s
 /// of a 3211 and a doublet on the elevator at 50 Hz, on one thread.
 pub fn output_error_seconds() -> Result<f64, String> {
+    timed_fit(false)
+}
+
+/// Seconds of one filter-error fit of the same case flown in light turbulence (σ = 0.3 m/s,
+/// L = 533 m): the 8 coefficients, the process noise (on V̇, on α̇ and the pitch gust's
+/// coupling) and the four outputs' noise, on one thread. (In calm air the process noise runs
+/// towards zero and the fit does not converge in its 20 iterations: output error is the method
+/// there.)
+pub fn filter_error_seconds() -> Result<f64, String> {
+    timed_fit(true)
+}
+
+fn timed_fit(filter: bool) -> Result<f64, String> {
     let path = crate::commands::fit::template_path("beaver-file")?;
     let t = Template::load(&path)?;
     let ac = &t.aircraft;
@@ -82,6 +95,17 @@ pub fn output_error_seconds() -> Result<f64, String> {
     spec.method = Method::Rk4;
     spec.dt = 0.02;
     spec.t_end = 60.0;
+    if filter {
+        spec.turbulence = Some(crate::sim::TurbulenceSpec {
+            intensity: dasmat_core::turbulence::Intensity::Given(dasmat_core::turbulence::DrydenParameters {
+                sigma: [0.3; 3],
+                length: [533.0; 3],
+            }),
+            airspeed: dasmat_core::turbulence::AirspeedMode::Actual,
+            seed: 1,
+            ground_altitude: 0.0,
+        });
+    }
     let names = ["V", "alpha", "q", "theta", "H", "beta", "p", "r", "phi"];
     spec.record = names
         .iter()
@@ -136,10 +160,16 @@ pub fn output_error_seconds() -> Result<f64, String> {
         .build()
         .map_err(|e| format!("bench: {e}"))?;
     let started = Instant::now();
-    let r = pool.install(|| fit(std::slice::from_ref(&d), &t, &start, &opt))?;
+    let r = pool.install(|| {
+        if filter {
+            crate::fit::filter_error::fit(std::slice::from_ref(&d), &t, &start, &opt)
+        } else {
+            fit(std::slice::from_ref(&d), &t, &start, &opt)
+        }
+    })?;
     let s = started.elapsed().as_secs_f64();
     if !r.converged {
-        return Err("bench: the output-error fit did not converge".into());
+        return Err(format!("bench: the {} fit did not converge", r.method));
     }
     Ok(s)
 }

@@ -35,7 +35,8 @@ pub struct Args {
     /// … up to this time (s).
     #[arg(long, value_name = "S")]
     to: Option<f64>,
-    /// ee (equation error), oe (output error) or both (ee for structure and start, then oe).
+    /// ee (equation error), oe (output error), both (ee for structure and start, then oe) or fe
+    /// (filter error: output error with process noise, for data flown in turbulence).
     #[arg(long, default_value = "both")]
     method: String,
     /// Coefficients to fit: CX,CY,CZ,Cl,Cm,Cn, or all, longitudinal, lateral.
@@ -73,6 +74,12 @@ pub struct Args {
     /// accelerometer, static_port; repeat the flag for several.
     #[arg(long = "sensor", value_name = "NAME=X,Y,Z")]
     sensors: Vec<String>,
+    /// Reconstruct the flight path first (data compatibility: an EKF and smoother on the
+    /// kinematics estimate the accelerometer, gyro, vane and airspeed biases, the vanes' scale
+    /// factors and a constant wind) and fit the reconstructed states; the estimates are printed
+    /// and written to reconstruction.json.
+    #[arg(long)]
+    reconstruct: bool,
     /// Folder for fitted.toml, report.json, report.txt and the plots.
     #[arg(long, default_value = "fit", value_name = "DIR")]
     out: PathBuf,
@@ -111,11 +118,51 @@ pub fn run(a: &Args) -> Result<(), String> {
             .map_err(|e| format!("--sensor: {e}"))?;
     }
     let map = parse_map(a.map.as_deref().unwrap_or(""))?;
-    let data = a
+    let mut data = a
         .data
         .iter()
         .map(|p| read(p, &map, a.from, a.to))
         .collect::<Result<Vec<_>, _>>()?;
+    let mut reconstructions = Vec::new();
+    if a.reconstruct {
+        let ac = &template.aircraft;
+        for d in data.iter_mut() {
+            // The c.g. at the record's start, where the sensors' offsets are measured from.
+            let first = |c: &str| d.channels.get(c).and_then(|v| v.first().copied()).unwrap_or(0.0);
+            let mut x0 = [0.0; 12];
+            x0[0] = first("V").max(1.0);
+            x0[1] = first("alpha");
+            x0[7] = first("theta");
+            x0[11] = first("H");
+            let mut u0 = [0.0; crate::model::MAX_CONTROLS];
+            for (i, c) in template.controls.iter().enumerate() {
+                u0[i] = d
+                    .channels
+                    .get(c)
+                    .and_then(|v| v.first().copied())
+                    .unwrap_or(template.defaults[i]);
+            }
+            let e = ac
+                .evaluate(&x0, &u0, &dasmat_core::wind::WindInput::CALM)
+                .map_err(|e| format!("--reconstruct: {}: the template at the first sample: {e}", d.name))?;
+            let off = |p| {
+                let v = dasmat_core::frames::datum_to_body_offset(p, e.mass.cg);
+                [v.x, v.y, v.z]
+            };
+            let (av, bv, acc) = (
+                off(ac.sensors.alpha_vane),
+                off(ac.sensors.beta_vane),
+                off(ac.sensors.accelerometer),
+            );
+            let r = fit::reconstruction::reconstruct(d, &fit::reconstruction::Noise::default(), av, bv, acc)?;
+            println!("flight-path reconstruction of {}:", d.name);
+            for b in &r.biases {
+                println!("    {:<12} {:>13.6} ± {:.2e}", b.channel, b.value, b.sd);
+            }
+            reconstructions.push(serde_json::json!({ "data": d.name, "estimates": r.biases }));
+            *d = r.data;
+        }
+    }
     let held = a
         .validate
         .iter()
@@ -125,7 +172,8 @@ pub fn run(a: &Args) -> Result<(), String> {
         "ee" => Method::EquationError,
         "oe" => Method::OutputError,
         "both" => Method::Both,
-        m => return Err(format!("--method `{m}`: use ee, oe or both")),
+        "fe" => Method::FilterError,
+        m => return Err(format!("--method `{m}`: use ee, oe, both or fe")),
     };
     let candidates = if a.candidates.is_empty() {
         default_candidates(&template)
@@ -184,6 +232,12 @@ pub fn run(a: &Args) -> Result<(), String> {
         crate::files::write_atomic(&p, text.as_bytes()).map_err(|e| format!("{}: {e}", p.display()))
     };
     write("report.json", &report.to_json())?;
+    if a.reconstruct {
+        write(
+            "reconstruction.json",
+            &serde_json::to_string_pretty(&reconstructions).map_err(|e| e.to_string())?,
+        )?;
+    }
     let text = report.to_text();
     write("report.txt", &text)?;
     for (k, v) in report.validation.iter().enumerate() {

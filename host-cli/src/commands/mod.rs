@@ -2,8 +2,11 @@
 
 pub mod aircraft;
 pub mod bench;
+pub mod bench_batch;
 pub mod bench_firmware;
 pub mod bench_fit;
+pub mod bench_link;
+pub mod bench_spread;
 pub mod fc_sil;
 pub mod fit;
 pub mod hil;
@@ -11,8 +14,10 @@ pub mod linearize;
 pub mod mat_out;
 pub mod merge;
 pub mod modes;
+pub mod nesc;
 pub mod replay;
 pub mod run;
+pub mod shard;
 pub mod signals;
 pub mod trim;
 pub mod view;

@@ -18,8 +18,10 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Run only shard K of N of the script's batches (1 ≤ K ≤ N), for cluster array jobs; merge
-    /// the shards' tables with `dasmat merge`.
-    #[arg(long, value_name = "K/N")]
+    /// the shards' tables with `dasmat merge`. `slurm`: K and N from the Slurm job array task
+    /// (SLURM_ARRAY_TASK_ID, _COUNT, _MIN, _STEP); `kubernetes/N`: K from the indexed Job's
+    /// JOB_COMPLETION_INDEX, N its completions (or DASMAT_SHARD_COUNT).
+    #[arg(long, value_name = "K/N|slurm|kubernetes/N")]
     shard: Option<String>,
     /// No progress bars.
     #[arg(long, short)]
@@ -60,20 +62,6 @@ pub struct Args {
     /// Arguments for the script, available as the array ARGS.
     #[arg(last = true)]
     args: Vec<String>,
-}
-
-/// Parses K/N.
-pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("--shard {s}: expected K/N with 1 ≤ K ≤ N, e.g. --shard 2/8");
-    let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (
-        k.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if k == 0 || n == 0 || k > n {
-        return Err(bad());
-    }
-    Ok((k, n))
 }
 
 /// Parses SPEED@FROM_DEG.
@@ -133,7 +121,16 @@ pub fn run(a: &Args) -> Result<(), String> {
         .unwrap_or_else(|| ".".into());
     let stem = a.script.file_stem().and_then(|s| s.to_str()).unwrap_or("script");
     let out_dir = a.out.clone().unwrap_or_else(|| script_dir.join("out").join(stem));
-    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let shard = match a.shard.as_deref() {
+        Some(flag) => {
+            let s = super::shard::resolve(flag, &|name| std::env::var(name).ok())?;
+            if let Some(from) = &s.from {
+                eprintln!("shard {} of {} ({from})", s.k, s.n);
+            }
+            Some((s.k, s.n))
+        }
+        None => None,
+    };
     if a.max_memory_mb == 0 || a.max_memory_mb > 1 << 24 {
         return Err(format!(
             "--max-memory-mb {}: give the budget in MB, from 1 to {}",

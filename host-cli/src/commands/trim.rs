@@ -71,6 +71,10 @@ pub struct Condition {
     /// Trim even outside the aircraft's data envelope (the result is flagged).
     #[arg(long)]
     pub allow_outside_envelope: bool,
+    /// The fuel on board (kg) of an aircraft with a fuel state, held during the trim (default:
+    /// the definition's `initial_kg`).
+    #[arg(long, value_name = "KG")]
+    pub fuel_kg: Option<f64>,
 }
 
 /// Roll axis flag.
@@ -159,6 +163,14 @@ impl Condition {
         req.airspeed = airspeed;
         req.heading = self.heading_deg.to_radians();
         req.allow_outside_envelope = self.allow_outside_envelope;
+        if let Some(f) = self.fuel_kg {
+            if !f.is_finite() {
+                return Err(format!(
+                    "--fuel-kg {f}: the fuel on board must be a finite number of kg"
+                ));
+            }
+            req.fuel = Some(f);
+        }
         let glider = ac.trim_controls().is_some_and(|t| t.power.is_none());
         req.flight_path = match (self.power, self.gamma_deg) {
             (Some(p), _) => FlightPath::Power(p),
@@ -293,6 +305,15 @@ pub fn report<A: Model<N, M>, const N: usize, const M: usize>(
                 o.get(id),
                 info.unit,
                 info.description
+            );
+        }
+        // The fuel state is held, not trimmed: its rate is the fuel flow.
+        let flow = o.get(SignalId::FuelFlow);
+        if flow != 0.0 {
+            let info = SignalId::FuelFlow.info();
+            println!(
+                "    {:<8} {:>14.6} {:<6} {} (the fuel state is held, not trimmed)",
+                info.name, flow, info.unit, info.description
             );
         }
     }

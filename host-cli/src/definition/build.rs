@@ -11,7 +11,7 @@ use dasmat_core::calc::Program;
 use dasmat_core::mass::{MassProperties, ProgramMass};
 use dasmat_core::math::Vec3;
 use dasmat_core::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, SensorLocations, TrimControls};
-use dasmat_core::propulsion::{EngineMount, ProgramEngine, ProgramPropulsion};
+use dasmat_core::propulsion::{EngineMount, FuelTank, ProgramEngine, ProgramPropulsion};
 use dasmat_core::Scalar;
 use std::collections::HashMap;
 use std::path::Path;
@@ -56,11 +56,29 @@ pub fn leak_as<S: Scalar>(p: &super::compile::OwnedProgram) -> Program<'static, 
             .collect::<Vec<(u16, S)>>()
             .leak(),
         uses: p.uses,
+        native: None,
     }
 }
 
 fn build<const K: usize, const N: usize>(d: &Definition) -> Result<DataAircraft<K, N>, String> {
-    build_as::<f64, K, N>(d)
+    let mut a = build_as::<f64, K, N>(d)?;
+    if super::jit::enabled() {
+        // Machine code for the three programs; a program the code generator cannot take keeps
+        // the interpreter (the same results, more slowly).
+        for p in super::jit::programs_mut(&mut a) {
+            // A panic in the code generator (it has its own assertions) is a failed compilation.
+            let made = std::panic::catch_unwind(|| super::jit::compile(p))
+                .unwrap_or_else(|_| Err("the code generator panicked".into()));
+            match made {
+                Ok(n) => p.native = Some(n),
+                Err(e) if std::env::var_os("DASMAT_JIT").is_some() => {
+                    eprintln!("dasmat: a program of the aircraft is interpreted: {e}")
+                }
+                Err(_) => {}
+            }
+        }
+    }
+    Ok(a)
 }
 
 /// The aircraft of `d` in scalar type `S`, with `K` engine states.
@@ -110,6 +128,8 @@ pub fn build_as<S: Scalar, const K: usize, const N: usize>(d: &Definition) -> Re
             },
             thrust: e.thrust,
             power: e.power,
+            fuel_flow: e.fuel_flow,
+            running: e.running,
         })
         .collect();
     let po = d.prop_outputs;
@@ -137,6 +157,10 @@ pub fn build_as<S: Scalar, const K: usize, const N: usize>(d: &Definition) -> Re
         power: po[13],
         state_derivatives,
         first_state: (dasmat_core::calc::CONDITION_INPUTS + d.controls.len()) as u16,
+        fuel: d.fuel.as_ref().map(|f| FuelTank {
+            capacity: c(f.capacity),
+            initial: c(f.initial),
+        }),
     };
     for (what, p) in [("aerodynamics", aero.program), ("propulsion", prop.program)] {
         p.validate::<{ crate::model::REGISTERS }>()
@@ -164,6 +188,7 @@ pub fn build_as<S: Scalar, const K: usize, const N: usize>(d: &Definition) -> Re
                 .map_or(Program::empty(0), |(p, _)| leak_as::<S>(p)),
             outputs: d.mass_program.as_ref().map_or([dasmat_core::calc::NONE; 10], |m| m.1),
             constant: d.mass_program.is_none().then_some(mass),
+            first_state: (dasmat_core::calc::CONDITION_INPUTS + d.controls.len()) as u16,
         },
         controls,
         engine_states: engine_states.leak(),
@@ -187,9 +212,10 @@ pub fn aircraft(d: &Definition) -> Result<AnyAircraft, String> {
         0 => AnyAircraft::Data0(Box::new(build::<0, 12>(d)?)),
         1 => AnyAircraft::Data1(Box::new(build::<1, 13>(d)?)),
         2 => AnyAircraft::Data2(Box::new(build::<2, 14>(d)?)),
+        3 => AnyAircraft::Data3(Box::new(build::<3, 15>(d)?)),
         n => {
             return Err(format!(
-                "{}: {n} engine states; 0, 1 or 2 are supported",
+                "{}: {n} engine and fuel states; 0 to 3 are supported",
                 d.path.display()
             ))
         }

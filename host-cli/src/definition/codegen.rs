@@ -86,7 +86,7 @@ fn program(out: &mut String, prefix: &str, p: &OwnedProgram) {
     );
     let _ = writeln!(
         out,
-        "const {prefix}: Program<'static, f32> = Program {{\n    ops: &{prefix}_OPS,\n    inputs: {},\n    constants: &{prefix}_CONSTANTS,\n    first_constant: {},\n    registers: {},\n    numbers: &{prefix}_NUMBERS,\n    breakpoints: &{prefix}_BREAKPOINTS,\n    tables: &{prefix}_TABLES,\n    pairs: &{prefix}_PAIRS,\n    terms: &{prefix}_TERMS,\n    uses: {:#x},\n}};\n",
+        "const {prefix}: Program<'static, f32> = Program {{\n    ops: &{prefix}_OPS,\n    inputs: {},\n    constants: &{prefix}_CONSTANTS,\n    first_constant: {},\n    registers: {},\n    numbers: &{prefix}_NUMBERS,\n    breakpoints: &{prefix}_BREAKPOINTS,\n    tables: &{prefix}_TABLES,\n    pairs: &{prefix}_PAIRS,\n    terms: &{prefix}_TERMS,\n    uses: {:#x},\n    native: None,\n}};\n",
         p.inputs, p.first_constant, p.registers, p.uses
     );
 }
@@ -117,11 +117,16 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
         "#![allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]\n\n\
          use dasmat_core::aero::{CoefficientAxes, ProgramAero};\n\
          use dasmat_core::atmosphere::SelectableAtmosphere;\n\
-         use dasmat_core::calc::{BreakpointSet, Extrapolate, Op, Program, TableDef};\n\
-         use dasmat_core::mass::{MassProperties, ProgramMass};\n\
-         use dasmat_core::math::Vec3;\n\
-         use dasmat_core::model::{\n    Aircraft, ControlRole, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations,\n    TrimControls,\n};\n\
-         ",
+         use dasmat_core::calc::{BreakpointSet, Extrapolate, Op, Program, TableDef};\n",
+    );
+    s.push_str(if d.mass_program.is_some() {
+        "use dasmat_core::mass::ProgramMass;\n"
+    } else {
+        "use dasmat_core::mass::{MassProperties, ProgramMass};\n"
+    });
+    s.push_str(
+        "use dasmat_core::math::Vec3;\n\
+         use dasmat_core::model::{\n    Aircraft, ControlRole, ControlSpec, Envelope, Geometry, NavigationAids, RateTermCoupling, SensorLocations,\n    TrimControls,\n};\n",
     );
     s.push_str(if d.engines.is_empty() {
         "use dasmat_core::propulsion::{ProgramEngine, ProgramPropulsion};\n\n"
@@ -147,9 +152,41 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
     let mass_model = match &d.mass_program {
         Some((p, outputs)) => {
             program(&mut s, "MASS", p);
-            format!("ProgramMass {{ program: MASS, outputs: {outputs:?}, constant: None }}")
+            format!(
+                "ProgramMass {{ program: MASS, outputs: {outputs:?}, constant: None, first_state: {} }}",
+                dasmat_core::calc::CONDITION_INPUTS + m
+            )
         }
-        None => "ProgramMass { program: Program::empty(0), outputs: [u16::MAX; 10], constant: Some(mass) }".to_string(),
+        None => format!(
+            "ProgramMass {{ program: Program::empty(0), outputs: [u16::MAX; 10], constant: Some(mass), first_state: {} }}",
+            dasmat_core::calc::CONDITION_INPUTS + m
+        ),
+    };
+    // A constant mass is built once; a program's mass needs none.
+    let mass_let = if d.mass_program.is_some() {
+        String::new()
+    } else {
+        format!(
+            "    let mass = MassProperties::new({}, {}, {}, {}, {}, {}, {}, {})
+        // The file's mass was checked when it was compiled; this branch is never taken.
+        .unwrap_or_default();\n",
+            f(d.mass.0),
+            v3(d.mass.1),
+            f(d.mass.2[0]),
+            f(d.mass.2[1]),
+            f(d.mass.2[2]),
+            f(d.mass.2[3]),
+            f(d.mass.2[4]),
+            f(d.mass.2[5])
+        )
+    };
+    let fuel = match &d.fuel {
+        Some(t) => format!(
+            "Some(dasmat_core::propulsion::FuelTank {{ capacity: {}, initial: {} }})",
+            f(t.capacity),
+            f(t.initial)
+        ),
+        None => "None".to_string(),
     };
     let _ = writeln!(
         s,
@@ -157,12 +194,14 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
         d.engines.len(),
         list(&d.engines, |e| {
             format!(
-            "ProgramEngine {{ mount: EngineMount {{ position: {}, toe: {}, tilt: {}, failure_input: None }}, thrust: {}, power: {} }}",
+            "ProgramEngine {{ mount: EngineMount {{ position: {}, toe: {}, tilt: {}, failure_input: None }}, thrust: {}, power: {}, fuel_flow: {}, running: {} }}",
             v3(e.position),
             f(e.toe),
             f(e.tilt),
             e.thrust,
-            e.power
+            e.power,
+            e.fuel_flow,
+            e.running
         )
         })
     );
@@ -200,7 +239,6 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
         ),
         _ => "None".into(),
     };
-    let (mass, cg, i) = d.mass;
     let (va, aa, bm, ha) = d.envelope;
     let po = d.prop_outputs;
     let [chord, span, area] = d.geometry;
@@ -212,10 +250,7 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
     let _ = writeln!(
         s,
         "/// `{name}` as the core's generic model in f32.\npub fn aircraft() -> Model {{
-    let mass = MassProperties::new({}, {}, {}, {}, {}, {}, {}, {})
-        // The file's mass was checked when it was compiled; this branch is never taken.
-        .unwrap_or_default();
-    Aircraft {{
+{mass_let}    Aircraft {{
         name: {name:?},
         geometry: Geometry {{ chord: {}, span: {}, area: {} }},
         atmosphere: SelectableAtmosphere::{}(),
@@ -238,6 +273,7 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
             power: {},
             state_derivatives: {:?},
             first_state: {},
+            fuel: {fuel},
         }},
         mass: {mass_model},
         controls: [
@@ -261,14 +297,6 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
         nav: NavigationAids::default(),
     }}
 }}",
-        f(mass),
-        v3(cg),
-        f(i[0]),
-        f(i[1]),
-        f(i[2]),
-        f(i[3]),
-        f(i[4]),
-        f(i[5]),
         f(chord),
         f(span),
         f(area),
@@ -304,6 +332,8 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
         f(d.min_airspeed),
         name = d.name,
         mass_model = mass_model,
+        fuel = fuel,
+        mass_let = mass_let,
     );
     Ok(s)
 }

@@ -57,6 +57,7 @@ impl OwnedProgram {
             pairs: &self.pairs,
             terms: &self.terms,
             uses: self.uses,
+            native: None,
         }
     }
     /// Evaluates it once: `inputs` into the input registers, the values of `outputs` back.

@@ -329,18 +329,33 @@ pub fn native_toml(d: &Definition) -> Result<String, String> {
     if let Some(e) = &src.prop[13] {
         let _ = writeln!(w, "power_w = {}", quoted(&expr(e)));
     }
-    for (pos, toe, tilt, thrust, power) in &src.engines {
+    for e in &src.engines {
         let _ = writeln!(
             w,
             "\n[[propulsion.engines]]\nposition_m = {}\ntoe_rad = {}\ntilt_rad = {}\nthrust_n = {}",
-            arr(pos),
-            num(*toe),
-            num(*tilt),
-            quoted(&expr(thrust))
+            arr(&e.position),
+            num(e.toe),
+            num(e.tilt),
+            quoted(&expr(&e.thrust))
         );
-        if let Some(p) = power {
+        if let Some(p) = &e.power {
             let _ = writeln!(w, "power_w = {}", quoted(&expr(p)));
         }
+        if let Some(p) = &e.fuel_flow {
+            let _ = writeln!(w, "fuel_flow_kg_s = {}", quoted(&expr(p)));
+        }
+        if let Some((n, _)) = &e.failure {
+            let _ = writeln!(w, "failure = {}", quoted(n));
+        }
+    }
+    if let Some(f) = &d.fuel {
+        let _ = writeln!(
+            w,
+            "\n[fuel]\nname = {}\ncapacity_kg = {}\ninitial_kg = {}",
+            quoted(&f.name),
+            num(f.capacity),
+            num(f.initial)
+        );
     }
     Ok(s)
 }

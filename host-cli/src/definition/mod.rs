@@ -11,5 +11,6 @@ pub mod daveml;
 pub mod export;
 pub mod expr;
 pub mod ir;
+pub mod jit;
 pub mod native;
 pub mod units;

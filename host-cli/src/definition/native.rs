@@ -82,6 +82,10 @@ pub struct EngineDef {
     pub thrust: u16,
     /// Register of the power.
     pub power: u16,
+    /// Register of the fuel flow (kg/s).
+    pub fuel_flow: u16,
+    /// Register that is 0 while the engine is off (failed or out of fuel), or NONE.
+    pub running: u16,
 }
 
 /// A static shot of an imported DAVE-ML file, to check the compiled model against.
@@ -130,8 +134,10 @@ pub struct Definition {
     pub envelope: ([f64; 2], [f64; 2], f64, [f64; 2]),
     /// Controls.
     pub controls: Vec<ControlDef>,
-    /// Engine states.
+    /// Engine states, then the fuel state when there is one.
     pub states: Vec<StateDef>,
+    /// The fuel state (the last of `states`), if any.
+    pub fuel: Option<FuelDef>,
     /// Aerodynamic program and its 18 output registers.
     pub aero: (OwnedProgram, [u16; 18]),
     /// Axes of the aerodynamic coefficients.
@@ -168,7 +174,7 @@ pub struct Source {
     pub aero: Vec<Option<Expr>>,
     /// Force (3), moment (3), coefficients (6), thrust coefficient, power.
     pub prop: Vec<Option<Expr>>,
-    /// Engine-state derivatives.
+    /// Engine-state derivatives (not the fuel state's: it follows from the engines).
     pub states: Vec<Expr>,
     /// Engines: position (datum, m), toe, tilt (rad), thrust and power expressions.
     pub engines: Vec<EngineSrc>,
@@ -326,7 +332,7 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
         }
     };
     let root = root.get_ref();
-    const TOP: [&str; 17] = [
+    const TOP: [&str; 18] = [
         "format",
         "name",
         "description",
@@ -344,6 +350,7 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
         "aerodynamics",
         "propulsion",
         "states",
+        "fuel",
     ];
     match get(root, "format").and_then(|v| Some((v, v.get_ref().as_str()?))) {
         Some((_, "dasmat-aircraft 1")) => {}
@@ -531,6 +538,67 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
             }
             None => doc.bad(v, "`states` must be an array of tables ([[states]])"),
         }
+    }
+    // The fuel state: the last state, after the engine states.
+    let fuel = table_of(&mut doc, "fuel").and_then(|f| {
+        let at = get(root, "fuel")
+            .map(|v| doc.loc(v))
+            .unwrap_or_else(|| Loc::new(label, 1, 1));
+        only_keys(&mut doc, &f, &["name", "capacity_kg", "initial_kg"], "[fuel]");
+        let name = match get(&f, "name") {
+            Some(v) => doc.str(v, "name")?.to_string(),
+            None => "fuel".to_string(),
+        };
+        if bind.inputs.contains_key(&name)
+            || bind.constants.contains_key(&name)
+            || states.iter().any(|x: &StateDef| x.name == name)
+        {
+            let v = get(&f, "name");
+            let l = v.map(|v| doc.loc(v)).unwrap_or_else(|| at.clone());
+            doc.problems.push(
+                &l,
+                format!("fuel state `{name}` has the name of an input, control, constant or state; rename it"),
+            );
+        }
+        let capacity = match get(&f, "capacity_kg") {
+            Some(v) => {
+                let c = doc.num(v, "capacity_kg")?;
+                if !(c.is_finite() && c > 0.0) {
+                    doc.bad(v, format!("capacity_kg must be a positive number of kg, is {c}"));
+                }
+                c
+            }
+            None => {
+                doc.problems
+                    .push(&at, "[fuel] needs `capacity_kg` (the usable fuel, kg, > 0)");
+                return None;
+            }
+        };
+        let initial = match get(&f, "initial_kg") {
+            Some(v) => {
+                let i = doc.num(v, "initial_kg")?;
+                if !(i >= 0.0 && i <= capacity) {
+                    doc.bad(
+                        v,
+                        format!("initial_kg is {i} kg; it must lie between 0 and capacity_kg ({capacity} kg)"),
+                    );
+                }
+                i
+            }
+            None => capacity,
+        };
+        Some(FuelDef {
+            name,
+            capacity,
+            initial,
+            loc: at,
+        })
+    });
+    if let Some(f) = &fuel {
+        states.push(StateDef {
+            name: f.name.clone(),
+            unit: "kg".into(),
+        });
     }
     let n_inputs = CONDITION_INPUTS + controls.len() + states.len();
     for (j, s) in states.iter().enumerate() {
@@ -856,13 +924,16 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
         fixed_names.iter().map(String::as_str),
         "the geometry is evaluated once, when the file is loaded: it cannot depend on the flight condition, the controls or the states",
     );
-    let control_names: Vec<&str> = controls.iter().map(|c| c.name.as_str()).collect();
+    let mut mass_names: Vec<&str> = controls.iter().map(|c| c.name.as_str()).collect();
+    if let Some(f) = &fuel {
+        mass_names.push(f.name.as_str());
+    }
     let mass_bind = bind.without(
         fixed_names
             .iter()
             .map(String::as_str)
-            .filter(|n| !control_names.contains(n)),
-        "the mass may depend on the controls (a fuel quantity, a payload), not on the flight condition or the states",
+            .filter(|n| !mass_names.contains(n)),
+        "the mass may depend on the fuel state and the controls (a payload), not on the flight condition or the engine states",
     );
     let compile = |b: &Bindings, exprs: &[Option<Expr>], problems: &mut Problems| -> Option<(OwnedProgram, Vec<u16>)> {
         let mut c = Compiler::new(&calcs, b, n_inputs as u16);
@@ -878,9 +949,30 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
     let aero = compile(&aero_bind, &aero_exprs, &mut problems);
     let mut all_prop = prop_exprs.clone();
     all_prop.extend(state_derivs.iter().cloned().map(Some));
+    // The fuel state's derivative: ṁ_f = −Σ the engines' fuel flows, each zero while its engine
+    // is failed or the tanks are empty.
+    if let Some(f) = &fuel {
+        let flows = engines_src
+            .iter()
+            .filter_map(|e| Some(e.gated(e.fuel_flow.as_ref()?, Some(f))))
+            .reduce(|a, b| Expr::bin(Binary::Add, a, b));
+        match flows {
+            Some(sum) => all_prop.push(Some(Expr::un(super::ir::Unary::Neg, sum))),
+            None => {
+                problems.push(
+                    &f.loc,
+                    "[fuel]: no engine burns it: give the engines `fuel_flow_kg_s` (an expression, kg/s)",
+                );
+                all_prop.push(None);
+            }
+        }
+    }
     for e in &engines_src {
-        all_prop.push(Some(e.3.clone()));
-        all_prop.push(e.4.clone());
+        let f = fuel.as_ref();
+        all_prop.push(Some(e.gated(&e.thrust, f)));
+        all_prop.push(e.power.as_ref().map(|p| e.gated(p, f)));
+        all_prop.push(e.fuel_flow.as_ref().map(|p| e.gated(p, f)));
+        all_prop.push(e.off(f).map(|off| Expr::un(super::ir::Unary::Not, off)));
     }
     let prop = compile(&prop_bind, &all_prop, &mut problems);
     let exprs_of =
@@ -899,6 +991,9 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
     let mut at_defaults = vec![0.0; n_inputs];
     for (k, c) in controls.iter().enumerate() {
         at_defaults[CONDITION_INPUTS + k] = c.default;
+    }
+    if let Some(f) = &fuel {
+        at_defaults[n_inputs - 1] = f.initial;
     }
     let mut geometry = [0.0; 3];
     let (gv, _) = geometry_prog.0.eval(&at_defaults, &geometry_prog.1);
@@ -936,7 +1031,42 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
         }
     }
     let mass = (m[0], [m[1], m[2], m[3]], [m[4], m[5], m[6], m[7], m[8], m[9]]);
-    let mass_program = (mass_prog.0.uses != 0).then(|| (mass_prog.0.clone(), mass_registers));
+    let mass_program = (mass_prog.0.uses != 0 || fuel.is_some()).then(|| (mass_prog.0.clone(), mass_registers));
+    // With a fuel state: a rigid body from empty to full tanks.
+    if let Some(f) = &fuel {
+        for (what, kg) in [("empty", 0.0), ("full", f.capacity)] {
+            let mut at = at_defaults.clone();
+            at[n_inputs - 1] = kg;
+            let (v, _) = mass_prog.0.eval(&at, &mass_prog.1);
+            let mut q = [0.0; 10];
+            for ((_, _, k), x) in mass_exprs.iter().zip(v) {
+                if let Some(i) = MASS_KEYS.iter().position(|g| g == k) {
+                    q[i] = x;
+                }
+            }
+            let ok = q.iter().all(|x| x.is_finite())
+                && dasmat_core::mass::MassProperties::new(
+                    q[0],
+                    Vec3::new(q[1], q[2], q[3]),
+                    q[4],
+                    q[5],
+                    q[6],
+                    q[7],
+                    q[8],
+                    q[9],
+                )
+                .is_ok();
+            if !ok {
+                problems.push(
+                    &f.loc,
+                    format!(
+                        "[mass] with the tanks {what} ({} = {kg} kg): m = {}, I = ({}, {}, {}) is no rigid body (the mass must be positive, the inertia that of a rigid body)",
+                        f.name, q[0], q[4], q[5], q[6]
+                    ),
+                );
+            }
+        }
+    }
     let mass_src: Vec<(String, Expr)> = mass_exprs.iter().map(|m| (m.2.to_string(), m.0.clone())).collect();
     if let Err(e) = dasmat_core::mass::MassProperties::new(
         mass.0,
@@ -966,11 +1096,13 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
         .iter()
         .enumerate()
         .map(|(i, e)| EngineDef {
-            position: e.0,
-            toe: e.1,
-            tilt: e.2,
-            thrust: prop.1[14 + k + 2 * i],
-            power: prop.1[14 + k + 2 * i + 1],
+            position: e.position,
+            toe: e.toe,
+            tilt: e.tilt,
+            thrust: prop.1[14 + k + 4 * i],
+            power: prop.1[14 + k + 4 * i + 1],
+            fuel_flow: prop.1[14 + k + 4 * i + 2],
+            running: prop.1[14 + k + 4 * i + 3],
         })
         .collect();
     Ok(Definition {
@@ -986,6 +1118,7 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
         envelope,
         controls,
         states,
+        fuel,
         aero: (aero.0, aero_out),
         axes,
         aero_reference,
@@ -1131,8 +1264,61 @@ fn control(doc: &mut Doc<'_>, v: &Val<'_>) -> Option<ControlDef> {
     })
 }
 
-/// An engine as written: position (datum, m), toe and tilt (rad), thrust and power expressions.
-pub type EngineSrc = ([f64; 3], f64, f64, Expr, Option<Expr>);
+/// An engine as written: its mount, its thrust, power and fuel-flow expressions (before its
+/// failure input and the fuel on board gate them: [`EngineSrc::gated`]) and its failure input.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EngineSrc {
+    /// Position (datum frame, m).
+    pub position: [f64; 3],
+    /// Toe (rad).
+    pub toe: f64,
+    /// Tilt (rad).
+    pub tilt: f64,
+    /// Thrust (N).
+    pub thrust: Expr,
+    /// Shaft power (W).
+    pub power: Option<Expr>,
+    /// Fuel flow (kg/s).
+    pub fuel_flow: Option<Expr>,
+    /// The failure input's name, where it is written.
+    pub failure: Option<(String, Loc)>,
+}
+
+impl EngineSrc {
+    /// The condition under which the engine is off: its failure input at 0.5 or more, or (with
+    /// a fuel state `fuel`) no fuel left, m_f ≤ 0; `None` when it always runs.
+    pub fn off(&self, fuel: Option<&FuelDef>) -> Option<Expr> {
+        let failed = self
+            .failure
+            .as_ref()
+            .map(|(n, l)| Expr::bin(Binary::Ge, Expr::Var(n.clone(), l.clone()), Expr::Num(0.5)));
+        let dry = fuel.map(|f| Expr::bin(Binary::Le, Expr::Var(f.name.clone(), f.loc.clone()), Expr::Num(0.0)));
+        match (failed, dry) {
+            (Some(a), Some(b)) => Some(Expr::bin(Binary::Or, a, b)),
+            (a, b) => a.or(b),
+        }
+    }
+    /// `e`, or 0 while the engine is off: if(off, 0, e).
+    pub fn gated(&self, e: &Expr, fuel: Option<&FuelDef>) -> Expr {
+        match self.off(fuel) {
+            Some(off) => Expr::Piecewise(vec![(Expr::Num(0.0), off)], Box::new(e.clone())),
+            None => e.clone(),
+        }
+    }
+}
+
+/// The fuel state: its name (kg), the tank's capacity and the fuel on board at the start.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FuelDef {
+    /// The state's name (expressions read it, in kg).
+    pub name: String,
+    /// Usable capacity (kg).
+    pub capacity: f64,
+    /// Initial fuel on board (kg).
+    pub initial: f64,
+    /// Where `[fuel]` is written.
+    pub loc: Loc,
+}
 
 fn engine(doc: &mut Doc<'_>, v: &Val<'_>) -> Option<EngineSrc> {
     let Some(t) = v.get_ref().as_table() else {
@@ -1151,6 +1337,7 @@ fn engine(doc: &mut Doc<'_>, v: &Val<'_>) -> Option<EngineSrc> {
             "tilt_rad",
             "thrust_n",
             "power_w",
+            "fuel_flow_kg_s",
             "failure",
         ],
         "[[propulsion.engines]]",
@@ -1172,18 +1359,26 @@ fn engine(doc: &mut Doc<'_>, v: &Val<'_>) -> Option<EngineSrc> {
         }
     };
     let (toe, tilt) = (angle(doc, "toe"), angle(doc, "tilt"));
-    let Some(mut thrust) = get(t, "thrust_n").and_then(|x| doc.expr(x, "thrust_n")) else {
+    let Some(thrust) = get(t, "thrust_n").and_then(|x| doc.expr(x, "thrust_n")) else {
         doc.bad(v, "an engine needs `thrust_n` (an expression, N)");
         return None;
     };
-    // A failure input: the engine gives no thrust while it is at 0.5 or more.
-    if let Some(fv) = get(t, "failure") {
-        let name = doc.str(fv, "failure")?.to_string();
-        let cond = Expr::bin(Binary::Ge, Expr::Var(name, doc.loc(fv)), Expr::Num(0.5));
-        thrust = Expr::Piecewise(vec![(Expr::Num(0.0), cond)], Box::new(thrust));
-    }
+    // A failure input: the engine gives no thrust, power or fuel flow while it is at 0.5 or more.
+    let failure = match get(t, "failure") {
+        Some(fv) => Some((doc.str(fv, "failure")?.to_string(), doc.loc(fv))),
+        None => None,
+    };
     let power = get(t, "power_w").and_then(|x| doc.expr(x, "power_w"));
-    Some(([pos[0], pos[1], pos[2]], toe, tilt, thrust, power))
+    let fuel_flow = get(t, "fuel_flow_kg_s").and_then(|x| doc.expr(x, "fuel_flow_kg_s"));
+    Some(EngineSrc {
+        position: [pos[0], pos[1], pos[2]],
+        toe,
+        tilt,
+        thrust,
+        power,
+        fuel_flow,
+        failure,
+    })
 }
 
 fn table(doc: &mut Doc<'_>, name: &str, v: &Val<'_>) -> Option<Table> {
@@ -1540,7 +1735,7 @@ fn import(
 }
 
 /// The SI unit of the quantity a unit measures (for conversions at an import's edge).
-fn si_unit(u: &str) -> &'static str {
+pub(crate) fn si_unit(u: &str) -> &'static str {
     match units::parse(u).map(|x| x.dim) {
         Some([1, 0, 0, 0, 0]) => "m",
         Some([2, 0, 0, 0, 0]) => "m^2",

@@ -173,7 +173,7 @@ pub fn measure(d: &FlightData, t: &Template, hold: bool, warnings: &mut Vec<Stri
     );
     let mp = ac
         .mass
-        .properties(&u[0])
+        .properties(&u[0], &[])
         .map_err(|e| format!("{}: mass: {e:?}", t.path.display()))?;
     let s = &ac.sensors;
     let vane_a = s.alpha_vane - mp.cg;

@@ -9,6 +9,7 @@
 //!   coloured residuals, partial-F stepwise selection stopped by the PSE;
 //! - [`equation_error`]: stepwise regression of every coefficient;
 //! - [`output_error`]: maximum likelihood with the nonlinear model in the loop;
+//! - [`filter_error`]: the same with process noise (turbulence), a Kalman filter in the loop;
 //! - [`reconstruction`]: data compatibility, an EKF and RTS smoother on the kinematics;
 //! - [`validate`]: prediction of held-out manoeuvres, Theil's inequality, residuals, plots;
 //! - [`model_file`]: the fitted model as a definition file; [`report`]: JSON and tables.
@@ -16,6 +17,7 @@
 pub mod coefficients;
 pub mod data;
 pub mod equation_error;
+pub mod filter_error;
 pub mod model;
 pub mod model_file;
 pub mod output_error;
@@ -43,6 +45,8 @@ pub enum Method {
     OutputError,
     /// Equation error for the structure and start values, then output error.
     Both,
+    /// Filter error (output error with process noise) from the template's or the start values.
+    FilterError,
 }
 
 /// A whole fit.
@@ -126,7 +130,7 @@ pub fn run(req: &FitRequest) -> Result<(FitReport, Polynomial), String> {
     // the free ones start from the start model (0 where it lacks them); without one, output
     // error refines the start model's own structure.
     let mut poly = match (&req.start, &req.oe_free) {
-        (Some(s), Some(free)) if req.method == Method::OutputError => {
+        (Some(s), Some(free)) if matches!(req.method, Method::OutputError | Method::FilterError) => {
             let mut p = t.poly.clone();
             for (m, a) in free {
                 let r = p.row_or_add(m);
@@ -138,7 +142,7 @@ pub fn run(req: &FitRequest) -> Result<(FitReport, Polynomial), String> {
         _ => t.poly.clone(),
     };
     let mut ee_result = None;
-    if req.method != Method::OutputError {
+    if matches!(req.method, Method::EquationError | Method::Both) {
         let r = equation_error::fit(&req.data, t, &req.ee)?;
         warnings.extend(r.warnings.iter().cloned());
         poly = r.poly.clone();
@@ -165,7 +169,11 @@ pub fn run(req: &FitRequest) -> Result<(FitReport, Polynomial), String> {
             biases: req.biases,
             max_iter: req.max_iter,
         };
-        let r = output_error::fit(&req.data, t, &poly, &opt)?;
+        let r = if req.method == Method::FilterError {
+            filter_error::fit(&req.data, t, &poly, &opt)?
+        } else {
+            output_error::fit(&req.data, t, &poly, &opt)?
+        };
         warnings.extend(r.warnings.iter().cloned());
         poly = r.poly.clone();
         if req.biases {

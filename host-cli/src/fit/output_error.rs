@@ -61,10 +61,16 @@ pub struct Param {
 /// The result.
 #[derive(Clone, Debug, Serialize)]
 pub struct OeResult {
+    /// The method: `output error` or `filter error`.
+    pub method: String,
     /// The parameters.
     pub params: Vec<Param>,
     /// Estimated noise standard deviations per output.
     pub noise: Vec<(String, f64)>,
+    /// Filter error's process noise: the white noise's standard deviation on each state
+    /// equation, as (state, √(spectral density)), the state's unit per √s; empty for output
+    /// error.
+    pub process_noise: Vec<(String, f64)>,
     /// Iterations taken.
     pub iterations: usize,
     /// Cost per iteration.
@@ -85,15 +91,20 @@ pub struct OeResult {
 
 /// A manoeuvre prepared for simulation.
 pub struct Prepared<'a> {
-    data: &'a FlightData,
-    signals: Vec<Column>,
-    z: Vec<Vec<f64>>,
-    inputs: Vec<(usize, HostSignal)>,
-    u0: Vec<f64>,
-    x0: Vec<f64>,
+    pub(super) data: &'a FlightData,
+    /// The model outputs compared, in the order of `z`.
+    pub(super) signals: Vec<Column>,
+    /// The measurements, per output.
+    pub(super) z: Vec<Vec<f64>>,
+    /// The measured controls as signals of the time from the record's start.
+    pub(super) inputs: Vec<(usize, HostSignal)>,
+    /// The controls the inputs add to (0 where measured, else the template's default).
+    pub(super) u0: Vec<f64>,
+    /// The initial state (the steady start's mean).
+    pub(super) x0: Vec<f64>,
     /// (state index, output index) of the outputs that are states.
-    state_of: Vec<(usize, usize)>,
-    dt: f64,
+    pub(super) state_of: Vec<(usize, usize)>,
+    pub(super) dt: f64,
     t_end: f64,
 }
 
@@ -197,15 +208,22 @@ pub fn outputs_of(ac: &FitAircraft, p: &Prepared, biases: &[f64]) -> Result<Vec<
     Ok(rec.data.into_iter().map(|c| c[..n].to_vec()).collect())
 }
 
-struct Setup<'t> {
-    t: &'t Template,
-    rows: Vec<(usize, usize)>,
-    nb: usize,
-    no: usize,
+/// The free parameters: polynomial entries (row, axis), then `nb` output biases of `no`
+/// outputs.
+pub(super) struct Setup<'t> {
+    pub(super) t: &'t Template,
+    pub(super) rows: Vec<(usize, usize)>,
+    pub(super) nb: usize,
+    pub(super) no: usize,
 }
 
 impl<'t> Setup<'t> {
-    fn new(t: &'t Template, start: &Polynomial, opt: &OeOptions) -> (Self, Polynomial, Vec<f64>, Vec<String>) {
+    /// The setup, the start polynomial with the free rows added, θ and the names.
+    pub(super) fn new(
+        t: &'t Template,
+        start: &Polynomial,
+        opt: &OeOptions,
+    ) -> (Self, Polynomial, Vec<f64>, Vec<String>) {
         let mut poly = start.clone();
         let mut rows = Vec::new();
         let mut names = Vec::new();
@@ -251,7 +269,8 @@ fn predict(s: &Setup, base: &Polynomial, preps: &[Prepared], th: &[f64]) -> Resu
 }
 
 impl Setup<'_> {
-    fn split_on(&self, base: &Polynomial, th: &[f64]) -> (Polynomial, Vec<f64>) {
+    /// The polynomial and the output biases of θ.
+    pub(super) fn split_on(&self, base: &Polynomial, th: &[f64]) -> (Polynomial, Vec<f64>) {
         let mut poly = base.clone();
         for (k, &(r, a)) in self.rows.iter().enumerate() {
             poly.coef[r][a] = th[k];
@@ -440,8 +459,10 @@ pub fn fit(data: &[FlightData], t: &Template, start: &Polynomial, opt: &OeOption
         })
         .collect();
     Ok(OeResult {
+        method: "output error".into(),
         params,
         noise: opt.outputs.iter().cloned().zip(r.iter().map(|v| v.sqrt())).collect(),
+        process_noise: vec![],
         iterations,
         cost: costs,
         converged,

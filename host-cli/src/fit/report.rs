@@ -68,7 +68,8 @@ impl FitReport {
         if let Some(oe) = &self.output_error {
             let _ = writeln!(
                 s,
-                "\noutput error (maximum likelihood), {} samples, {} iterations{}",
+                "\n{} (maximum likelihood), {} samples, {} iterations{}",
+                oe.method,
                 oe.samples,
                 oe.iterations,
                 if oe.converged { "" } else { " (NOT converged)" }
@@ -94,6 +95,17 @@ impl FitReport {
                     .collect::<Vec<_>>()
                     .join(", ")
             );
+            if !oe.process_noise.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "    process noise (per √s): {}",
+                    oe.process_noise
+                        .iter()
+                        .map(|(o, v)| format!("{o} {v:.3e}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+            }
         }
         for v in &self.validation {
             let _ = writeln!(s, "\nprediction of {}", v.data);

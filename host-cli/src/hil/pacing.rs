@@ -26,7 +26,8 @@ impl Pacer {
         let (t0, s0) = *self.epoch.get_or_insert((Instant::now(), t));
         let due = t0 + Duration::from_secs_f64((t - s0).max(0.0));
         let next = due + Duration::from_secs_f64(period);
-        // Sleep to within a millisecond of the start, then spin: sleeps overshoot.
+        // Sleep to within a millisecond of the start, then spin, yielding the CPU between
+        // looks at the clock (a flight computer on this CPU runs meanwhile): sleeps overshoot.
         loop {
             let now = Instant::now();
             if now >= due {
@@ -36,7 +37,7 @@ impl Pacer {
             if left > Duration::from_millis(1) {
                 std::thread::sleep(left - Duration::from_millis(1));
             } else {
-                std::hint::spin_loop();
+                std::thread::yield_now();
             }
         }
         let now = Instant::now();

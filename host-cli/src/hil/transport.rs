@@ -134,13 +134,15 @@ impl Transport for Udp {
     }
 }
 
-/// How long a receive polls before it sleeps in the kernel: a lockstep answer usually comes
-/// within tens of microseconds, and waking a sleeping thread costs about as much again.
-const SPIN: Duration = Duration::from_micros(150);
+/// How long a receive keeps asking before it waits in the kernel: a lockstep answer usually
+/// comes within tens of microseconds. While it asks it yields the CPU after each try, so that a
+/// flight computer sharing this CPU (an emulator on the same machine, a loaded runner) runs and
+/// answers, instead of waiting for this thread's time slice to end.
+const SPIN: Duration = Duration::from_micros(50);
 
-/// Receives a datagram: polls without blocking for [`SPIN`], then waits in the kernel for the
-/// rest of `timeout`. `mode` remembers the socket's state to save system calls: 0 non-blocking,
-/// otherwise blocking with that read timeout in microseconds.
+/// Receives a datagram within `timeout`: tries, yielding the CPU between tries, for up to
+/// [`SPIN`], then waits in the kernel (`poll`) until the socket is readable or the time is up.
+/// The socket is kept non-blocking; `mode` remembers that (0: set) to save system calls.
 pub fn recv_hybrid(
     sock: &UdpSocket,
     buf: &mut [u8],
@@ -153,33 +155,68 @@ pub fn recv_hybrid(
         sock.set_nonblocking(true)?;
         *mode = 0;
     }
-    let spin = SPIN.min(timeout);
+    static WAIT: std::sync::OnceLock<u8> = std::sync::OnceLock::new();
+    let wait = *WAIT.get_or_init(|| match std::env::var("DASMAT_LINK_WAIT").as_deref() {
+        Ok("spin") => 0,
+        Ok("block") => 2,
+        _ => 1,
+    });
+    let spin = if wait == 2 { Duration::ZERO } else { SPIN.min(timeout) };
     loop {
         match sock.recv_from(buf) {
             Ok(r) => return Ok(Some(r)),
-            Err(e) if e.kind() == io::ErrorKind::WouldBlock => {
-                if start.elapsed() >= spin {
-                    break;
-                }
-                std::hint::spin_loop();
-            }
+            Err(e) if e.kind() == io::ErrorKind::WouldBlock || e.kind() == io::ErrorKind::Interrupted => {}
             Err(e) if quiet(&e) => return Ok(None),
             Err(e) => return Err(e),
         }
+        let elapsed = start.elapsed();
+        if elapsed >= timeout {
+            return Ok(None);
+        }
+        if elapsed < spin {
+            if wait == 0 {
+                std::hint::spin_loop();
+            } else {
+                std::thread::yield_now();
+            }
+            continue;
+        }
+        wait_readable(sock, timeout - elapsed)?;
     }
-    let left = timeout.saturating_sub(start.elapsed());
-    if left.is_zero() {
-        return Ok(None);
+}
+
+/// Waits until `sock` has a datagram (or an error) to read, or `left` has passed; a signal
+/// ends the wait early (the caller tries again).
+#[cfg(unix)]
+fn wait_readable(sock: &UdpSocket, left: Duration) -> io::Result<()> {
+    use std::os::fd::AsRawFd;
+    let mut fd = libc::pollfd {
+        fd: sock.as_raw_fd(),
+        events: libc::POLLIN,
+        revents: 0,
+    };
+    // Whole milliseconds, rounded up: the caller's deadline is checked by the clock.
+    let ms = left.as_micros().div_ceil(1000).min(i32::MAX as u128) as libc::c_int;
+    // SAFETY: one valid pollfd, for the duration of the call.
+    if unsafe { libc::poll(&mut fd, 1, ms) } < 0 {
+        let e = io::Error::last_os_error();
+        if e.kind() != io::ErrorKind::Interrupted {
+            return Err(e);
+        }
     }
-    let us = (left.as_micros() as u64).max(1);
+    Ok(())
+}
+
+/// Waits until `sock` has a datagram or `left` has passed (peeks with a read timeout).
+#[cfg(not(unix))]
+fn wait_readable(sock: &UdpSocket, left: Duration) -> io::Result<()> {
     sock.set_nonblocking(false)?;
-    sock.set_read_timeout(Some(Duration::from_micros(us)))?;
-    *mode = us;
-    match sock.recv_from(buf) {
-        Ok(r) => Ok(Some(r)),
-        Err(e) if quiet(&e) || e.kind() == io::ErrorKind::WouldBlock => Ok(None),
-        Err(e) => Err(e),
-    }
+    sock.set_read_timeout(Some(left.max(Duration::from_micros(1))))?;
+    let mut b = [0u8; 1];
+    // Whatever the peek says (a datagram, longer than `b` or not; the time up; an error to
+    // come), the caller's next receive tells it.
+    let _ = sock.peek_from(&mut b);
+    sock.set_nonblocking(true)
 }
 
 /// One read of a byte stream whose read timeout is set: `Ok(None)` on timeout; the far end

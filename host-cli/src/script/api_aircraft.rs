@@ -59,7 +59,7 @@ pub fn signal_id(name: &str) -> Result<SignalId, String> {
 }
 
 fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map) -> R<TrimRequest<f64, M>> {
-    const KEYS: [&str; 17] = [
+    const KEYS: [&str; 18] = [
         "tas",
         "eas",
         "cas",
@@ -77,6 +77,7 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
         "roll_axis",
         "controls",
         "allow_outside_envelope",
+        "fuel",
     ];
     only_keys(m, &KEYS, "trim")?;
     let w = "trim";
@@ -108,6 +109,7 @@ fn trim_request<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, m: &Map)
     let mut req = TrimRequest::level(0.0, altitude, 0.0, u);
     req.airspeed = airspeed;
     req.heading = num_opt(m, "heading", w)?.unwrap_or(0.0);
+    req.fuel = num_opt(m, "fuel", w)?;
     req.flight_path = match (num_opt(m, "gamma", w)?, num_opt(m, "power", w)?) {
         (Some(_), Some(_)) => return fail("trim: give gamma or power, not both"),
         (_, Some(p)) => FlightPath::Power(p),

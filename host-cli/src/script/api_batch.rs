@@ -2,7 +2,8 @@
 //! sharded across machines with `dasmat run --shard K/N`.
 //!
 //! `let b = batch(sim); b.monte_carlo(200, 42); b.vary("x0.alpha", "normal", 0.0, deg(0.5));
-//! b.metric("max_abs", "phi"); let r = b.run(); r.write_csv("mc.csv");`
+//! b.metric("max_abs", "phi"); let r = b.run(60.0); r.write_csv("mc.csv");` (each job flies
+//! 60 s, as `sim.run(60.0)` would).
 
 use super::api_sim::{progress_bar, resolved, SimH};
 use super::convert::{array, fail, finite, lift, numbers, R};
@@ -10,7 +11,7 @@ use super::Context;
 use crate::aircraft;
 use crate::dispatch;
 use crate::model::{control_index, Model};
-use crate::sim::batch::{BatchResult, BatchSpec, Draw, Param, Statistic};
+use crate::sim::batch::{BatchResult, BatchSpec, Draw, Param, Statistic, MAX_JOBS};
 use rhai::{Array, Dynamic, Engine, Map};
 use std::sync::Arc;
 
@@ -50,7 +51,12 @@ fn param<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, key: &str) -> R
     }
 }
 
-fn run_batch(ctx: &Context, b: &BatchH) -> R<BatchResultsH> {
+fn run_batch(ctx: &Context, b: &BatchH, t_end: f64) -> R<BatchResultsH> {
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return fail(format!(
+            "batch run: each job's duration must be a positive number of seconds, got {t_end}; e.g. b.run(60.0)"
+        ));
+    }
     if b.sim.closure.is_some() {
         return fail("batch: runs in parallel need a native controller (built from blocks), not a script closure");
     }
@@ -79,7 +85,9 @@ fn run_batch(ctx: &Context, b: &BatchH) -> R<BatchResultsH> {
                 sim.record.push(name.clone());
             }
         }
-        let base = lift(resolved(ac, &sim))?;
+        let mut base = lift(resolved(ac, &sim))?;
+        base.t_end = t_end;
+        lift(crate::sim::whole_steps(t_end, base.dt, "batch run: each job's duration").map(|_| ()))?;
         let names: Vec<String> = sim.record.clone();
         let metrics = b
             .metrics
@@ -154,10 +162,19 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>, script: String) {
         b.sweep = Some((key.into(), v));
         Ok(())
     });
-    e.register_fn("monte_carlo", |b: &mut BatchH, runs: i64, seed: i64| -> R<()> {
-        if runs <= 0 || runs > 10_000_000 {
+    e.register_fn("monte_carlo", |b: &mut BatchH, runs: Dynamic, seed: i64| -> R<()> {
+        let runs = match (runs.as_int(), runs.as_float()) {
+            (Ok(n), _) => n,
+            (_, Ok(x)) if x.fract() == 0.0 && x.abs() < 9.0e18 => x as i64,
+            _ => {
+                return fail(format!(
+                    "monte_carlo: the number of runs must be a whole number, got {runs}"
+                ))
+            }
+        };
+        if runs <= 0 || runs > MAX_JOBS as i64 {
             return fail(format!(
-                "monte_carlo: the number of runs must be 1 to 10000000, got {runs}"
+                "monte_carlo: the number of runs must be 1 to {MAX_JOBS}, got {runs}; split a larger campaign into batches with their own seeds"
             ));
         }
         b.monte_carlo = Some((runs as usize, seed as u64));
@@ -195,7 +212,12 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>, script: String) {
         Ok(())
     });
     let c = ctx.clone();
-    e.register_fn("run", move |b: &mut BatchH| run_batch(&c, b));
+    e.register_fn("run", move |b: &mut BatchH, t_end: Dynamic| {
+        run_batch(&c, b, finite(&t_end, "batch run: duration")?)
+    });
+    e.register_fn("run", |_: &mut BatchH| -> R<BatchResultsH> {
+        fail("batch run: give each job's duration in seconds, as for sim.run: b.run(60.0)")
+    });
     e.register_get("len", |r: &mut BatchResultsH| r.0.rows.len() as i64);
     e.register_get("jobs", |r: &mut BatchResultsH| r.0.jobs as i64);
     e.register_fn("metric", |r: &mut BatchResultsH, name: &str| -> R<Array> {

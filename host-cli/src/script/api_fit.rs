@@ -1,5 +1,6 @@
 //! Identification in scripts: sensor models on a simulation (`sim.sensors`), flight data
-//! (`flight_data`, `read_flight_data`), the fits (`fit_equation_error`, `fit_output_error`)
+//! (`flight_data`, `read_flight_data`), the fits (`fit_equation_error`, `fit_output_error`,
+//! `fit_filter_error`)
 //! and what a fit gives (`params`, `validate`, `write_model`, `write_report`, `plot_fit`).
 
 use super::api_sim::{ResultsH, SimH};
@@ -108,6 +109,7 @@ fn window(d: FlightData, m: &Map, what: &str) -> R<FlightData> {
 fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitRequest> {
     let what = match method {
         Method::EquationError => "fit_equation_error",
+        Method::FilterError => "fit_filter_error",
         _ => "fit_output_error",
     };
     only_keys(
@@ -330,7 +332,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             let nm = nv.read_lock::<Map>().ok_or("reconstruct: noise must be a map")?;
             only_keys(
                 &nm,
-                &["accel", "gyro", "airspeed", "vane", "attitude", "altitude"],
+                &["accel", "gyro", "airspeed", "vane", "attitude", "altitude", "position"],
                 "reconstruct.noise",
             )?;
             noise.accel = num_or(&nm, "accel", noise.accel, "reconstruct.noise")?;
@@ -339,6 +341,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             noise.vane = num_or(&nm, "vane", noise.vane, "reconstruct.noise")?;
             noise.attitude = num_or(&nm, "attitude", noise.attitude, "reconstruct.noise")?;
             noise.altitude = num_or(&nm, "altitude", noise.altitude, "reconstruct.noise")?;
+            noise.position = num_or(&nm, "position", noise.position, "reconstruct.noise")?;
         }
         let r = lift(crate::fit::reconstruction::reconstruct(
             &d.0, &noise, pos[0], pos[1], pos[2],
@@ -362,6 +365,11 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     let c = ctx.clone();
     e.register_fn("fit_output_error", move |d: Dynamic, m: Map| {
         run_fit(&c, &d, &m, Method::OutputError)
+    });
+    // Output error with process noise (turbulence): a Kalman filter in the loop.
+    let c = ctx.clone();
+    e.register_fn("fit_filter_error", move |d: Dynamic, m: Map| {
+        run_fit(&c, &d, &m, Method::FilterError)
     });
     // Every estimate: #{ name, value, se (standard error or Cramér–Rao bound), template }.
     e.register_fn("params", |f: &mut FitH| -> Array {

@@ -8,6 +8,7 @@ use crate::aircraft;
 use crate::dispatch;
 use crate::model::{control_index, AnyAircraft, Model};
 use crate::sim::controller::{ActuatorSpec, BlockSpec, ControllerSpec, LawSpec};
+use crate::sim::file_law::FileLawSpec;
 use crate::sim::record::Recording;
 use crate::sim::signal::HostSignal;
 use crate::sim::{simulate, whole_steps, ClosureController, Column, Method, SimSpec, StopCondition, TurbulenceSpec};
@@ -410,6 +411,29 @@ fn turbulence(m: &Map) -> R<TurbulenceSpec> {
 }
 
 /// Registers the simulation API.
+/// A control-law file: in the script's folders, else below the built-in aircraft folder
+/// (`f16/F16_gnc.dml`), by a relative path without `..` and not through links.
+fn law_file_path(ctx: &Context, file: &str) -> Result<std::path::PathBuf, String> {
+    match ctx.input_path(file) {
+        Ok(p) => Ok(p),
+        Err(first) => {
+            let base = crate::aircraft::builtin_dir();
+            let rel = std::path::Path::new(file);
+            if rel.components().all(|c| matches!(c, std::path::Component::Normal(_))) {
+                crate::script::paths::no_links(&base, rel, file)?;
+                let full = base.join(rel);
+                if full.is_file() {
+                    return Ok(full);
+                }
+            }
+            Err(format!(
+                "{first}, nor in the built-in aircraft folder ({})",
+                base.display()
+            ))
+        }
+    }
+}
+
 pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_type_with_name::<SimH>("Simulation");
     e.register_type_with_name::<BlockH>("Block");
@@ -742,6 +766,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
                 control: control.into(),
                 source: source.into(),
                 blocks: chain(&b, "actuator model")?,
+                absolute: false,
             });
             Ok(())
         },
@@ -751,8 +776,98 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             control: control.into(),
             source: source.into(),
             blocks: vec![],
+            absolute: false,
         });
     });
+    // An actuator whose source is the whole command (a file law's surface deflection), not a
+    // deviation from the trim value.
+    e.register_fn(
+        "actuator_absolute",
+        |c: &mut ControllerH, control: &str, source: &str| {
+            c.0.actuators.push(ActuatorSpec {
+                control: control.into(),
+                source: source.into(),
+                blocks: vec![],
+                absolute: true,
+            });
+        },
+    );
+    e.register_fn(
+        "actuator_absolute",
+        |c: &mut ControllerH, control: &str, source: &str, b: Dynamic| -> R<()> {
+            c.0.actuators.push(ActuatorSpec {
+                control: control.into(),
+                source: source.into(),
+                blocks: chain(&b, "actuator model")?,
+                absolute: true,
+            });
+            Ok(())
+        },
+    );
+    // A control law from a DAVE-ML file: `c.law_file("gnc", "f16/F16_gnc.dml",
+    // #{ bind: #{ altMsl: "H", ... }, set: #{ apOn: 1.0, ... } })`; its outputs are `gnc.varID`.
+    let law_ctx = ctx.clone();
+    e.register_fn(
+        "law_file",
+        move |c: &mut ControllerH, name: &str, file: &str, m: Map| -> R<()> {
+            let what = format!("law_file `{name}`");
+            for k in m.keys() {
+                if !["bind", "set", "trim"].contains(&k.as_str()) {
+                    return fail(format!(
+                        "{what}: unknown key `{k}`; the keys are bind (varID: source), set (varID: value) and trim (input varID: output varID)"
+                    ));
+                }
+            }
+            let mut bind = vec![];
+            if let Some(b) = m.get("bind") {
+                let b = b
+                    .clone()
+                    .try_cast::<Map>()
+                    .ok_or_else(|| format!("{what}: bind must be a map of varID: source name"))?;
+                for (k, v) in b {
+                    let src = v
+                        .into_string()
+                        .map_err(|_| format!("{what}: bind.{k} must be the name of a signal, reference or law output"))?;
+                    bind.push((k.to_string(), src));
+                }
+            }
+            let mut set = vec![];
+            if let Some(b) = m.get("set") {
+                let b = b
+                    .clone()
+                    .try_cast::<Map>()
+                    .ok_or_else(|| format!("{what}: set must be a map of varID: value (in the variable's unit)"))?;
+                for (k, v) in b {
+                    set.push((k.to_string(), finite(&v, &format!("{what}: set.{k}"))?));
+                }
+            }
+            let mut trim = vec![];
+            if let Some(b) = m.get("trim") {
+                let b = b
+                    .clone()
+                    .try_cast::<Map>()
+                    .ok_or_else(|| format!("{what}: trim must be a map of input varID: output varID"))?;
+                for (k, v) in b {
+                    let out = v
+                        .into_string()
+                        .map_err(|_| format!("{what}: trim.{k} must name an output of the file"))?;
+                    trim.push((k.to_string(), out));
+                }
+            }
+            let path = lift(law_file_path(&law_ctx, file).map_err(|m| format!("{what}: {m}")))?;
+            if c.0.file_laws.iter().any(|l| l.name == name) {
+                return fail(format!("{what}: the controller has a file law of that name already"));
+            }
+            c.0.file_laws.push(FileLawSpec {
+                name: name.into(),
+                path,
+                bind,
+                set,
+                trim,
+            });
+            Ok(())
+        },
+    );
 
     // Outputs inside a closure controller: y["theta"] and y.theta.
     e.register_indexer_get(|o: &mut OutputsH, name: &str| -> R<f64> { Ok(o.0.get(lift(signal_id(name))?)) });

@@ -156,6 +156,10 @@ pub struct BatchResult {
     pub seed: Option<u64>,
 }
 
+/// The most jobs one batch may have (all shards together): 10⁷ runs of a minute each are
+/// about four months of one core; a larger campaign is several batches with their own seeds.
+pub const MAX_JOBS: usize = 10_000_000;
+
 /// First word of a shard table's identity line.
 pub const SHARD_MAGIC: &str = "# dasmat-batch-shard";
 /// Version of the shard table layout.

@@ -3,11 +3,15 @@
 //!
 //! Signal flow at each control sample:
 //! 1. sensors: each measured output (a catalogue signal) passes through its sensor model;
-//! 2. laws, in the order defined: input = Σ gainᵢ · sourceᵢ, output = blocks(input); a source is
-//!    a reference, a measured output, or an earlier law;
-//! 3. actuators: command = trim value + source + open-loop input, output = blocks(command) is the
-//!    control input the aircraft gets, held until the next sample.
+//! 2. laws from files ([`super::file_law`]), in the order defined, on references, measured
+//!    outputs and earlier file laws' outputs (`law.varID`);
+//! 3. laws, in the order defined: input = Σ gainᵢ · sourceᵢ, output = blocks(input); a source is
+//!    a reference, a measured output, a file law's output, or an earlier law;
+//! 4. actuators: command = trim value + source + open-loop input (or, for an absolute actuator,
+//!    source + open-loop input), output = blocks(command) is the control input the aircraft
+//!    gets, held until the next sample.
 
+use super::file_law::{FileLaw, FileLawSpec};
 use super::signal::HostSignal;
 use crate::aircraft::suggest;
 use dasmat_core::control::{
@@ -112,6 +116,8 @@ enum Src {
     Reference(usize),
     Measured(usize),
     Law(usize),
+    /// Output k of the file laws, counted over all of them.
+    FileOutput(usize),
 }
 
 fn build(spec: &BlockSpec, dt: f64, resolve: &dyn Fn(&str) -> Result<Src, String>) -> Result<AnyBlock, String> {
@@ -209,6 +215,9 @@ pub struct ActuatorSpec {
     pub source: String,
     /// Actuator model blocks.
     pub blocks: Vec<BlockSpec>,
+    /// The source is the whole command, not a deviation from the trim value (a control law
+    /// that computes the surface deflection itself, as a file law does).
+    pub absolute: bool,
 }
 
 /// A whole controller.
@@ -224,6 +233,8 @@ pub struct ControllerSpec {
     pub relative: Vec<(String, String)>,
     /// Sensor models: measured catalogue signal → blocks.
     pub sensors: Vec<(String, Vec<BlockSpec>)>,
+    /// Laws from DAVE-ML files, evaluated before [`ControllerSpec::laws`].
+    pub file_laws: Vec<FileLawSpec>,
     /// Laws.
     pub laws: Vec<LawSpec>,
     /// Actuators.
@@ -240,17 +251,27 @@ pub struct Controller {
     pub period: f64,
     references: Vec<HostSignal>,
     measured: Vec<(SignalId, Vec<AnyBlock>)>,
+    /// File laws with the sources of their bound inputs and, per trim pair, the control the
+    /// trimmed output drives.
+    file_laws: Vec<(FileLaw, Vec<Src>, Vec<usize>)>,
     laws: Vec<Law>,
-    actuators: Vec<(usize, Src, Vec<AnyBlock>)>,
+    /// (control, source, blocks, absolute).
+    actuators: Vec<(usize, Src, Vec<AnyBlock>, bool)>,
     values_measured: Vec<f64>,
+    values_files: Vec<f64>,
     values_laws: Vec<f64>,
+    /// Samples at which a file law looked a table up outside its breakpoints.
+    pub file_law_extrapolated: u64,
     values_refs: Vec<f64>,
     /// Per reference: the output whose trim value is added (relative references), and that
     /// value (set at [`Controller::reset`]).
     ref_base: Vec<(Option<SignalId>, f64)>,
 }
 
-fn run_chain(blocks: &mut [AnyBlock], mut v: f64, vals: (&[f64], &[f64], &[f64])) -> f64 {
+/// The values sources read: references, measured outputs, chain laws, file laws' outputs.
+type Vals<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+
+fn run_chain(blocks: &mut [AnyBlock], mut v: f64, vals: Vals<'_>) -> f64 {
     for b in blocks.iter_mut() {
         v = match b {
             AnyBlock::Gain(x) => x.step(v),
@@ -287,11 +308,12 @@ fn reset_chain(blocks: &mut [AnyBlock], v: f64) {
     }
 }
 
-fn get(src: Src, (refs, meas, laws): (&[f64], &[f64], &[f64])) -> f64 {
+fn get(src: Src, (refs, meas, laws, files): Vals<'_>) -> f64 {
     match src {
         Src::Reference(i) => refs[i],
         Src::Measured(i) => meas[i],
         Src::Law(i) => laws[i],
+        Src::FileOutput(i) => files[i],
     }
 }
 
@@ -337,6 +359,36 @@ impl Controller {
                 }
             }
         }
+        // File laws: their inputs are references, measured outputs and earlier file laws'
+        // outputs; their outputs are named `law.varID`.
+        let mut file_laws = vec![];
+        let mut file_outputs: Vec<String> = vec![];
+        for fl in &spec.file_laws {
+            if ref_names.contains(&fl.name.as_str())
+                || file_laws.iter().any(|(l, _, _): &(FileLaw, _, _)| l.name == fl.name)
+            {
+                return Err(format!(
+                    "law_file `{}`: the name is already used by a reference or another law",
+                    fl.name
+                ));
+            }
+            let unit_of = |n: &str| -> Option<&'static str> {
+                if ref_names.contains(&n) || file_outputs.iter().any(|o| o == n) {
+                    None
+                } else {
+                    find(n).map(|s| s.unit)
+                }
+            };
+            let law = FileLaw::load(fl, &unit_of)?;
+            let mut sources = vec![];
+            for src in law.sources() {
+                let s = resolve(src, &ref_names, &file_outputs, &[], &mut measured, &resolve_signal)
+                    .map_err(|m| format!("law_file `{}`: {m}", fl.name))?;
+                sources.push(s);
+            }
+            file_outputs.extend(law.outputs.iter().map(|o| o.name.clone()));
+            file_laws.push((law, sources, vec![]));
+        }
         let mut laws = vec![];
         for law in &spec.laws {
             if ref_names.contains(&law.name.as_str()) || names.contains(&law.name) {
@@ -347,7 +399,7 @@ impl Controller {
             }
             let mut inputs = vec![];
             for (src, gain) in &law.inputs {
-                let s = resolve(src, &ref_names, &names, &mut measured, &resolve_signal)
+                let s = resolve(src, &ref_names, &file_outputs, &names, &mut measured, &resolve_signal)
                     .map_err(|m| format!("law `{}`: {m}", law.name))?;
                 if !gain.is_finite() {
                     return Err(format!("law `{}`: the gain of `{src}` must be finite", law.name));
@@ -386,11 +438,18 @@ impl Controller {
                     controls.join(", ")
                 )
             })?;
-            if actuators.iter().any(|(k, _, _)| *k == c) {
+            if actuators.iter().any(|(k, _, _, _)| *k == c) {
                 return Err(format!("actuator: `{}` has two actuators", a.control));
             }
-            let s = resolve(&a.source, &ref_names, &names, &mut measured, &resolve_signal)
-                .map_err(|m| format!("actuator `{}`: {m}", a.control))?;
+            let s = resolve(
+                &a.source,
+                &ref_names,
+                &file_outputs,
+                &names,
+                &mut measured,
+                &resolve_signal,
+            )
+            .map_err(|m| format!("actuator `{}`: {m}", a.control))?;
             let no_sched = |n: &str| -> Result<Src, String> { Err(format!("`{n}`: actuators cannot be scheduled")) };
             let chain = a
                 .blocks
@@ -398,7 +457,26 @@ impl Controller {
                 .map(|b| build(b, dt, &no_sched))
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|m| format!("actuator `{}`: {m}", a.control))?;
-            actuators.push((c, s, chain));
+            actuators.push((c, s, chain, a.absolute));
+        }
+        // Each trimmed output must drive a control through an absolute actuator.
+        let mut first = 0;
+        for (law, _, controls_of) in file_laws.iter_mut() {
+            for (o, id) in law.trim_pairs() {
+                let name = &law.outputs[o].name;
+                let c = actuators
+                    .iter()
+                    .find(|(_, s, _, absolute)| *absolute && *s == Src::FileOutput(first + o))
+                    .map(|(c, ..)| *c)
+                    .ok_or_else(|| {
+                        format!(
+                            "law_file `{}`: trim `{id}` → `{name}`: no absolute actuator follows `{name}` (c.actuator_absolute(control, \"{name}\"))",
+                            law.name
+                        )
+                    })?;
+                controls_of.push(c);
+            }
+            first += law.outputs.len();
         }
         let (nm, nl, nr) = (measured.len(), laws.len(), spec.references.len());
         let mut ref_base = vec![(None, 0.0); nr];
@@ -422,17 +500,20 @@ impl Controller {
             period: dt,
             references: spec.references.iter().map(|r| r.1.clone()).collect(),
             measured,
+            file_laws,
             laws,
             actuators,
             values_measured: vec![0.0; nm],
+            values_files: vec![0.0; file_outputs.len()],
             values_laws: vec![0.0; nl],
+            file_law_extrapolated: 0,
             values_refs: vec![0.0; nr],
         })
     }
 
     /// Starts in steady state: sensor models at the measured values, actuators at the trim
-    /// controls, laws at rest.
-    pub fn reset(&mut self, outputs: &Outputs<f64>, u_trim: &[f64]) {
+    /// controls, laws at rest, file laws' trimmed inputs solved for the trim controls.
+    pub fn reset(&mut self, outputs: &Outputs<f64>, u_trim: &[f64]) -> Result<(), String> {
         for (id, base) in self.ref_base.iter_mut() {
             if let Some(id) = id {
                 *base = outputs.get(*id);
@@ -446,9 +527,31 @@ impl Controller {
         for (_, chain) in self.laws.iter_mut() {
             reset_chain(chain, 0.0);
         }
-        for (c, _, chain) in self.actuators.iter_mut() {
+        for (c, _, chain, _) in self.actuators.iter_mut() {
             reset_chain(chain, u_trim[*c]);
         }
+        self.file_law_extrapolated = 0;
+        for (i, r) in self.references.iter().enumerate() {
+            self.values_refs[i] = r.value(0.0) + self.ref_base.get(i).map_or(0.0, |b| b.1);
+        }
+        let mut first = 0;
+        for (law, sources, controls_of) in self.file_laws.iter_mut() {
+            let vals = (
+                self.values_refs.as_slice(),
+                self.values_measured.as_slice(),
+                &[][..],
+                self.values_files.as_slice(),
+            );
+            let inputs: Vec<f64> = sources.iter().map(|s| get(*s, vals)).collect();
+            if !controls_of.is_empty() {
+                let targets: Vec<f64> = controls_of.iter().map(|&c| u_trim[c]).collect();
+                law.trim_to(&inputs, &targets)?;
+            }
+            let n = law.outputs.len();
+            law.step(&inputs, &mut self.values_files[first..first + n]);
+            first += n;
+        }
+        Ok(())
     }
 
     /// One control sample at time t: updates `u` (the aircraft's controls) for the actuated
@@ -459,13 +562,26 @@ impl Controller {
         }
         for (i, (id, chain)) in self.measured.iter_mut().enumerate() {
             let raw = outputs.get(*id);
-            self.values_measured[i] = run_chain(chain, raw, (&[], &[], &[]));
+            self.values_measured[i] = run_chain(chain, raw, (&[], &[], &[], &[]));
+        }
+        let mut first = 0;
+        for (law, sources, _) in self.file_laws.iter_mut() {
+            let n = law.outputs.len();
+            let inputs: Vec<f64> = sources
+                .iter()
+                .map(|s| get(*s, (&self.values_refs, &self.values_measured, &[], &self.values_files)))
+                .collect();
+            if law.step(&inputs, &mut self.values_files[first..first + n]) {
+                self.file_law_extrapolated += 1;
+            }
+            first += n;
         }
         for i in 0..self.laws.len() {
             let vals = (
                 self.values_refs.as_slice(),
                 self.values_measured.as_slice(),
                 self.values_laws.as_slice(),
+                self.values_files.as_slice(),
             );
             let input: f64 = self.laws[i].0.iter().map(|(s, g)| g * get(*s, vals)).sum();
             let out = run_chain(&mut self.laws[i].1, input, vals);
@@ -475,16 +591,18 @@ impl Controller {
             self.values_refs.as_slice(),
             self.values_measured.as_slice(),
             self.values_laws.as_slice(),
+            self.values_files.as_slice(),
         );
-        for (c, s, chain) in self.actuators.iter_mut() {
-            let cmd = u_trim[*c] + get(*s, vals) + u_open[*c];
+        for (c, s, chain, absolute) in self.actuators.iter_mut() {
+            let base = if *absolute { 0.0 } else { u_trim[*c] };
+            let cmd = base + get(*s, vals) + u_open[*c];
             u[*c] = run_chain(chain, cmd, vals);
         }
     }
 
     /// True when control `c` is driven by an actuator.
     pub fn drives(&self, c: usize) -> bool {
-        self.actuators.iter().any(|(k, _, _)| *k == c)
+        self.actuators.iter().any(|(k, _, _, _)| *k == c)
     }
 }
 
@@ -493,12 +611,16 @@ impl Controller {
 fn resolve(
     name: &str,
     refs: &[&str],
+    files: &[String],
     laws: &[String],
     measured: &mut Vec<(SignalId, Vec<AnyBlock>)>,
     resolve_signal: &dyn Fn(&str) -> Result<SignalId, String>,
 ) -> Result<Src, String> {
     if let Some(i) = refs.iter().position(|r| *r == name) {
         return Ok(Src::Reference(i));
+    }
+    if let Some(i) = files.iter().position(|l| l == name) {
+        return Ok(Src::FileOutput(i));
     }
     if let Some(i) = laws.iter().position(|l| l == name) {
         return Ok(Src::Law(i));
@@ -513,6 +635,7 @@ fn resolve(
         })),
         Err(_) => {
             let mut all: Vec<&str> = refs.to_vec();
+            all.extend(files.iter().map(String::as_str));
             all.extend(laws.iter().map(String::as_str));
             all.extend(SIGNALS.iter().map(|s| s.name));
             Err(format!(

@@ -10,6 +10,7 @@
 pub mod batch;
 pub mod controller;
 pub mod engine;
+pub mod file_law;
 pub mod record;
 pub mod sensors;
 pub mod signal;
@@ -285,11 +286,16 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
         };
         rec.names.push(name);
         rec.units.push(unit);
+        // In memory: room for every sample at once (a reservation: pages are only taken as
+        // rows come, so a run stopped early costs no more), never grown by doubling.
         rec.data.push(Vec::with_capacity(if spec.stream_to.is_some() {
             1
         } else {
-            (rows as usize).min(1 << 16)
+            rows as usize
         }));
+    }
+    if spec.stream_to.is_none() {
+        rec.time.reserve_exact(rows as usize);
     }
     let mut stream = match &spec.stream_to {
         Some(p) => Some(record::CsvStream::create(p, &rec.names, &rec.units)?),
@@ -324,7 +330,7 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
     let mut x = x0;
     if let Some(c) = controller.as_mut() {
         let o = observe(0.0, &x, &u_trim, &track.at(0.0))?;
-        c.reset(&o, &u_trim);
+        c.reset(&o, &u_trim)?;
         for (k, h) in held.iter_mut().enumerate() {
             if driven[k] {
                 *h = u_trim[k];

@@ -216,23 +216,24 @@ impl Recording {
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
     }
-    /// CSV text: header `t [s],name [unit],…`, full-precision numbers.
-    pub fn to_csv(&self) -> String {
-        let mut s = csv_header(&self.names, &self.units);
-        s.push('\n');
+    /// Writes the CSV into `w`, row by row: header `t [s],name [unit],…`, full-precision
+    /// numbers.
+    pub fn csv_to(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        writeln!(w, "{}", csv_header(&self.names, &self.units))?;
         for k in 0..self.time.len() {
-            s.push_str(&format!("{:?}", self.time[k]));
+            write!(w, "{:?}", self.time[k])?;
             for col in &self.data {
-                s.push_str(&format!(",{:?}", col[k]));
+                write!(w, ",{:?}", col[k])?;
             }
-            s.push('\n');
+            w.write_all(b"\n")?;
         }
-        s
+        Ok(())
     }
-    /// Writes the CSV file.
+    /// Writes the CSV file atomically, row by row (the text is never held whole in memory).
     pub fn write_csv(&self, path: &Path) -> Result<(), String> {
         self.in_memory()?;
-        write_text(path, &self.to_csv())
+        crate::files::write_atomic_with(path, |w| self.csv_to(w))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
     /// An error when the samples were streamed to a file instead of kept.
     pub fn in_memory(&self) -> Result<(), String> {
@@ -247,11 +248,31 @@ impl Recording {
     /// Writes the recording as JSON (`"format": "dasmat-recording"`).
     pub fn write_json(&self, path: &Path) -> Result<(), String> {
         self.in_memory()?;
-        let v = serde_json::json!({
-            "format": "dasmat-recording", "version": 1, "ended": self.ended,
-            "names": self.names, "units": self.units, "time": self.time, "data": self.data,
-        });
-        write_text(path, &(serde_json::to_string(&v).map_err(|e| e.to_string())? + "\n"))
+        /// The file's fields, borrowed: serialised straight into the file.
+        #[derive(Serialize)]
+        struct File<'a> {
+            format: &'a str,
+            version: u32,
+            ended: &'a str,
+            names: &'a [String],
+            units: &'a [String],
+            time: &'a [f64],
+            data: &'a [Vec<f64>],
+        }
+        let f = File {
+            format: "dasmat-recording",
+            version: 1,
+            ended: &self.ended,
+            names: &self.names,
+            units: &self.units,
+            time: &self.time,
+            data: &self.data,
+        };
+        crate::files::write_atomic_with(path, |w| {
+            serde_json::to_writer(&mut *w, &f).map_err(std::io::Error::other)?;
+            w.write_all(b"\n")
+        })
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
 }
 

@@ -1,0 +1,688 @@
+//! Machine code for the core's programs: the host compiles each program of a loaded aircraft
+//! once, at load, with Cranelift (a code generator written in Rust, the one of Wasmtime), into a
+//! function the core runs in place of its interpreter ([`dasmat_core::calc::Native`]).
+//!
+//! The function does what the interpreter does, operation by operation and bit for bit: each
+//! operation reads its registers from the register file and writes its result back (Cranelift
+//! keeps values in machine registers where it can), arithmetic is the same IEEE operations in
+//! the same order (a·b + c stays a multiplication and an addition, never a fused one), and
+//! everything that is not plain arithmetic — the transcendental functions, `pow`, breakpoint
+//! location and table interpolation — calls the very functions the interpreter calls. What it
+//! saves is the interpreter's dispatch: a jump table, masked operand fetches and a store per
+//! operation, and the loop over a `DotK`'s (register, constant) pairs, whose constants become
+//! immediates.
+//!
+//! No program is compiled before [`Program::validate`] accepts it, so the code never names a
+//! register outside the file. `DASMAT_JIT=0` keeps the interpreter (for comparison).
+
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::types::{F64, I32};
+use cranelift_codegen::ir::{AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, Value};
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{default_libcall_names, Linkage, Module};
+use dasmat_core::calc::{Native, Op, Program, MAX_REGISTER_CLASS};
+use dasmat_core::Scalar;
+
+/// True unless `DASMAT_JIT=0`.
+pub fn enabled() -> bool {
+    std::env::var("DASMAT_JIT").map_or(true, |v| v != "0")
+}
+
+/// The three programs of a loaded aircraft: aerodynamics, propulsion, mass.
+pub fn programs_mut<const K: usize, const N: usize>(
+    a: &mut crate::model::DataAircraft<K, N>,
+) -> [&mut Program<'static, f64>; 3] {
+    [
+        &mut a.aerodynamics.program,
+        &mut a.propulsion.program,
+        &mut a.mass.program,
+    ]
+}
+
+/// The aircraft `a` with its programs interpreted (as `DASMAT_JIT=0` and the flight computer
+/// run them): for comparisons.
+pub fn interpreted<const K: usize, const N: usize>(
+    a: &crate::model::DataAircraft<K, N>,
+) -> crate::model::DataAircraft<K, N> {
+    let mut b = *a;
+    for p in programs_mut(&mut b) {
+        p.native = None;
+    }
+    b
+}
+
+/// What the helpers of one compiled program read: the program's data.
+struct Context {
+    program: Program<'static, f64>,
+}
+
+fn context<'a>(ctx: usize) -> &'a Context {
+    // SAFETY: `ctx` is the address of a leaked `Context` (see `compile`), alive for the process.
+    unsafe { &*(ctx as *const Context) }
+}
+
+fn registers<'a>(c: &Context, regs: *mut f64) -> &'a mut [f64] {
+    // SAFETY: the core calls the code with the program's register file, at least
+    // `program.registers` long (`Program::with_registers`), and nothing else holds it meanwhile.
+    unsafe { std::slice::from_raw_parts_mut(regs, c.program.registers as usize) }
+}
+
+/// `Op::Locate`: register `dst` ← interval index, `dst + 1` ← fraction; 1 when outside.
+extern "C" fn locate(ctx: usize, regs: *mut f64, dst: u32, input: u32, set: u32) -> u32 {
+    let c = context(ctx);
+    let r = registers(c, regs);
+    let x = r.get(input as usize).copied().unwrap_or(0.0);
+    let (i, t, out) = match c.program.breakpoints.get(set as usize) {
+        Some(bp) => bp.locate(c.program.numbers, x),
+        None => (0, 0.0, true),
+    };
+    if let Some(v) = r.get_mut(dst as usize + 1) {
+        *v = t;
+    }
+    if let Some(v) = r.get_mut(dst as usize) {
+        *v = i as f64;
+    }
+    out as u32
+}
+
+/// `Op::Table`: register `dst` ← the interpolated value of table `table`.
+extern "C" fn table(ctx: usize, regs: *mut f64, dst: u32, table: u32) {
+    let c = context(ctx);
+    let r = registers(c, regs);
+    let v = match c.program.tables.get(table as usize) {
+        Some(t) => t.interpolate(c.program.numbers, r),
+        None => 0.0,
+    };
+    if let Some(d) = r.get_mut(dst as usize) {
+        *d = v;
+    }
+}
+
+// The core's functions (libm's), not std's: `<f64 as Scalar>::…`.
+macro_rules! unary {
+    ($($name:ident),* $(,)?) => {
+        $(extern "C" fn $name(x: f64) -> f64 { <f64 as Scalar>::$name(x) })*
+    };
+}
+unary!(sin, cos, tan, asin, acos, atan, exp, ln, log10, floor);
+extern "C" fn pow(a: f64, b: f64) -> f64 {
+    dasmat_core::calc::pow(a, b)
+}
+extern "C" fn atan2(a: f64, b: f64) -> f64 {
+    <f64 as Scalar>::atan2(a, b)
+}
+
+/// The helpers by name, with their addresses.
+fn helpers() -> Vec<(&'static str, *const u8)> {
+    vec![
+        ("dasmat_sin", sin as *const u8),
+        ("dasmat_cos", cos as *const u8),
+        ("dasmat_tan", tan as *const u8),
+        ("dasmat_asin", asin as *const u8),
+        ("dasmat_acos", acos as *const u8),
+        ("dasmat_atan", atan as *const u8),
+        ("dasmat_exp", exp as *const u8),
+        ("dasmat_ln", ln as *const u8),
+        ("dasmat_log10", log10 as *const u8),
+        ("dasmat_floor", floor as *const u8),
+        ("dasmat_pow", pow as *const u8),
+        ("dasmat_atan2", atan2 as *const u8),
+        ("dasmat_locate", locate as *const u8),
+        ("dasmat_table", table as *const u8),
+    ]
+}
+
+/// Compiles `p` to machine code. Errors (a program the core refuses, a machine Cranelift does
+/// not support) leave the caller with the interpreter.
+pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
+    p.validate::<MAX_REGISTER_CLASS>()
+        .map_err(|e| format!("program refused: {e:?}"))?;
+    let mut flags = settings::builder();
+    let set = |f: &mut settings::Builder, k: &str, v: &str| f.set(k, v).map_err(|e| format!("cranelift flag {k}: {e}"));
+    set(&mut flags, "opt_level", "speed")?;
+    set(&mut flags, "use_colocated_libcalls", "false")?;
+    set(&mut flags, "is_pic", "false")?;
+    let isa = cranelift_native::builder()
+        .map_err(|m| format!("this machine is not supported by the code generator: {m}"))?
+        .finish(settings::Flags::new(flags))
+        .map_err(|e| format!("code generator: {e}"))?;
+    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
+    for (name, ptr) in helpers() {
+        jb.symbol(name, ptr);
+    }
+    let mut module = JITModule::new(jb);
+    let ptr = module.target_config().pointer_type();
+    let sig = |params: &[cranelift_codegen::ir::Type], ret: Option<cranelift_codegen::ir::Type>| {
+        let mut s: Signature = module.make_signature();
+        // 32-bit integers widened as the C convention of every target wants them.
+        let param = |t: cranelift_codegen::ir::Type| {
+            if t == I32 {
+                AbiParam::new(t).uext()
+            } else {
+                AbiParam::new(t)
+            }
+        };
+        s.params.extend(params.iter().map(|&t| param(t)));
+        s.returns.extend(ret.map(param));
+        s
+    };
+    let main_sig = sig(&[ptr, ptr], Some(I32));
+    let unary_sig = sig(&[F64], Some(F64));
+    let binary_sig = sig(&[F64, F64], Some(F64));
+    let locate_sig = sig(&[ptr, ptr, I32, I32, I32], Some(I32));
+    let table_sig = sig(&[ptr, ptr, I32, I32], None);
+    let err = |e: cranelift_module::ModuleError| format!("code generator: {e}");
+    let main = module
+        .declare_function("program", Linkage::Local, &main_sig)
+        .map_err(err)?;
+    let mut imports = std::collections::HashMap::new();
+    for (name, _) in helpers() {
+        let s = match name {
+            "dasmat_pow" | "dasmat_atan2" => &binary_sig,
+            "dasmat_locate" => &locate_sig,
+            "dasmat_table" => &table_sig,
+            _ => &unary_sig,
+        };
+        imports.insert(name, module.declare_function(name, Linkage::Import, s).map_err(err)?);
+    }
+
+    let ctx_data: &'static Context = Box::leak(Box::new(Context { program: *p }));
+    let mut ctx = module.make_context();
+    ctx.func.signature = main_sig.clone();
+    let mut fbc = FunctionBuilderContext::new();
+    {
+        let mut b = FunctionBuilder::new(&mut ctx.func, &mut fbc);
+        let refs: std::collections::HashMap<&str, FuncRef> = imports
+            .iter()
+            .map(|(n, id)| (*n, module.declare_func_in_func(*id, b.func)))
+            .collect();
+        let block = b.create_block();
+        b.append_block_params_for_function_params(block);
+        b.switch_to_block(block);
+        b.seal_block(block);
+        let regs = b.block_params(block)[0];
+        let cx = b.block_params(block)[1];
+        let mut g = Gen { regs, cx, refs };
+        let mut outside = b.ins().iconst(I32, 0);
+        for op in p.ops {
+            if let Some(o) = g.op(&mut b, p, op) {
+                outside = b.ins().bor(outside, o);
+            }
+        }
+        b.ins().return_(&[outside]);
+        b.finalize(module.target_config());
+    }
+    module.define_function(main, &mut ctx).map_err(err)?;
+    module.clear_context(&mut ctx);
+    module.finalize_definitions().map_err(err)?;
+    let code = module.get_finalized_function(main);
+    // The code lives for the process, as the loaded aircraft's data do.
+    std::mem::forget(module);
+    // SAFETY: `code` is the function just defined with the signature (pointer, pointer) → i32,
+    // the C calling convention of the host (`make_signature`).
+    let entry: unsafe extern "C" fn(*mut f64, usize) -> u32 = unsafe { std::mem::transmute(code) };
+    // SAFETY: the code reads and writes only registers below `p.registers` (the program passed
+    // `validate` above), computes them as the interpreter does (this module's tests check it
+    // bit for bit), and its context (leaked above) lives for the process.
+    Ok(unsafe { Native::new(entry, ctx_data as *const Context as usize, p) })
+}
+
+/// The code generator's state for one program.
+struct Gen<'a> {
+    regs: Value,
+    cx: Value,
+    refs: std::collections::HashMap<&'a str, FuncRef>,
+}
+
+impl Gen<'_> {
+    fn load(&self, b: &mut FunctionBuilder<'_>, r: u16) -> Value {
+        b.ins().load(F64, MemFlagsData::trusted(), self.regs, i32::from(r) * 8)
+    }
+    fn store(&self, b: &mut FunctionBuilder<'_>, r: u16, v: Value) {
+        b.ins().store(MemFlagsData::trusted(), v, self.regs, i32::from(r) * 8);
+    }
+    fn call1(&self, b: &mut FunctionBuilder<'_>, f: &str, x: Value) -> Value {
+        let call = b.ins().call(self.refs[f], &[x]);
+        b.inst_results(call)[0]
+    }
+    fn call2(&self, b: &mut FunctionBuilder<'_>, f: &str, x: Value, y: Value) -> Value {
+        let call = b.ins().call(self.refs[f], &[x, y]);
+        b.inst_results(call)[0]
+    }
+    fn flag(&self, b: &mut FunctionBuilder<'_>, c: Value) -> Value {
+        let (one, zero) = (b.ins().f64const(1.0), b.ins().f64const(0.0));
+        b.ins().select(c, one, zero)
+    }
+    /// A value's truth as the interpreter takes it: x ≠ 0 (NaN is true).
+    fn truth(&self, b: &mut FunctionBuilder<'_>, x: Value) -> Value {
+        let zero = b.ins().f64const(0.0);
+        b.ins().fcmp(FloatCC::NotEqual, x, zero)
+    }
+
+    /// Emits one operation; returns the "outside the breakpoints" flag of a `Locate`.
+    fn op(&mut self, b: &mut FunctionBuilder<'_>, p: &Program<'static, f64>, op: &Op) -> Option<Value> {
+        let un = |g: &Self,
+                  b: &mut FunctionBuilder<'_>,
+                  d: u16,
+                  a: u16,
+                  f: &dyn Fn(&mut FunctionBuilder<'_>, Value) -> Value| {
+            let x = g.load(b, a);
+            let v = f(b, x);
+            g.store(b, d, v);
+        };
+        let bin = |g: &Self,
+                   b: &mut FunctionBuilder<'_>,
+                   d: u16,
+                   a: u16,
+                   c: u16,
+                   f: &dyn Fn(&mut FunctionBuilder<'_>, Value, Value) -> Value| {
+            let (x, y) = (g.load(b, a), g.load(b, c));
+            let v = f(b, x, y);
+            g.store(b, d, v);
+        };
+        let cmp = |g: &Self, b: &mut FunctionBuilder<'_>, d: u16, a: u16, c: u16, cc: FloatCC| {
+            let (x, y) = (g.load(b, a), g.load(b, c));
+            let f = b.ins().fcmp(cc, x, y);
+            let v = g.flag(b, f);
+            g.store(b, d, v);
+        };
+        let lib = |g: &Self, b: &mut FunctionBuilder<'_>, d: u16, a: u16, name: &str| {
+            let x = g.load(b, a);
+            let v = g.call1(b, name, x);
+            g.store(b, d, v);
+        };
+        match *op {
+            Op::Copy(d, a) => un(self, b, d, a, &|_, x| x),
+            Op::Neg(d, a) => un(self, b, d, a, &|b, x| b.ins().fneg(x)),
+            Op::Abs(d, a) => un(self, b, d, a, &|b, x| b.ins().fabs(x)),
+            Op::Sqrt(d, a) => un(self, b, d, a, &|b, x| b.ins().sqrt(x)),
+            Op::Sin(d, a) => lib(self, b, d, a, "dasmat_sin"),
+            Op::Cos(d, a) => lib(self, b, d, a, "dasmat_cos"),
+            Op::Tan(d, a) => lib(self, b, d, a, "dasmat_tan"),
+            Op::Asin(d, a) => lib(self, b, d, a, "dasmat_asin"),
+            Op::Acos(d, a) => lib(self, b, d, a, "dasmat_acos"),
+            Op::Atan(d, a) => lib(self, b, d, a, "dasmat_atan"),
+            Op::Exp(d, a) => lib(self, b, d, a, "dasmat_exp"),
+            Op::Ln(d, a) => lib(self, b, d, a, "dasmat_ln"),
+            Op::Log10(d, a) => lib(self, b, d, a, "dasmat_log10"),
+            Op::Floor(d, a) => lib(self, b, d, a, "dasmat_floor"),
+            Op::Ceil(d, a) => {
+                // −⌊−a⌋, as the interpreter computes it.
+                let x = self.load(b, a);
+                let n = b.ins().fneg(x);
+                let f = self.call1(b, "dasmat_floor", n);
+                let v = b.ins().fneg(f);
+                self.store(b, d, v);
+            }
+            Op::Not(d, a) => {
+                let x = self.load(b, a);
+                let zero = b.ins().f64const(0.0);
+                let c = b.ins().fcmp(FloatCC::Equal, x, zero);
+                let v = self.flag(b, c);
+                self.store(b, d, v);
+            }
+            Op::Add(d, a, c) => bin(self, b, d, a, c, &|b, x, y| b.ins().fadd(x, y)),
+            Op::Sub(d, a, c) => bin(self, b, d, a, c, &|b, x, y| b.ins().fsub(x, y)),
+            Op::Mul(d, a, c) => bin(self, b, d, a, c, &|b, x, y| b.ins().fmul(x, y)),
+            Op::Div(d, a, c) => bin(self, b, d, a, c, &|b, x, y| b.ins().fdiv(x, y)),
+            Op::Pow(d, a, c) => {
+                let (x, y) = (self.load(b, a), self.load(b, c));
+                let v = self.call2(b, "dasmat_pow", x, y);
+                self.store(b, d, v);
+            }
+            Op::Atan2(d, a, c) => {
+                let (x, y) = (self.load(b, a), self.load(b, c));
+                let v = self.call2(b, "dasmat_atan2", x, y);
+                self.store(b, d, v);
+            }
+            // The core's min and max: the other value only when it compares smaller (larger),
+            // so a NaN in the first operand is kept.
+            Op::Min(d, a, c) => bin(self, b, d, a, c, &|b, x, y| {
+                let lt = b.ins().fcmp(FloatCC::LessThan, y, x);
+                b.ins().select(lt, y, x)
+            }),
+            Op::Max(d, a, c) => bin(self, b, d, a, c, &|b, x, y| {
+                let gt = b.ins().fcmp(FloatCC::GreaterThan, y, x);
+                b.ins().select(gt, y, x)
+            }),
+            Op::Rem(d, a, c) => {
+                // a − b ⌊a/b⌋.
+                let (x, y) = (self.load(b, a), self.load(b, c));
+                let q = b.ins().fdiv(x, y);
+                let f = self.call1(b, "dasmat_floor", q);
+                let m = b.ins().fmul(y, f);
+                let v = b.ins().fsub(x, m);
+                self.store(b, d, v);
+            }
+            Op::Lt(d, a, c) => cmp(self, b, d, a, c, FloatCC::LessThan),
+            Op::Le(d, a, c) => cmp(self, b, d, a, c, FloatCC::LessThanOrEqual),
+            Op::Gt(d, a, c) => cmp(self, b, d, a, c, FloatCC::GreaterThan),
+            Op::Ge(d, a, c) => cmp(self, b, d, a, c, FloatCC::GreaterThanOrEqual),
+            Op::Eq(d, a, c) => cmp(self, b, d, a, c, FloatCC::Equal),
+            Op::Ne(d, a, c) => cmp(self, b, d, a, c, FloatCC::NotEqual),
+            Op::And(d, a, c) | Op::Or(d, a, c) => {
+                let (x, y) = (self.load(b, a), self.load(b, c));
+                let (tx, ty) = (self.truth(b, x), self.truth(b, y));
+                let t = if matches!(op, Op::And(..)) {
+                    b.ins().band(tx, ty)
+                } else {
+                    b.ins().bor(tx, ty)
+                };
+                let v = self.flag(b, t);
+                self.store(b, d, v);
+            }
+            Op::MulAdd(d, a, c, e) => {
+                let (x, y, z) = (self.load(b, a), self.load(b, c), self.load(b, e));
+                let m = b.ins().fmul(x, y);
+                let v = b.ins().fadd(m, z);
+                self.store(b, d, v);
+            }
+            Op::Select(d, c, a, e) => {
+                let cond = self.load(b, c);
+                let (x, y) = (self.load(b, a), self.load(b, e));
+                let t = self.truth(b, cond);
+                let v = b.ins().select(t, x, y);
+                self.store(b, d, v);
+            }
+            Op::Locate(d, a, set) => {
+                let args = [self.cx, self.regs];
+                let (d, a, s) = (
+                    b.ins().iconst(I32, i64::from(d)),
+                    b.ins().iconst(I32, i64::from(a)),
+                    b.ins().iconst(I32, i64::from(set)),
+                );
+                let call = b.ins().call(self.refs["dasmat_locate"], &[args[0], args[1], d, a, s]);
+                return Some(b.inst_results(call)[0]);
+            }
+            Op::Table(d, t) => {
+                let (d, t) = (b.ins().iconst(I32, i64::from(d)), b.ins().iconst(I32, i64::from(t)));
+                b.ins().call(self.refs["dasmat_table"], &[self.cx, self.regs, d, t]);
+            }
+            Op::Dot(d, first, count) => {
+                let pairs = p
+                    .pairs
+                    .get(first as usize..first as usize + count as usize)
+                    .unwrap_or(&[]);
+                let mut acc = b.ins().f64const(0.0);
+                for (k, &(x, y)) in pairs.iter().enumerate() {
+                    let (x, y) = (self.load(b, x), self.load(b, y));
+                    let m = b.ins().fmul(x, y);
+                    acc = if k == 0 { m } else { b.ins().fadd(m, acc) };
+                }
+                self.store(b, d, acc);
+            }
+            Op::DotK(d, first, count, bias) => {
+                let terms = p
+                    .terms
+                    .get(first as usize..first as usize + count as usize)
+                    .unwrap_or(&[]);
+                let mut acc = b.ins().f64const(0.0);
+                for (k, &(x, c)) in terms.iter().enumerate() {
+                    let c = b.ins().f64const(c);
+                    acc = if k == 0 && bias != 0 {
+                        c
+                    } else {
+                        let x = self.load(b, x);
+                        let m = b.ins().fmul(x, c);
+                        if k == 0 {
+                            m
+                        } else {
+                            b.ins().fadd(m, acc)
+                        }
+                    };
+                }
+                self.store(b, d, acc);
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::definition::build::load;
+    use crate::model::{AnyAircraft, DataAircraft};
+    use dasmat_core::calc::Op;
+    use dasmat_core::wind::WindInput;
+    use std::path::Path;
+
+    /// A pseudo-random sequence (xorshift), for states around the trim.
+    fn rng(seed: &mut u64) -> f64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        (*seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+
+    fn same_bits<const K: usize, const N: usize>(name: &str, loaded: &DataAircraft<K, N>) -> usize {
+        // Compiled here, whatever DASMAT_JIT says; every program of a built-in aircraft compiles.
+        let mut a = *loaded;
+        for p in programs_mut(&mut a) {
+            p.native = Some(compile(p).unwrap_or_else(|e| panic!("{name}: {e}")));
+        }
+        let a = &a;
+        let interp = interpreted(a);
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut n = 0;
+        for _ in 0..2000 {
+            let mut x = [0.0; N];
+            x[0] = 40.0 + 160.0 * (rng(&mut seed) + 1.0);
+            for (i, xi) in x.iter_mut().enumerate().skip(1) {
+                *xi = match i {
+                    1 => 0.4 * rng(&mut seed),
+                    2 => 0.3 * rng(&mut seed),
+                    11 => 6000.0 * (rng(&mut seed) + 1.0),
+                    _ => rng(&mut seed),
+                };
+            }
+            let mut u = [0.0; crate::model::MAX_CONTROLS];
+            for (k, c) in a.used_controls().iter().enumerate() {
+                let f = 0.5 * (rng(&mut seed) + 1.0);
+                u[k] = c.min + f * (c.max - c.min);
+            }
+            let wind = WindInput::CALM;
+            let (ea, eb) = (a.evaluate(&x, &u, &wind), interp.evaluate(&x, &u, &wind));
+            match (ea, eb) {
+                (Ok(p), Ok(q)) => {
+                    for i in 0..N {
+                        assert_eq!(
+                            p.xdot[i].to_bits(),
+                            q.xdot[i].to_bits(),
+                            "{name}: state {i} at {x:?} {u:?}"
+                        );
+                    }
+                    assert_eq!(p.envelope, q.envelope, "{name}: envelope flags");
+                    n += 1;
+                }
+                (Err(p), Err(q)) => assert_eq!(format!("{p}"), format!("{q}")),
+                (p, q) => panic!("{name}: {:?} vs {:?}", p.is_ok(), q.is_ok()),
+            }
+        }
+        n
+    }
+
+    #[test]
+    fn machine_code_gives_the_interpreters_bits_for_every_built_in_aircraft() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../aircraft");
+        for name in ["beaver-file", "f16", "twin", "glider"] {
+            let n = match load(&dir.join(format!("{name}.toml"))).unwrap().1 {
+                AnyAircraft::Data0(a) => same_bits(name, &a),
+                AnyAircraft::Data1(a) => same_bits(name, &a),
+                AnyAircraft::Data2(a) => same_bits(name, &a),
+                AnyAircraft::Data3(a) => same_bits(name, &a),
+                _ => panic!("{name}: a file gave a hand-written aircraft"),
+            };
+            assert!(n > 1000, "{name}: only {n} of 2000 states evaluated");
+        }
+    }
+
+    #[test]
+    fn every_operation_gives_the_interpreters_bits_on_hostile_values() {
+        // Inputs 0..6: ordinary, negative, zero, NaN, +inf, a tiny and a large value.
+        let values = [1.7, -2.3, 0.0, f64::NAN, f64::INFINITY, 1e-300, 3e300];
+        let mut ops = vec![];
+        let two = |f: fn(u16, u16, u16) -> Op| -> Vec<Op> {
+            let mut v = vec![];
+            for a in 0..7 {
+                for b in 0..7 {
+                    v.push(f(0, a, b));
+                }
+            }
+            v
+        };
+        let one = |f: fn(u16, u16) -> Op| -> Vec<Op> { (0..7).map(|a| f(0, a)).collect() };
+        for f in [
+            Op::Copy,
+            Op::Neg,
+            Op::Abs,
+            Op::Sqrt,
+            Op::Sin,
+            Op::Cos,
+            Op::Tan,
+            Op::Asin,
+            Op::Acos,
+            Op::Atan,
+            Op::Exp,
+            Op::Ln,
+            Op::Log10,
+            Op::Floor,
+            Op::Ceil,
+            Op::Not,
+        ] {
+            ops.extend(one(f));
+        }
+        for f in [
+            Op::Add,
+            Op::Sub,
+            Op::Mul,
+            Op::Div,
+            Op::Pow,
+            Op::Atan2,
+            Op::Min,
+            Op::Max,
+            Op::Rem,
+            Op::Lt,
+            Op::Le,
+            Op::Gt,
+            Op::Ge,
+            Op::Eq,
+            Op::Ne,
+            Op::And,
+            Op::Or,
+        ] {
+            ops.extend(two(f));
+        }
+        for a in 0..7 {
+            for b in 0..7 {
+                ops.push(Op::MulAdd(0, a, b, (a + b) % 7));
+                ops.push(Op::Select(0, a, b, (a + 1) % 7));
+            }
+        }
+        // Each operation on its own, writing register 8 (registers 0..7 are inputs).
+        for op in ops {
+            let mut op = op;
+            let (d, _, _) = op.operands();
+            assert_eq!(d, 0);
+            op = remap(op);
+            let list: &'static [Op] = Box::leak(vec![op].into_boxed_slice());
+            let mut p = Program::<f64>::empty(7);
+            p.ops = list;
+            p.registers = 9;
+            let native = compile(&p).unwrap_or_else(|e| panic!("{op:?}: {e}"));
+            let mut q = p;
+            q.native = Some(native);
+            let run = |prog: &Program<'static, f64>| {
+                prog.with_registers::<64, _>(|r| r[..7].copy_from_slice(&values), |r, out| (r[8], out))
+            };
+            let (a, b) = (run(&p), run(&q));
+            assert!(
+                a.0.to_bits() == b.0.to_bits() || (a.0.is_nan() && b.0.is_nan()),
+                "{op:?}: interpreter {} vs machine code {}",
+                a.0,
+                b.0
+            );
+            assert_eq!(a.1, b.1);
+        }
+    }
+
+    #[test]
+    fn changed_copies_are_interpreted_and_refused_programs_not_compiled() {
+        let leak = |ops: Vec<Op>| -> &'static [Op] { Box::leak(ops.into_boxed_slice()) };
+        let mut p = Program::<f64>::empty(7);
+        p.ops = leak(vec![Op::Add(8, 0, 1)]);
+        p.registers = 9;
+        let n = compile(&p).unwrap();
+        assert!(n.is_for(&p));
+        let mut q = p;
+        q.native = Some(n);
+        let run = |prog: &Program<'static, f64>| {
+            prog.with_registers::<64, _>(
+                |x| {
+                    x[0] = 5.0;
+                    x[1] = 2.0;
+                },
+                |x, _| x[8],
+            )
+        };
+        assert_eq!(run(&q), 7.0);
+        // A copy given other operations keeps the code's field but is interpreted.
+        let mut r = q;
+        r.ops = leak(vec![Op::Sub(8, 0, 1)]);
+        assert!(!n.is_for(&r));
+        assert_eq!(run(&r), 3.0, "stale machine code ran");
+        let mut s = q;
+        s.registers = 100;
+        assert!(!n.is_for(&s));
+        // What `validate` refuses (a destination outside the file) is never compiled.
+        let mut bad = Program::<f64>::empty(7);
+        bad.ops = leak(vec![Op::Add(9, 0, 1)]);
+        bad.registers = 9;
+        let e = compile(&bad).unwrap_err();
+        assert!(e.contains("program refused"), "{e}");
+    }
+
+    /// The operation with its destination moved to register 8.
+    fn remap(op: Op) -> Op {
+        match op {
+            Op::Copy(_, a) => Op::Copy(8, a),
+            Op::Neg(_, a) => Op::Neg(8, a),
+            Op::Abs(_, a) => Op::Abs(8, a),
+            Op::Sqrt(_, a) => Op::Sqrt(8, a),
+            Op::Sin(_, a) => Op::Sin(8, a),
+            Op::Cos(_, a) => Op::Cos(8, a),
+            Op::Tan(_, a) => Op::Tan(8, a),
+            Op::Asin(_, a) => Op::Asin(8, a),
+            Op::Acos(_, a) => Op::Acos(8, a),
+            Op::Atan(_, a) => Op::Atan(8, a),
+            Op::Exp(_, a) => Op::Exp(8, a),
+            Op::Ln(_, a) => Op::Ln(8, a),
+            Op::Log10(_, a) => Op::Log10(8, a),
+            Op::Floor(_, a) => Op::Floor(8, a),
+            Op::Ceil(_, a) => Op::Ceil(8, a),
+            Op::Not(_, a) => Op::Not(8, a),
+            Op::Add(_, a, b) => Op::Add(8, a, b),
+            Op::Sub(_, a, b) => Op::Sub(8, a, b),
+            Op::Mul(_, a, b) => Op::Mul(8, a, b),
+            Op::Div(_, a, b) => Op::Div(8, a, b),
+            Op::Pow(_, a, b) => Op::Pow(8, a, b),
+            Op::Atan2(_, a, b) => Op::Atan2(8, a, b),
+            Op::Min(_, a, b) => Op::Min(8, a, b),
+            Op::Max(_, a, b) => Op::Max(8, a, b),
+            Op::Rem(_, a, b) => Op::Rem(8, a, b),
+            Op::Lt(_, a, b) => Op::Lt(8, a, b),
+            Op::Le(_, a, b) => Op::Le(8, a, b),
+            Op::Gt(_, a, b) => Op::Gt(8, a, b),
+            Op::Ge(_, a, b) => Op::Ge(8, a, b),
+            Op::Eq(_, a, b) => Op::Eq(8, a, b),
+            Op::Ne(_, a, b) => Op::Ne(8, a, b),
+            Op::And(_, a, b) => Op::And(8, a, b),
+            Op::Or(_, a, b) => Op::Or(8, a, b),
+            Op::MulAdd(_, a, b, c) => Op::MulAdd(8, a, b, c),
+            Op::Select(_, c, a, b) => Op::Select(8, c, a, b),
+            other => other,
+        }
+    }
+}
