@@ -60,6 +60,8 @@ pub trait Scalar:
     fn atan2(self, x: Self) -> Self;
     /// √x.
     fn sqrt(self) -> Self;
+    /// ∛x (real, of either sign).
+    fn cbrt(self) -> Self;
     /// xʸ.
     fn powf(self, y: Self) -> Self;
     /// eˣ.
@@ -118,7 +120,7 @@ pub trait Scalar:
 
 macro_rules! impl_scalar {
     ($t:ty, $m:ident, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $asin:ident, $acos:ident,
-     $atan:ident, $atan2:ident, $sqrt:ident, $pow:ident, $exp:ident, $log:ident, $log10:ident,
+     $atan:ident, $atan2:ident, $sqrt:ident, $cbrt:ident, $pow:ident, $exp:ident, $log:ident, $log10:ident,
      $fabs:ident, $floor:ident) => {
         impl Scalar for $t {
             const ZERO: Self = 0.0;
@@ -171,6 +173,10 @@ macro_rules! impl_scalar {
                 libm::$sqrt(self)
             }
             #[inline(always)]
+            fn cbrt(self) -> Self {
+                libm::$cbrt(self)
+            }
+            #[inline(always)]
             fn powf(self, y: Self) -> Self {
                 libm::$pow(self, y)
             }
@@ -202,9 +208,10 @@ macro_rules! impl_scalar {
     };
 }
 
-impl_scalar!(f64, f64, sin, cos, sincos, tan, asin, acos, atan, atan2, sqrt, pow, exp, log, log10, fabs, floor);
+impl_scalar!(f64, f64, sin, cos, sincos, tan, asin, acos, atan, atan2, sqrt, cbrt, pow, exp, log, log10, fabs, floor);
 impl_scalar!(
-    f32, f32, sinf, cosf, sincosf, tanf, asinf, acosf, atanf, atan2f, sqrtf, powf, expf, logf, log10f, fabsf, floorf
+    f32, f32, sinf, cosf, sincosf, tanf, asinf, acosf, atanf, atan2f, sqrtf, cbrtf, powf, expf, logf, log10f, fabsf,
+    floorf
 );
 
 /// True when every element of the slice is finite.

@@ -2,7 +2,9 @@
 //! across the date line) and J2 gravitation, against NASA's NESC check case 11 (a participant's
 //! inertial positions with its latitude, longitude, altitude and local gravity).
 
-use dasmat_core::earth::{ecef_to_geodetic, geodetic_to_ecef, gravitation_j2, Geodetic, Wgs84};
+use dasmat_core::earth::{
+    ecef_to_geodetic, geodetic_to_ecef, gravitation_j2, EarthModel, EarthShape, Geodetic, Gravitation, Wgs84,
+};
 use dasmat_core::math::Vec3;
 use dasmat_tests::{reference_dir, Csv};
 
@@ -13,7 +15,9 @@ fn geodetic_and_ecef_round_trip_to_far_below_a_millimetre_everywhere() {
     let mut worst = 0.0f64;
     for lat in [-90.0, -89.9999, -60.0, -1e-9, 0.0, 30.0, 45.0, 89.95, 89.9999999, 90.0] {
         for lon in [-180.0, -179.95, -75.67, 0.0, 90.0, 179.95, 180.0] {
-            for h in [-400.0, 0.0, 3052.0, 30_000.0, 400_000.0] {
+            // −6,250 km: about 110–130 km from the centre, where the iteration stands in for
+            // the closed form.
+            for h in [-6_250_000.0, -400.0, 0.0, 3052.0, 30_000.0, 400_000.0] {
                 let g = Geodetic {
                     latitude: f64::to_radians(lat),
                     longitude: f64::to_radians(lon),
@@ -31,6 +35,30 @@ fn geodetic_and_ecef_round_trip_to_far_below_a_millimetre_everywhere() {
         }
     }
     println!("largest round-trip distance {worst:.3e} m");
+    // The sines and cosines the conversion gives with the angles are theirs.
+    for earth in [
+        EarthModel::WGS84,
+        EarthModel::new(EarthShape::SphereRotating, Gravitation::J2),
+    ] {
+        for r in [
+            Vec3::new(1.1e6, -4.9e6, 3.9e6),
+            Vec3::new(-6.4e6, 1e-3, -2e3),
+            Vec3::new(0.0, 0.0, 6.4e6),
+            Vec3::new(0.0, 0.0, -1.2e5),
+        ] {
+            let g = earth.to_geodetic_point::<f64>(&r).unwrap();
+            let (sp, cp) = g.geodetic.latitude.sin_cos();
+            let (sl, cl) = g.geodetic.longitude.sin_cos();
+            for (a, b, what) in [
+                (g.sin_latitude, sp, "sin φ"),
+                (g.cos_latitude, cp, "cos φ"),
+                (g.sin_longitude, sl, "sin λ"),
+                (g.cos_longitude, cl, "cos λ"),
+            ] {
+                assert!((a - b).abs() < 1e-15, "{} at {r:?}: {what} {a} vs {b}", earth.name());
+            }
+        }
+    }
     // Nonsense is refused, not answered.
     assert!(ecef_to_geodetic(&Vec3::new(f64::NAN, 0.0, 0.0)).is_none());
     assert!(ecef_to_geodetic(&Vec3::new(10.0, 0.0, 0.0)).is_none());

@@ -1,6 +1,7 @@
 //! Frames of the round Earth: the local north-east-down frame at a geodetic position, and the
 //! attitude quaternion's kinematics and normalisation.
 
+use super::wgs84::GeodeticPoint;
 use crate::frames::{EulerAngles, Quaternion};
 use crate::math::{Mat3, Vec3};
 use crate::Scalar;
@@ -17,6 +18,16 @@ use crate::Scalar;
 pub fn dcm_ecef_to_ned<S: Scalar>(latitude: S, longitude: S) -> Mat3<S> {
     let (sp, cp) = latitude.sin_cos();
     let (sl, cl) = longitude.sin_cos();
+    ned_of(sp, cp, sl, cl)
+}
+
+/// [`dcm_ecef_to_ned`] at a geodetic point (of [`super::EarthModel::to_geodetic_point`]), from the sines and cosines it carries.
+pub fn dcm_ecef_to_ned_of<S: Scalar>(at: &GeodeticPoint<S>) -> Mat3<S> {
+    ned_of(at.sin_latitude, at.cos_latitude, at.sin_longitude, at.cos_longitude)
+}
+
+/// C_ne of sin φ, cos φ, sin λ, cos λ.
+fn ned_of<S: Scalar>(sp: S, cp: S, sl: S, cl: S) -> Mat3<S> {
     Mat3::from_rows([[-sp * cl, -sp * sl, cp], [-sl, cl, S::ZERO], [-cp * cl, -cp * sl, -sp]])
 }
 

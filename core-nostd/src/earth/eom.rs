@@ -19,7 +19,9 @@
 //! relative to the vehicle ([`FlightCondition`]); the wind is given north-east-down
 //! ([`WindNed`]). The NESC check cases' outputs follow from [`InertialEvaluation`].
 
-use super::attitude::{dcm_ecef_to_ned, euler_wrt_ned, normalized, quaternion_from_dcm, quaternion_rate};
+use super::attitude::{
+    dcm_ecef_to_ned, dcm_ecef_to_ned_of, euler_wrt_ned, normalized, quaternion_from_dcm, quaternion_rate,
+};
 use super::{EarthError, EarthModel, Geodetic};
 use crate::atmosphere::{Atmosphere, AtmosphereState};
 use crate::frames::{EulerAngles, Quaternion};
@@ -279,7 +281,7 @@ impl<S: Scalar> RotatingEarthEom<S> {
         wind: &W,
         vehicle: &L,
     ) -> Result<[S; STATES], EarthError> {
-        Ok(self.evaluate(t, x, atmosphere, wind, vehicle)?.derivatives)
+        Ok(self.evaluate_with(t, x, atmosphere, wind, vehicle, false)?.derivatives)
     }
 
     /// One evaluation of the equations (module documentation). Errors: a NaN or infinite
@@ -293,6 +295,21 @@ impl<S: Scalar> RotatingEarthEom<S> {
         wind: &W,
         vehicle: &L,
     ) -> Result<InertialEvaluation<S>, EarthError> {
+        self.evaluate_with(t, x, atmosphere, wind, vehicle, true)
+    }
+
+    /// [`Self::evaluate`], with the Euler angles (an output only) found or (`outputs` false)
+    /// left zero.
+    #[inline(always)]
+    fn evaluate_with<A: Atmosphere<S>, W: WindNed<S>, L: VehicleLoads<S>>(
+        &self,
+        t: S,
+        x: &[S; STATES],
+        atmosphere: &A,
+        wind: &W,
+        vehicle: &L,
+        outputs: bool,
+    ) -> Result<InertialEvaluation<S>, EarthError> {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(EarthError::NonFiniteState(i));
         }
@@ -301,8 +318,9 @@ impl<S: Scalar> RotatingEarthEom<S> {
         }
         let s = InertialState::from_array(x);
         let q = normalized(&s.attitude).ok_or(EarthError::ZeroQuaternion)?;
-        let geo = self.earth.to_geodetic(&s.position)?;
-        let c_ne = dcm_ecef_to_ned(geo.latitude, geo.longitude);
+        let point = self.earth.to_geodetic_point(&s.position)?;
+        let geo = point.geodetic;
+        let c_ne = dcm_ecef_to_ned_of(&point);
         let c_be = q.dcm_earth_to_body();
         let omega_e = Vec3::new(S::ZERO, S::ZERO, self.earth.rotation_rate());
         let rates_wrt_earth = s.rates - c_be.mul_vec(omega_e);
@@ -358,7 +376,11 @@ impl<S: Scalar> RotatingEarthEom<S> {
             loads,
             position_ecef: s.position,
             velocity_ned,
-            euler: euler_wrt_ned(&c_be, &c_ne),
+            euler: if outputs {
+                euler_wrt_ned(&c_be, &c_ne)
+            } else {
+                EulerAngles::default()
+            },
             attitude: q,
             gravitation_ned: c_ne.mul_vec(g),
             wind_ned,

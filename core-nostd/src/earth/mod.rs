@@ -13,7 +13,12 @@ mod error;
 mod model;
 mod wgs84;
 
-pub use attitude::{dcm_ecef_to_ned, euler_wrt_ned, normalized, quaternion_from_dcm, quaternion_rate};
+pub use attitude::{
+    dcm_ecef_to_ned, dcm_ecef_to_ned_of, euler_wrt_ned, normalized, quaternion_from_dcm, quaternion_rate,
+};
 pub use error::EarthError;
 pub use model::{EarthModel, EarthShape, Gravitation, SPHERE_RADIUS};
-pub use wgs84::{ecef_to_geodetic, geodetic_to_ecef, gravitation_j2, gravitation_point, Geodetic, Wgs84};
+pub use wgs84::{
+    ecef_to_geodetic, ecef_to_geodetic_point, geodetic_to_ecef, gravitation_j2, gravitation_point, Geodetic,
+    GeodeticPoint, Wgs84,
+};

@@ -1,7 +1,9 @@
 //! The Earth models one simulation chooses from: their shape, rotation and gravitation behind
 //! one interface ([`EarthModel`]).
 
-use super::wgs84::{ecef_to_geodetic, geodetic_to_ecef, gravitation_j2, gravitation_point, Geodetic, Wgs84};
+use super::wgs84::{
+    ecef_to_geodetic_point, geodetic_to_ecef, gravitation_j2, gravitation_point, Geodetic, GeodeticPoint, Wgs84,
+};
 use super::EarthError;
 use crate::math::Vec3;
 use crate::Scalar;
@@ -159,8 +161,14 @@ impl EarthModel {
 
     /// The geodetic position of an ECEF position (m): latitude, longitude (atan2(y, x), valid
     /// across the date line; 0 on the polar axis) and height. Over the sphere, φ = atan2(z, p)
-    /// and h = |r| − R; over WGS-84, [`ecef_to_geodetic`] (exact to far below 1 mm).
+    /// and h = |r| − R; over WGS-84, [`super::ecef_to_geodetic`] (exact to far below 1 mm).
     pub fn to_geodetic<S: Scalar>(&self, r: &Vec3<S>) -> Result<Geodetic<S>, EarthError> {
+        self.to_geodetic_point(r).map(|g| g.geodetic)
+    }
+
+    /// [`Self::to_geodetic`] with the sines and cosines of the latitude and longitude (the
+    /// local frame's, [`super::dcm_ecef_to_ned_of`]), found without trigonometric calls.
+    pub fn to_geodetic_point<S: Scalar>(&self, r: &Vec3<S>) -> Result<GeodeticPoint<S>, EarthError> {
         if !r.is_finite() {
             return Err(EarthError::NonFiniteState(0));
         }
@@ -172,13 +180,24 @@ impl EarthModel {
                 if !(d > S::c(1000.0)) {
                     return Err(EarthError::BelowCentre);
                 }
-                Ok(Geodetic {
-                    latitude: r.z.atan2(p),
-                    longitude: r.y.atan2(r.x),
-                    height: d - S::c(SPHERE_RADIUS),
+                let (sin_longitude, cos_longitude) = if p > S::ZERO {
+                    (r.y / p, r.x / p)
+                } else {
+                    (S::ZERO, S::ONE)
+                };
+                Ok(GeodeticPoint {
+                    geodetic: Geodetic {
+                        latitude: r.z.atan2(p),
+                        longitude: r.y.atan2(r.x),
+                        height: d - S::c(SPHERE_RADIUS),
+                    },
+                    sin_latitude: r.z / d,
+                    cos_latitude: p / d,
+                    sin_longitude,
+                    cos_longitude,
                 })
             }
-            EarthShape::Wgs84Rotating => ecef_to_geodetic(r).ok_or(EarthError::BelowCentre),
+            EarthShape::Wgs84Rotating => ecef_to_geodetic_point(r).ok_or(EarthError::BelowCentre),
         }
     }
 

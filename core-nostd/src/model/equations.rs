@@ -94,7 +94,7 @@ where
     pub fn derivatives(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<[S; N], ModelError> {
         // The gust terms' share is an output only: not computed here (it would evaluate the
         // aerodynamics a second time in every step through turbulence).
-        self.evaluate_with(x, u, wind, false).map(|e| e.xdot)
+        self.evaluate_with(x, u, wind, None, false).map(|e| e.xdot)
     }
 
     /// Evaluates the model at state `x`, controls `u` and wind `wind`.
@@ -120,17 +120,33 @@ where
     /// gust acts; [`Aircraft::derivatives`] leaves it out.
     #[inline]
     pub fn evaluate(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<Evaluation<S, N>, ModelError> {
-        self.evaluate_with(x, u, wind, true)
+        self.evaluate_with(x, u, wind, None, true)
     }
 
-    /// [`Aircraft::evaluate`], with the gust terms' share computed or (`gust_share` false) left
-    /// zero.
+    /// [`Aircraft::evaluate`] in the air `air` at the aircraft, in place of its atmosphere
+    /// model's at x\[H\]: for equations of motion that have found the air themselves (the
+    /// rotating-Earth equations of [`crate::earth::eom`], whose loads use this model's
+    /// aerodynamics and propulsion).
+    #[inline]
+    pub fn evaluate_in_air(
+        &self,
+        x: &[S; N],
+        u: &[S; M],
+        wind: &WindInput<S>,
+        air: &AtmosphereState<S>,
+    ) -> Result<Evaluation<S, N>, ModelError> {
+        self.evaluate_with(x, u, wind, Some(air), true)
+    }
+
+    /// [`Aircraft::evaluate`] in the air given (or the atmosphere model's), with the gust
+    /// terms' share computed or (`gust_share` false) left zero.
     #[inline(always)]
     fn evaluate_with(
         &self,
         x: &[S; N],
         u: &[S; M],
         wind: &WindInput<S>,
+        air: Option<&AtmosphereState<S>>,
         gust_share: bool,
     ) -> Result<Evaluation<S, N>, ModelError> {
         #[allow(clippy::let_unit_value)]
@@ -157,7 +173,10 @@ where
         if euler.cth.abs() < S::c(1e-6) {
             return Err(ModelError::PitchSingular);
         }
-        let atmosphere = self.atmosphere.at(x[H])?;
+        let atmosphere = match air {
+            Some(air) => *air,
+            None => self.atmosphere.at(x[H])?,
+        };
         let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
         let mass = self.mass.properties(u, x_eng).map_err(ModelError::Mass)?;
         let m = mass.mass;
