@@ -3,8 +3,9 @@
 //! function the core runs in place of its interpreter ([`dasmat_core::calc::Native`]).
 //!
 //! The function does what the interpreter does, operation by operation and bit for bit: each
-//! operation reads its registers from the register file and writes its result back (Cranelift
-//! keeps values in machine registers where it can), arithmetic is the same IEEE operations in
+//! operation writes its result to the register file, and reads its operands from it or, where
+//! the code has them already (computed or loaded before), uses those values (Cranelift keeps
+//! them in machine registers where it can), arithmetic is the same IEEE operations in
 //! the same order (a·b + c stays a multiplication and an addition, never a fused one), and
 //! everything that is not plain arithmetic — the transcendental functions, `pow`, breakpoint
 //! location and table interpolation — calls the very functions the interpreter calls. What it
@@ -204,7 +205,12 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
         b.seal_block(block);
         let regs = b.block_params(block)[0];
         let cx = b.block_params(block)[1];
-        let mut g = Gen { regs, cx, refs };
+        let mut g = Gen {
+            regs,
+            cx,
+            refs,
+            known: vec![None; p.registers as usize],
+        };
         let mut outside = b.ins().iconst(I32, 0);
         for op in p.ops {
             if let Some(o) = g.op(&mut b, p, op) {
@@ -234,14 +240,30 @@ struct Gen<'a> {
     regs: Value,
     cx: Value,
     refs: std::collections::HashMap<&'a str, FuncRef>,
+    /// The value each register holds now, where the code has it (loaded or computed): a read
+    /// of it uses that value instead of loading the register back, so no chain of operations
+    /// waits on the memory round trip of a store and a load. Every result is still stored
+    /// (the helpers and the caller read the register file); a helper's results are loaded.
+    known: Vec<Option<Value>>,
 }
 
 impl Gen<'_> {
-    fn load(&self, b: &mut FunctionBuilder<'_>, r: u16) -> Value {
-        b.ins().load(F64, MemFlagsData::trusted(), self.regs, i32::from(r) * 8)
+    fn load(&mut self, b: &mut FunctionBuilder<'_>, r: u16) -> Value {
+        if let Some(Some(v)) = self.known.get(r as usize) {
+            return *v;
+        }
+        let v = b.ins().load(F64, MemFlagsData::trusted(), self.regs, i32::from(r) * 8);
+        self.remember(r, Some(v));
+        v
     }
-    fn store(&self, b: &mut FunctionBuilder<'_>, r: u16, v: Value) {
+    fn store(&mut self, b: &mut FunctionBuilder<'_>, r: u16, v: Value) {
         b.ins().store(MemFlagsData::trusted(), v, self.regs, i32::from(r) * 8);
+        self.remember(r, Some(v));
+    }
+    fn remember(&mut self, r: u16, v: Option<Value>) {
+        if let Some(k) = self.known.get_mut(r as usize) {
+            *k = v;
+        }
     }
     fn call1(&self, b: &mut FunctionBuilder<'_>, f: &str, x: Value) -> Value {
         let call = b.ins().call(self.refs[f], &[x]);
@@ -263,7 +285,7 @@ impl Gen<'_> {
 
     /// Emits one operation; returns the "outside the breakpoints" flag of a `Locate`.
     fn op(&mut self, b: &mut FunctionBuilder<'_>, p: &Program<'static, f64>, op: &Op) -> Option<Value> {
-        let un = |g: &Self,
+        let un = |g: &mut Self,
                   b: &mut FunctionBuilder<'_>,
                   d: u16,
                   a: u16,
@@ -272,7 +294,7 @@ impl Gen<'_> {
             let v = f(b, x);
             g.store(b, d, v);
         };
-        let bin = |g: &Self,
+        let bin = |g: &mut Self,
                    b: &mut FunctionBuilder<'_>,
                    d: u16,
                    a: u16,
@@ -282,13 +304,13 @@ impl Gen<'_> {
             let v = f(b, x, y);
             g.store(b, d, v);
         };
-        let cmp = |g: &Self, b: &mut FunctionBuilder<'_>, d: u16, a: u16, c: u16, cc: FloatCC| {
+        let cmp = |g: &mut Self, b: &mut FunctionBuilder<'_>, d: u16, a: u16, c: u16, cc: FloatCC| {
             let (x, y) = (g.load(b, a), g.load(b, c));
             let f = b.ins().fcmp(cc, x, y);
             let v = g.flag(b, f);
             g.store(b, d, v);
         };
-        let lib = |g: &Self, b: &mut FunctionBuilder<'_>, d: u16, a: u16, name: &str| {
+        let lib = |g: &mut Self, b: &mut FunctionBuilder<'_>, d: u16, a: u16, name: &str| {
             let x = g.load(b, a);
             let v = g.call1(b, name, x);
             g.store(b, d, v);
@@ -388,17 +410,24 @@ impl Gen<'_> {
             }
             Op::Locate(d, a, set) => {
                 let args = [self.cx, self.regs];
-                let (d, a, s) = (
+                let (dv, av, sv) = (
                     b.ins().iconst(I32, i64::from(d)),
                     b.ins().iconst(I32, i64::from(a)),
                     b.ins().iconst(I32, i64::from(set)),
                 );
-                let call = b.ins().call(self.refs["dasmat_locate"], &[args[0], args[1], d, a, s]);
+                let call = b
+                    .ins()
+                    .call(self.refs["dasmat_locate"], &[args[0], args[1], dv, av, sv]);
+                // The helper wrote `d` and `d + 1` in the register file.
+                self.remember(d, None);
+                self.remember(d.wrapping_add(1), None);
                 return Some(b.inst_results(call)[0]);
             }
             Op::Table(d, t) => {
-                let (d, t) = (b.ins().iconst(I32, i64::from(d)), b.ins().iconst(I32, i64::from(t)));
-                b.ins().call(self.refs["dasmat_table"], &[self.cx, self.regs, d, t]);
+                let (dv, tv) = (b.ins().iconst(I32, i64::from(d)), b.ins().iconst(I32, i64::from(t)));
+                b.ins().call(self.refs["dasmat_table"], &[self.cx, self.regs, dv, tv]);
+                // The helper wrote `d` in the register file.
+                self.remember(d, None);
             }
             Op::Dot(d, first, count) => {
                 let pairs = p
