@@ -73,20 +73,25 @@ enum Target {
     AtMost(f64),
 }
 
-/// Runs `work(n)` (which does n operations) for about `seconds`, in repetitions (at least
-/// three), and returns their rates in operations per second.
-fn rate(seconds: f64, mut work: impl FnMut(u64)) -> Spread {
-    // Calibrate the batch size to about 0.05 s.
+/// The number of operations `work` does in about `target` (at least 1000, doubled until it
+/// takes longer).
+fn calibrated(work: &mut impl FnMut(u64), target: Duration) -> u64 {
     let mut n = 1000u64;
     loop {
         let t = Instant::now();
         work(n);
-        let dt = t.elapsed();
-        if dt > Duration::from_millis(50) {
-            break;
+        if t.elapsed() > target {
+            return n;
         }
         n *= 2;
     }
+}
+
+/// Runs `work(n)` (which does n operations) for about `seconds`, in repetitions (at least
+/// three), and returns their rates in operations per second.
+fn rate(seconds: f64, mut work: impl FnMut(u64)) -> Spread {
+    // Calibrate the batch size to about 0.05 s.
+    let n = calibrated(&mut work, Duration::from_millis(50));
     let deadline = Instant::now() + Duration::from_secs_f64(seconds.max(0.1));
     let mut rates = vec![];
     while Instant::now() < deadline || rates.len() < 3 {
@@ -95,6 +100,36 @@ fn rate(seconds: f64, mut work: impl FnMut(u64)) -> Spread {
         rates.push(n as f64 / t.elapsed().as_secs_f64());
     }
     repeated(&rates)
+}
+
+/// The ratio of the rates of two workloads, rate(b)/rate(a), measured in alternation for
+/// about `seconds`: each pair of repetitions runs `a` and then `b` for about 0.02 s each, so
+/// both see the same machine (a shared machine's speed can change twofold within seconds,
+/// which makes a ratio of two separately measured best rates meaningless). The spread is the
+/// pairs' ratios; the figure made of it is their median.
+fn paired_ratio(seconds: f64, mut a: impl FnMut(u64), mut b: impl FnMut(u64)) -> Spread {
+    let burst = Duration::from_millis(20);
+    let (na, nb) = (calibrated(&mut a, burst), calibrated(&mut b, burst));
+    let deadline = Instant::now() + Duration::from_secs_f64(seconds.max(0.1));
+    let mut ratios = vec![];
+    while Instant::now() < deadline || ratios.len() < 5 {
+        let t = Instant::now();
+        a(na);
+        let ra = na as f64 / t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        b(nb);
+        let rb = nb as f64 / t.elapsed().as_secs_f64();
+        ratios.push(rb / ra);
+    }
+    repeated(&ratios)
+}
+
+/// A figure of a [`paired_ratio`]: its median, with the spread.
+fn median_of(s: Spread) -> Value {
+    Value {
+        value: s.median,
+        spread: Some(s),
+    }
 }
 
 /// The spread of repeated rates (never empty: the loops above measure at least once).
@@ -124,7 +159,12 @@ fn eval_rate<S: Scalar, const N: usize, E>(
     seconds: f64,
     f: impl Fn(&[S; N]) -> Result<[S; N], E>,
 ) -> Spread {
-    rate(seconds, |n| {
+    rate(seconds, eval_work(x, f))
+}
+
+/// The work of [`eval_rate`]: `n` evaluations of `f` about `x`.
+fn eval_work<S: Scalar, const N: usize, E>(x: [S; N], f: impl Fn(&[S; N]) -> Result<[S; N], E>) -> impl FnMut(u64) {
+    move |n| {
         let mut acc = S::ZERO;
         for i in 0..n {
             let mut xi = black_box(x);
@@ -134,7 +174,7 @@ fn eval_rate<S: Scalar, const N: usize, E>(
             }
         }
         black_box(acc);
-    })
+    }
 }
 
 /// RK4 steps (0.01 s) per second of any model `f` from `x0` (restarted every 100 s of flight
@@ -142,10 +182,18 @@ fn eval_rate<S: Scalar, const N: usize, E>(
 fn step_rate<S: Scalar, const N: usize, E>(
     x0: [S; N],
     seconds: f64,
-    mut f: impl FnMut(S, &[S; N]) -> Result<[S; N], E>,
+    f: impl FnMut(S, &[S; N]) -> Result<[S; N], E>,
 ) -> Spread {
+    rate(seconds, step_work(x0, f))
+}
+
+/// The work of [`step_rate`]: `n` RK4 steps of `f` from `x0`.
+fn step_work<S: Scalar, const N: usize, E>(
+    x0: [S; N],
+    mut f: impl FnMut(S, &[S; N]) -> Result<[S; N], E>,
+) -> impl FnMut(u64) {
     let h = S::c(0.01);
-    rate(seconds, |n| {
+    move |n| {
         let mut x = black_box(x0);
         for k in 0..n {
             if k % 10_000 == 0 {
@@ -157,12 +205,12 @@ fn step_rate<S: Scalar, const N: usize, E>(
             }
         }
         black_box(x);
-    })
+    }
 }
 
 /// Figures of the aircraft loaded from definition files: the Beaver's file against the
 /// hand-written Beaver, the F-16 from DAVE-ML, and the time to load and check a file.
-fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figure>, String> {
+fn file_aircraft_figures(seconds: f64) -> Result<Vec<Figure>, String> {
     use crate::definition::{build, native};
     use crate::model::{AnyAircraft, MAX_CONTROLS};
     let dir = crate::aircraft::builtin_dir();
@@ -174,6 +222,13 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
     let mut u = [0.0; MAX_CONTROLS];
     u[..NU].copy_from_slice(&u6);
     let beaver_rate = eval_rate(x, seconds, |x| bf.derivatives(x, &u, &WindInput::CALM));
+    // The file against the hand-written Beaver, in alternation (the target is a ratio).
+    let rust = beaver::<f64>();
+    let beaver_ratio = paired_ratio(
+        seconds,
+        eval_work(x, |x| rust.derivatives(x, &u6, &WindInput::CALM)),
+        eval_work(x, |x| bf.derivatives(x, &u, &WindInput::CALM)),
+    );
     // The same file with the core's interpreter instead of the machine code made at load.
     let interpreted = crate::definition::jit::interpreted(&bf);
     let interpreted_rate = eval_rate(x, seconds, |x| interpreted.derivatives(x, &u, &WindInput::CALM));
@@ -191,7 +246,16 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
     let f16_rate = eval_rate(t.x, seconds, |x| f16.derivatives(x, &t.u, &WindInput::CALM));
     let f16_rk4 = step_rate(t.x, seconds, |_, x| f16.derivatives(x, &t.u, &WindInput::CALM));
     let f16_wgs84_rk4 =
-        crate::nesc::aircraft_loads::rotating_rk4_rate(&f16, &t.x, &t.u, seconds, |x0, f| step_rate(x0, seconds, f))?;
+        crate::nesc::aircraft_loads::rotating_rk4_rate(&f16, &t.x, &t.u, |x0, f| step_rate(x0, seconds, f))?;
+    // The cost of a rotating-Earth step over a flat one, in alternation (the target is a ratio):
+    // rate(flat)/rate(rotating).
+    let wgs84_cost = crate::nesc::aircraft_loads::rotating_rk4_rate(&f16, &t.x, &t.u, |x0, f| {
+        paired_ratio(
+            seconds,
+            step_work(x0, f),
+            step_work(t.x, |_, x| f16.derivatives(x, &t.u, &WindInput::CALM)),
+        )
+    })?;
     // Loading: read, parse (TOML and three DAVE-ML files), check, compile; best of several.
     let path = dir.join("f16.toml");
     let mut loads = vec![];
@@ -208,7 +272,14 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
             "Beaver from its file (aircraft/beaver-file.toml), f64",
             beaver_rate,
             "1/s",
-            Some(Target::AtLeast(0.8 * rust_beaver_rate)),
+            None,
+        ),
+        fig(
+            "beaver_file_over_hand_written",
+            "Beaver from its file ÷ hand-written, evaluations, median of alternated pairs",
+            median_of(beaver_ratio),
+            "",
+            Some(Target::AtLeast(0.8)),
         ),
         fig(
             "beaver_file_interpreted_derivatives_per_s_f64",
@@ -230,7 +301,14 @@ fn file_aircraft_figures(seconds: f64, rust_beaver_rate: f64) -> Result<Vec<Figu
             "F-16 RK4 steps on the WGS-84 rotating Earth (J2, quaternion), f64",
             f16_wgs84_rk4,
             "1/s",
-            Some(Target::AtLeast(f16_rk4.best / 1.3)),
+            None,
+        ),
+        fig(
+            "f16_wgs84_over_flat_step_cost",
+            "F-16 RK4 step on WGS-84 ÷ on the flat Earth, cost, median of alternated pairs",
+            median_of(wgs84_cost),
+            "",
+            Some(Target::AtMost(1.3)),
         ),
         fig(
             "f16_load_check_ms",
@@ -637,7 +715,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         ));
     }
     if want("files") {
-        figures.extend(file_aircraft_figures(s, rust_beaver.best)?);
+        figures.extend(file_aircraft_figures(s)?);
     }
     if want("nesc") {
         figures.extend(nesc_figures()?);

@@ -4,7 +4,8 @@
 //! a rotating-Earth state.
 //!
 //! The flat model is evaluated at V, α, β of the air velocity, the body rates relative to the
-//! air (the Earth's, in still air), the height, and level attitude in calm air: its
+//! air (the Earth's, in still air), the height, and level attitude in calm air, in the air the
+//! rotating equations found (their atmosphere model's, not the aircraft file's): its
 //! aerodynamic and propulsive forces and moments do not depend on the attitude (gravity, which
 //! does, is the rotating equations'). Aerodynamics that use α̇ or β̇ would see the flat model's
 //! values of them: the F-16's use neither.
@@ -36,7 +37,10 @@ impl VehicleLoads<f64> for FlatModelLoads<'_> {
         x[Q] = c.rates_wrt_earth.y;
         x[R] = c.rates_wrt_earth.z;
         x[H] = c.position.height;
-        match self.aircraft.evaluate(&x, &self.u, &WindInput::CALM) {
+        match self
+            .aircraft
+            .evaluate_in_air(&x, &self.u, &WindInput::CALM, &c.atmosphere)
+        {
             Ok(e) => Loads {
                 force: e.aero_force + e.propulsion.force,
                 moment: e.aero_moment + e.propulsion.moment,
@@ -77,14 +81,13 @@ pub fn state_from_flat(
     InertialState::from_geodetic(earth, at, v_ned, &euler, rates)
 }
 
-/// RK4 steps per second (by `measure`, the bench's step timer) of the aircraft flying the flat
-/// trim `x`, `u` on the WGS-84 rotating Earth at the NESC case 11's place (KFFA, 36.019° N,
+/// What `measure` (the bench's step timer) makes of the rotating-Earth derivatives of the
+/// aircraft flying the flat trim `x`, `u` on the WGS-84 rotating Earth at the NESC case 11's place (KFFA, 36.019° N,
 /// 75.674° W, the trim's height).
 pub fn rotating_rk4_rate<R>(
     aircraft: &DataAircraft<0, 12>,
     x: &[f64; 12],
     u: &[f64; crate::model::MAX_CONTROLS],
-    _seconds: f64,
     measure: impl FnOnce(
         [f64; dasmat_core::earth::eom::STATES],
         &mut dyn FnMut(
@@ -110,4 +113,57 @@ pub fn rotating_rk4_rate<R>(
     let atm = dasmat_core::atmosphere::Isa1976::new();
     let mut f = |t: f64, x: &[f64; dasmat_core::earth::eom::STATES]| eom.derivatives(t, x, &atm, &StillAir, &loads);
     Ok(measure(x0.to_array(), &mut f))
+}
+
+#[cfg(test)]
+mod profile {
+    use super::*;
+    use crate::model::AnyAircraft;
+
+    /// A loop for profilers (`cargo test --release -p dasmat profile_wgs84_loop -- --ignored`):
+    /// the F-16 trimmed level at 3052 m, `DASMAT_PROFILE_N` evaluations (default 10 million)
+    /// of its rotating-Earth derivatives, or of its flat ones with `DASMAT_PROFILE=flat`.
+    #[test]
+    #[ignore]
+    fn profile_wgs84_loop() {
+        let n: u64 = std::env::var("DASMAT_PROFILE_N")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(10_000_000);
+        let flat = std::env::var("DASMAT_PROFILE").is_ok_and(|v| v == "flat");
+        let path = crate::aircraft::builtin_dir().join("f16.toml");
+        let AnyAircraft::Data0(f16) = crate::definition::build::load(&path).unwrap().1 else {
+            panic!("f16: expected no engine states");
+        };
+        let req = dasmat_core::trim::TrimRequest::level(172.4165, 3052.0, 0.0, {
+            let mut u = [0.0; crate::model::MAX_CONTROLS];
+            u[3] = 0.2;
+            u
+        });
+        let t = f16.trim(&req).unwrap();
+        let start = std::time::Instant::now();
+        let acc = if flat {
+            let mut acc = 0.0;
+            for _ in 0..n {
+                acc += f16
+                    .derivatives(std::hint::black_box(&t.x), &t.u, &WindInput::CALM)
+                    .unwrap()[0];
+            }
+            acc
+        } else {
+            rotating_rk4_rate(&f16, &t.x, &t.u, |x0, f| {
+                let mut acc = 0.0;
+                for _ in 0..n {
+                    acc += f(0.0, std::hint::black_box(&x0)).unwrap()[3];
+                }
+                acc
+            })
+            .unwrap()
+        };
+        println!(
+            "{}: {:.1} ns per evaluation ({acc})",
+            if flat { "flat" } else { "wgs84" },
+            start.elapsed().as_secs_f64() / n as f64 * 1e9
+        );
+    }
 }
