@@ -475,11 +475,13 @@ print(res.link_report());
     // Every sample is answered within its 20 ms or counted lost (its command held). How many
     // make it is a speed, not a property: the emulated flight computer's round trip is 2–3 ms
     // on a quiet machine and 10–20 ms (p50–p99) on a slow or loaded one, with the approach
-    // coupler on board (`dasmat bench` reports it); here most must.
+    // coupler on board (`dasmat bench` reports it), and on a machine busy with other work most
+    // can be late (12 of 250 answered in time seen with two builds beside it). So the test
+    // asserts the schedule, the accounting and that the link answers; the figure is printed.
     assert!(wall >= 4.95, "{wall} s");
     let (sent, answered) = (stat(&out, "sent"), stat(&out, "answered"));
     assert!(
-        sent == 250 && answered >= 200 && answered + stat(&out, "lost") == sent,
+        sent == 250 && answered >= 1 && answered + stat(&out, "lost") == sent,
         "{out}"
     );
     assert!(out.contains("real time: send jitter p50"), "{out}");
