@@ -8,7 +8,9 @@
 //! them in machine registers where it can), arithmetic is the same IEEE operations in
 //! the same order (a·b + c stays a multiplication and an addition, never a fused one), and
 //! everything that is not plain arithmetic — the transcendental functions, `pow`, breakpoint
-//! location and table interpolation — calls the very functions the interpreter calls. What it
+//! location and the interpolation of tables of three or more dimensions — calls the very
+//! functions the interpreter calls; 1- and 2-dimensional tables are interpolated in line, with
+//! the interpreter's arithmetic and its reading of indexes. What it
 //! saves is the interpreter's dispatch: a jump table, masked operand fetches and a store per
 //! operation, and the loop over a `DotK`'s (register, constant) pairs, whose constants become
 //! immediates.
@@ -17,13 +19,13 @@
 //! register outside the file. `DASMAT_JIT=0` keeps the interpreter (for comparison).
 
 use cranelift_codegen::ir::condcodes::FloatCC;
-use cranelift_codegen::ir::types::{F64, I32};
+use cranelift_codegen::ir::types::{F64, I32, I64};
 use cranelift_codegen::ir::{AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, Value};
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{default_libcall_names, Linkage, Module};
-use dasmat_core::calc::{Native, Op, Program, MAX_REGISTER_CLASS};
+use dasmat_core::calc::{Native, Op, Program, TableDef, MAX_REGISTER_CLASS};
 use dasmat_core::Scalar;
 
 /// True unless `DASMAT_JIT=0`.
@@ -208,6 +210,7 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
         let mut g = Gen {
             regs,
             cx,
+            ptr,
             refs,
             known: vec![None; p.registers as usize],
         };
@@ -239,6 +242,8 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
 struct Gen<'a> {
     regs: Value,
     cx: Value,
+    /// The machine's pointer type.
+    ptr: cranelift_codegen::ir::Type,
     refs: std::collections::HashMap<&'a str, FuncRef>,
     /// The value each register holds now, where the code has it (loaded or computed): a read
     /// of it uses that value instead of loading the register back, so no chain of operations
@@ -281,6 +286,81 @@ impl Gen<'_> {
     fn truth(&self, b: &mut FunctionBuilder<'_>, x: Value) -> Value {
         let zero = b.ins().f64const(0.0);
         b.ins().fcmp(FloatCC::NotEqual, x, zero)
+    }
+
+    /// A 1- or 2-dimensional table's interpolation in line, as [`TableDef::interpolate`]
+    /// computes it: the cell's index from its register as `as usize` converts it (NaN and
+    /// negative to 0, saturating), each corner's value read where it lies in the number store
+    /// and 0 where it does not (the interpreter's `get(..).unwrap_or(0)`), and the same blend
+    /// in the same order. Every load is in bounds: its index is clamped to the store, and an
+    /// index clamped is one whose value is replaced by 0. An index is first limited to the
+    /// store's length L (any larger one puts every corner outside, in both), so no sum
+    /// overflows.
+    fn table_inline(&mut self, b: &mut FunctionBuilder<'_>, p: &Program<'static, f64>, def: &TableDef) -> Value {
+        let store_len = p.numbers.len() as i64;
+        let ptr = self.ptr;
+        let numbers = b.ins().iconst(ptr, p.numbers.as_ptr() as i64);
+        let len = b.ins().iconst(I64, store_len);
+        let cell = |g: &mut Self, b: &mut FunctionBuilder<'_>, k: usize| {
+            let at = def.located[k];
+            let i = g.load(b, at);
+            let i = b.ins().fcvt_to_uint_sat(I64, i);
+            (b.ins().umin(i, len), g.load(b, at + 1))
+        };
+        let value = |b: &mut FunctionBuilder<'_>, index: Value| {
+            let inside = b
+                .ins()
+                .icmp(cranelift_codegen::ir::condcodes::IntCC::UnsignedLessThan, index, len);
+            let last = b.ins().iconst(I64, (store_len - 1).max(0));
+            let safe = b.ins().umin(index, last);
+            let offset = b.ins().imul_imm_u(safe, 8);
+            let offset = if ptr == I64 {
+                offset
+            } else {
+                b.ins().ireduce(ptr, offset)
+            };
+            let at = b.ins().iadd(numbers, offset);
+            let v = b.ins().load(F64, MemFlagsData::trusted(), at, 0);
+            let zero = b.ins().f64const(0.0);
+            b.ins().select(inside, v, zero)
+        };
+        let one = b.ins().f64const(1.0);
+        let zero = b.ins().f64const(0.0);
+        let values = b.ins().iconst(I64, i64::from(def.values));
+        if def.dims == 1 {
+            let (i, t) = cell(self, b, 0);
+            let base = b.ins().iadd(values, i);
+            let second = i64::from(def.lengths[0] > 1);
+            let next = b.ins().iadd_imm_u(base, second);
+            let (v0, v1) = (value(b, base), value(b, next));
+            let u = b.ins().fsub(one, t);
+            let m0 = b.ins().fmul(u, v0);
+            let y = b.ins().fadd(zero, m0);
+            let m1 = b.ins().fmul(t, v1);
+            return b.ins().fadd(y, m1);
+        }
+        let (i0, t0) = cell(self, b, 0);
+        let (i1, t1) = cell(self, b, 1);
+        let n1 = i64::from(def.lengths[1]);
+        let s0 = if def.lengths[0] > 1 { n1 } else { 0 };
+        let s1 = i64::from(n1 > 1);
+        let row = b.ins().imul_imm_u(i0, n1);
+        let base = b.ins().iadd(values, row);
+        let base = b.ins().iadd(base, i1);
+        let corner = |b: &mut FunctionBuilder<'_>, k: i64| {
+            let at = b.ins().iadd_imm_u(base, k);
+            value(b, at)
+        };
+        let (v00, v10, v01, v11) = (corner(b, 0), corner(b, s0), corner(b, s1), corner(b, s0 + s1));
+        let u0 = b.ins().fsub(one, t0);
+        let u1 = b.ins().fsub(one, t1);
+        let mut y = zero;
+        for (a, c, v) in [(u0, u1, v00), (t0, u1, v10), (u0, t1, v01), (t0, t1, v11)] {
+            let w = b.ins().fmul(a, c);
+            let m = b.ins().fmul(w, v);
+            y = b.ins().fadd(y, m);
+        }
+        y
     }
 
     /// Emits one operation; returns the "outside the breakpoints" flag of a `Locate`.
@@ -422,6 +502,10 @@ impl Gen<'_> {
                 self.remember(d, None);
                 self.remember(d.wrapping_add(1), None);
                 return Some(b.inst_results(call)[0]);
+            }
+            Op::Table(d, t) if p.tables.get(t as usize).is_some_and(|def| def.dims <= 2) => {
+                let y = self.table_inline(b, p, &p.tables[t as usize]);
+                self.store(b, d, y);
             }
             Op::Table(d, t) => {
                 let (dv, tv) = (b.ins().iconst(I32, i64::from(d)), b.ins().iconst(I32, i64::from(t)));
@@ -671,6 +755,70 @@ mod tests {
         bad.registers = 9;
         let e = compile(&bad).unwrap_err();
         assert!(e.contains("program refused"), "{e}");
+    }
+
+    #[test]
+    fn tables_in_line_give_the_interpreters_bits_for_any_index() {
+        use dasmat_core::calc::{TableDef, MAX_DIMS};
+        // A 3 × 4 table and a 5-point one in a store with numbers beyond both (read where an
+        // index leaves its table but not the store, as the interpreter reads them).
+        let numbers: Vec<f64> = (0..40).map(|k| (k as f64 * 0.37).sin() * 10.0 - 3.0).collect();
+        let numbers: &'static [f64] = Box::leak(numbers.into_boxed_slice());
+        let mut located = [0u16; MAX_DIMS];
+        located[1] = 2;
+        let mut lengths = [0u16; MAX_DIMS];
+        lengths[0] = 3;
+        lengths[1] = 4;
+        let two = TableDef {
+            dims: 2,
+            located,
+            lengths,
+            values: 5,
+        };
+        let mut lengths1 = [0u16; MAX_DIMS];
+        lengths1[0] = 5;
+        let one = TableDef {
+            dims: 1,
+            located,
+            lengths: lengths1,
+            values: 30,
+        };
+        let tables: &'static [TableDef] = Box::leak(vec![two, one].into_boxed_slice());
+        let ops: &'static [Op] = Box::leak(vec![Op::Table(4, 0), Op::Table(5, 1)].into_boxed_slice());
+        let mut p = Program::<f64>::empty(4);
+        p.numbers = numbers;
+        p.tables = tables;
+        p.ops = ops;
+        p.registers = 6;
+        let native = compile(&p).unwrap();
+        let mut q = p;
+        q.native = Some(native);
+        let indexes = [0.0, 1.0, 2.0, 3.0, 7.0, 39.0, 1e300, -1.0, f64::NAN, 2.5, f64::INFINITY];
+        let fractions = [0.25, 0.0, 1.0, -0.5, 1.5, f64::NAN, -0.0];
+        let mut n = 0;
+        for &i0 in &indexes {
+            for &i1 in &indexes {
+                for &t0 in &fractions {
+                    for &t1 in &fractions {
+                        let run = |prog: &Program<'static, f64>| {
+                            prog.with_registers::<64, _>(
+                                |r| r[..4].copy_from_slice(&[i0, t0, i1, t1]),
+                                |r, _| (r[4], r[5]),
+                            )
+                        };
+                        let (a, b) = (run(&p), run(&q));
+                        for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+                            assert!(
+                                x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                                "index ({i0}, {i1}), fraction ({t0}, {t1}): interpreter {x} vs machine code {y}"
+                            );
+                        }
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(n, indexes.len() * indexes.len() * fractions.len() * fractions.len());
     }
 
     /// The operation with its destination moved to register 8.
