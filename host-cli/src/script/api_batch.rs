@@ -57,10 +57,10 @@ fn run_batch(ctx: &Context, b: &BatchH, t_end: f64) -> R<BatchResultsH> {
             "batch run: each job's duration must be a positive number of seconds, got {t_end}; e.g. b.run(60.0)"
         ));
     }
-    if b.sim.closure.is_some() {
+    if matches!(b.sim.closer, super::closer::LoopCloser::Closure(..)) {
         return fail("batch: runs in parallel need a native controller (built from blocks), not a script closure");
     }
-    if b.sim.link.is_some() || b.sim.mavlink.is_some() {
+    if b.sim.closer.is_flight_computer() {
         return fail(
             "batch: a flight computer on a link flies one run at a time; run the cases in a loop with sim.run instead",
         );

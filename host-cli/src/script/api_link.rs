@@ -356,9 +356,8 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
 /// Registers the link API.
 pub fn register(e: &mut Engine) {
     e.register_fn("link", |s: &mut SimH, m: Map| -> R<()> {
-        s.link = Some(link_spec(&m)?);
-        s.mavlink = None;
-        Ok(())
+        let spec = link_spec(&m)?;
+        s.closer.set(super::closer::LoopCloser::Link(Box::new(spec)))
     });
     e.register_fn("link_modes", |r: &mut ResultsH| -> R<Array> {
         let s =

@@ -299,8 +299,6 @@ pub fn run_mavlink<A: Model<N, M>, const N: usize, const M: usize>(
 pub fn register(e: &mut Engine) {
     e.register_fn("mavlink", |s: &mut SimH, m: Map| -> R<()> {
         let spec = mavlink_spec(s, &m)?;
-        s.mavlink = Some(spec);
-        s.link = None;
-        Ok(())
+        s.closer.set(super::closer::LoopCloser::Mavlink(Box::new(spec)))
     });
 }

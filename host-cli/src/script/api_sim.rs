@@ -2,6 +2,7 @@
 //! script closure, the engine-only shell, and results.
 
 use super::api_aircraft::{signal_id, AircraftH, OpPoint};
+use super::closer::LoopCloser;
 use super::convert::{array, fail, finite, lift, num_opt, numbers, only_keys, str_opt, strings, R};
 use super::Context;
 use crate::aircraft;
@@ -31,12 +32,9 @@ pub struct SimH {
     pub record_dt: f64,
     /// Stop conditions: (name, above, value, text).
     pub stop: Vec<(String, bool, f64, String)>,
-    /// A closure controller: period and function.
-    pub closure: Option<(f64, FnPtr)>,
-    /// A flight computer on a link.
-    pub link: Option<super::api_link::LinkSpec>,
-    /// A MAVLink flight computer.
-    pub mavlink: Option<super::api_mavlink::MavlinkSpec>,
+    /// How the loop is closed: one choice (open loop, a native controller, a closure, a flight
+    /// computer behind a protocol).
+    pub closer: LoopCloser,
     /// The instrumentation's errors (`sim.sensors`), applied to the recording.
     pub sensors: Option<crate::sim::sensors::SensorSet>,
 }
@@ -94,6 +92,10 @@ pub fn columns<A: Model<N, M>, const N: usize, const M: usize>(
 /// The complete run for an aircraft: columns and stop conditions resolved.
 pub fn resolved<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, sim: &SimH) -> Result<SimSpec, String> {
     let mut spec = sim.spec.clone();
+    spec.controller = match &sim.closer {
+        LoopCloser::Native(c) => Some(c.clone()),
+        _ => None,
+    };
     spec.record = columns(ac, &sim.record)?;
     spec.record_every = if sim.record_dt > 0.0 {
         whole_steps(sim.record_dt, spec.dt, "the recording interval")?.max(1)
@@ -199,17 +201,18 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
             let ac = ac.as_ref();
             let spec = lift(resolved(ac, &sim))?;
             let progress = |f: f64| pb.set_position((f * steps as f64) as u64);
-            if let Some(link) = &sim.link {
-                let (rec, stats) = lift(super::api_link::run_link(ctx, ac, &spec, &sim, link, &progress, &pb))?;
-                link_stats = Some(Arc::new(stats));
-                rec
-            } else if let Some(mav) = &sim.mavlink {
-                let (rec, stats) = lift(super::api_mavlink::run_mavlink(ctx, ac, &spec, &sim, mav, &progress))?;
-                link_stats = Some(Arc::new(stats));
-                rec
-            } else {
-            match &sim.closure {
-                Some((period, f)) => {
+            match &sim.closer {
+                LoopCloser::Link(link) => {
+                    let (rec, stats) = lift(super::api_link::run_link(ctx, ac, &spec, &sim, link, &progress, &pb))?;
+                    link_stats = Some(Arc::new(stats));
+                    rec
+                }
+                LoopCloser::Mavlink(mav) => {
+                    let (rec, stats) = lift(super::api_mavlink::run_mavlink(ctx, ac, &spec, &sim, mav, &progress))?;
+                    link_stats = Some(Arc::new(stats));
+                    rec
+                }
+                LoopCloser::Closure(period, f) => {
                     let mut c = ScriptController {
                         ctx: call,
                         f: f.clone(),
@@ -218,8 +221,7 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
                     };
                     lift(simulate(ac, &spec, Some(&mut c), &progress))?
                 }
-                None => lift(simulate(ac, &spec, None, &progress))?,
-            }
+                LoopCloser::Open | LoopCloser::Native(_) => lift(simulate(ac, &spec, None, &progress))?,
             }
         }))
     })()
@@ -455,9 +457,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             record,
             record_dt: 0.0,
             stop: vec![],
-            closure: None,
-            link: None,
-            mavlink: None,
+            closer: LoopCloser::Open,
             sensors: None,
         })
     });
@@ -552,18 +552,15 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         s.spec.turbulence = Some(turbulence(&m)?);
         Ok(())
     });
-    e.register_fn("controller", |s: &mut SimH, c: ControllerH| {
-        s.spec.controller = Some(c.0);
-        s.closure = None;
+    e.register_fn("controller", |s: &mut SimH, c: ControllerH| -> R<()> {
+        s.closer.set(LoopCloser::Native(c.0))
     });
     e.register_fn("controller", |s: &mut SimH, period: Dynamic, f: FnPtr| -> R<()> {
         let p = finite(&period, "controller: period")?;
         if p <= 0.0 {
             return fail("controller: the period must be positive");
         }
-        s.closure = Some((p, f));
-        s.spec.controller = None;
-        Ok(())
+        s.closer.set(LoopCloser::Closure(p, f))
     });
     let c = ctx.clone();
     e.register_fn(

@@ -21,6 +21,7 @@ mod api_nav;
 mod api_plot_xy;
 mod api_signals;
 mod api_sim;
+mod closer;
 pub(crate) mod paths;
 
 pub use api_sim::columns as api_sim_columns;
