@@ -19,6 +19,7 @@ macro_rules! eprintln {
 mod output;
 
 mod aircraft;
+mod ardupilot;
 mod commands;
 mod definition;
 mod envelope;

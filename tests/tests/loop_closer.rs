@@ -7,7 +7,7 @@ use dasmat_tests::{run_dasmat, scratch_dir};
 const TRIM: &str = "let ac = aircraft(\"beaver\");\nlet t = ac.trim(#{ tas: 45.0, altitude: 1828.8 });\n";
 
 /// Each loop closer: the script line that sets it on `s`, and how the error names it.
-const CLOSERS: [(&str, &str, &str); 4] = [
+const CLOSERS: [(&str, &str, &str); 5] = [
     (
         "native",
         "s.controller(controller(0.02));",
@@ -27,6 +27,11 @@ const CLOSERS: [(&str, &str, &str); 4] = [
         "mavlink",
         "s.mavlink(#{ peer: \"127.0.0.1:9\" });",
         "a MAVLink flight computer (sim.mavlink(...))",
+    ),
+    (
+        "ardupilot",
+        "s.ardupilot(#{ bind: \"127.0.0.1:0\" });",
+        "an ArduPilot JSON SITL flight computer (sim.ardupilot(...))",
     ),
 ];
 

@@ -3,19 +3,44 @@
 //! 1828.8 m, flown for 140 s by the flight computer at PEER, which holds altitude and heading
 //! and captures +50 m and a 30° heading commanded at 40 s; every frame recorded for
 //! `dasmat replay`. For anything else, copy the script and change it.
+//!
+//! `--protocol ardupilot-json` flies `scripts/hil_ardupilot.rhai` (built in) instead: ArduPilot
+//! over its JSON SITL interface, PEER being where the simulator listens for ArduPilot's servo
+//! packets (127.0.0.1:9002 for `--model JSON:127.0.0.1`).
 
 use super::run::{context, report_written};
 use std::path::PathBuf;
 
 /// The scenario.
 const SCENARIO: &str = include_str!("../../../scripts/hil_udp_sil.rhai");
+/// The ArduPilot JSON SITL scenario.
+const ARDUPILOT: &str = include_str!("../../../scripts/hil_ardupilot.rhai");
+
+/// The flight computer's protocol.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Protocol {
+    /// The project's own link (`docs/link-protocol.md`).
+    Link,
+    /// ArduPilot's JSON SITL interface (servo packets in, JSON state out, over UDP).
+    ArdupilotJson,
+}
 
 /// Flags of `dasmat hil`.
 #[derive(clap::Args)]
 pub struct Args {
     /// The flight computer: a UDP address (host:port), tcp:host:port, or a serial device
-    /// (/dev/ttyUSB0, /dev/pts/N, COM4) at 921600 baud.
-    peer: String,
+    /// (/dev/ttyUSB0, /dev/pts/N, COM4) at 921600 baud; with `--protocol ardupilot-json`, the
+    /// address the simulator listens on (default 127.0.0.1:9002).
+    peer: Option<String>,
+    /// The flight computer's protocol.
+    #[arg(long, value_enum, default_value_t = Protocol::Link)]
+    protocol: Protocol,
+    /// ArduPilot JSON: the flight's length (s).
+    #[arg(long, default_value_t = 60.0)]
+    seconds: f64,
+    /// ArduPilot JSON: ArduPilot's frame rate (its SIM_RATE_HZ).
+    #[arg(long, default_value_t = 400)]
+    rate_hz: u32,
     /// Longest wait for each answer (s); the last command is held when it does not come.
     #[arg(long, default_value_t = 0.2)]
     timeout: f64,
@@ -50,7 +75,14 @@ pub fn run(a: &Args) -> Result<(), String> {
     if !(a.timeout.is_finite() && a.timeout > 0.0) {
         return Err(format!("--timeout must be positive, got {}", a.timeout));
     }
-    let mut args = vec![a.peer.clone(), a.timeout.to_string()];
+    if a.protocol == Protocol::ArdupilotJson {
+        return ardupilot(a);
+    }
+    let peer = a
+        .peer
+        .clone()
+        .ok_or("give the flight computer's address (host:port, tcp:host:port or a serial device)")?;
+    let mut args = vec![peer, a.timeout.to_string()];
     if a.realtime {
         args.push("mode=realtime".into());
     }
@@ -63,6 +95,33 @@ pub fn run(a: &Args) -> Result<(), String> {
     if a.stop_on_restart {
         args.push("on_restart=stop".into());
     }
+    fly(a, SCENARIO, "hil_udp_sil.rhai (built in)", &args)
+}
+
+/// ArduPilot over its JSON SITL interface.
+fn ardupilot(a: &Args) -> Result<(), String> {
+    if a.drop_every.is_some() || a.corrupt_every.is_some() || a.stop_on_restart {
+        return Err(
+            "--drop-every, --corrupt-every and --stop-on-restart are the project link's; ArduPilot's JSON interface has no such faults or restarts here"
+                .into(),
+        );
+    }
+    if !(a.seconds.is_finite() && a.seconds > 0.0) {
+        return Err(format!("--seconds must be positive, got {}", a.seconds));
+    }
+    let mut args = vec![
+        a.peer.clone().unwrap_or_else(|| "127.0.0.1:9002".into()),
+        a.seconds.to_string(),
+        a.rate_hz.to_string(),
+        format!("timeout={}", a.timeout),
+    ];
+    if a.realtime {
+        args.push("mode=realtime".into());
+    }
+    fly(a, ARDUPILOT, "hil_ardupilot.rhai (built in)", &args)
+}
+
+fn fly(a: &Args, source: &str, name: &str, args: &[String]) -> Result<(), String> {
     let ctx = context(
         a.out.clone(),
         a.out.clone(),
@@ -72,7 +131,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         a.wind.as_deref(),
         a.turbulence.as_deref(),
     )?;
-    let result = crate::script::run_source(SCENARIO, "hil_udp_sil.rhai (built in)", ctx.clone(), &args);
+    let result = crate::script::run_source(source, name, ctx.clone(), args);
     report_written(&ctx);
     result?;
     Ok(())

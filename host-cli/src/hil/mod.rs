@@ -11,6 +11,7 @@
 //! command, and `dasmat replay` (`crate::commands::replay`) re-runs a recorded session bit for bit.
 
 pub mod internal;
+pub mod measure;
 pub mod pacing;
 pub mod record;
 pub mod stats;

@@ -11,15 +11,14 @@
 
 use super::frame::{encode, Parser, Source};
 use super::messages::{self as msg, HilActuatorControls, HilGps, HilSensor, HilStateQuaternion};
+use crate::hil::measure::measure;
 use crate::hil::pacing::Pacer;
 use crate::hil::record::Recorder;
 use crate::hil::transport::Transport;
 use crate::hil::{LinkStats, Pacing, TimeoutPolicy};
 use crate::sim::ClosureController;
-use crate::site::{lat_lon, Site};
-use dasmat_core::frames::EulerAngles;
-use dasmat_core::math::Vec3;
-use dasmat_core::outputs::{Outputs, SignalId as Id};
+use crate::site::Site;
+use dasmat_core::outputs::Outputs;
 use std::time::{Duration, Instant};
 
 /// One actuator channel driving one control.
@@ -232,7 +231,7 @@ impl<T: Transport> MavlinkController<T> {
 
     fn queue_sensors(&mut self, t: f64, o: &Outputs<f64>) {
         let us = (t * 1e6).round() as u64;
-        let g = |id: Id| o.get(id);
+        let m = measure(o, &self.opt.site);
         if t + 1e-9 >= self.next_heartbeat {
             self.next_heartbeat += 1.0;
             let hb = msg::Heartbeat {
@@ -242,10 +241,10 @@ impl<T: Transport> MavlinkController<T> {
             };
             self.queue(msg::HEARTBEAT, &hb.encode());
         }
-        let (xe, ye, h) = (g(Id::Xe), g(Id::Ye), g(Id::H));
-        let (lat, lon) = lat_lon(&self.opt.site, xe, ye, h);
-        let vned = [g(Id::XeDot), g(Id::YeDot), -g(Id::HDot)];
-        let fs = [g(Id::FxS), g(Id::FyS), g(Id::FzS)];
+        let (lat, lon) = m.lat_lon;
+        let h = m.altitude;
+        let vned = m.velocity_ned;
+        let fs = m.accel_body;
         if t + 1e-9 >= self.next_state {
             self.next_state += self.opt.state_period;
             let mg = |a: f64| {
@@ -255,14 +254,14 @@ impl<T: Transport> MavlinkController<T> {
             };
             let s = HilStateQuaternion {
                 time_usec: us,
-                q: [g(Id::Q0), g(Id::Q1), g(Id::Q2), g(Id::Q3)].map(|v| v as f32),
-                rates: [g(Id::P), g(Id::Q), g(Id::R)].map(|v| v as f32),
+                q: m.quaternion.map(|v| v as f32),
+                rates: m.gyro.map(|v| v as f32),
                 lat: deg_e7(lat),
                 lon: deg_e7(lon),
                 alt: (h * 1000.0).round() as i32,
                 v: vned.map(cm),
-                ias: (g(Id::Vias) * 100.0).round().clamp(0.0, 65535.0) as u16,
-                tas: (g(Id::V) * 100.0).round().clamp(0.0, 65535.0) as u16,
+                ias: (m.ias * 100.0).round().clamp(0.0, 65535.0) as u16,
+                tas: (m.tas * 100.0).round().clamp(0.0, 65535.0) as u16,
                 acc: fs.map(mg),
             };
             self.queue(msg::HIL_STATE_QUATERNION, &s.encode());
@@ -288,22 +287,15 @@ impl<T: Transport> MavlinkController<T> {
             self.queue(msg::HIL_GPS, &gps.encode());
             self.sent[1] += 1;
         }
-        let e = EulerAngles {
-            psi: g(Id::Psi),
-            theta: g(Id::Theta),
-            phi: g(Id::Phi),
-        };
-        let [mn, me, md] = self.opt.site.mag_ned;
-        let mag = e.dcm_earth_to_body().mul_vec(Vec3 { x: mn, y: me, z: md });
         let s = HilSensor {
             time_usec: us,
             acc: fs.map(|v| v as f32),
-            gyro: [g(Id::P), g(Id::Q), g(Id::R)].map(|v| v as f32),
-            mag: [mag.x, mag.y, mag.z].map(|v| v as f32),
-            abs_pressure: (g(Id::StaticPressure) / 100.0) as f32,
-            diff_pressure: (g(Id::Qc) / 100.0) as f32,
-            pressure_alt: g(Id::HSensor) as f32,
-            temperature: (g(Id::Temperature) - 273.15) as f32,
+            gyro: m.gyro.map(|v| v as f32),
+            mag: m.mag_body.map(|v| v as f32),
+            abs_pressure: (m.static_pressure / 100.0) as f32,
+            diff_pressure: (m.impact_pressure / 100.0) as f32,
+            pressure_alt: m.pressure_altitude as f32,
+            temperature: (m.temperature - 273.15) as f32,
             fields_updated: msg::SENSOR_ALL_UPDATED,
             id: 0,
         };

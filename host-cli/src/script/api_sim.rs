@@ -212,6 +212,11 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
                     link_stats = Some(Arc::new(stats));
                     rec
                 }
+                LoopCloser::ArduPilot(ap) => {
+                    let (rec, stats) = lift(super::api_ardupilot::run_ardupilot(ctx, ac, &spec, &sim, ap, &progress))?;
+                    link_stats = Some(Arc::new(stats));
+                    rec
+                }
                 LoopCloser::Closure(period, f) => {
                     let mut c = ScriptController {
                         ctx: call,

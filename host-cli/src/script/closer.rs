@@ -1,9 +1,10 @@
 //! How a script simulation's loop is closed: one typed choice per simulation. A run's controls
 //! come from exactly one of: open loop (the trim and the open-loop inputs), a native controller
 //! built from blocks, a script closure, or a flight computer behind a protocol (the project's
-//! own link, MAVLink HIL). Choosing a second one is an error that names both; nothing is
+//! own link, MAVLink HIL, ArduPilot's JSON SITL). Choosing a second one is an error that names both; nothing is
 //! silently dropped.
 
+use super::api_ardupilot::ArduPilotSpec;
 use super::api_link::LinkSpec;
 use super::api_mavlink::MavlinkSpec;
 use super::convert::{fail, R};
@@ -24,6 +25,8 @@ pub enum LoopCloser {
     Link(Box<LinkSpec>),
     /// A MAVLink HIL flight computer (`sim.mavlink(...)`).
     Mavlink(Box<MavlinkSpec>),
+    /// ArduPilot over its JSON SITL interface (`sim.ardupilot(...)`).
+    ArduPilot(Box<ArduPilotSpec>),
 }
 
 impl LoopCloser {
@@ -35,12 +38,13 @@ impl LoopCloser {
             Self::Closure(..) => "a script closure (sim.controller(period, f))",
             Self::Link(_) => "a flight computer on the link (sim.link(...))",
             Self::Mavlink(_) => "a MAVLink flight computer (sim.mavlink(...))",
+            Self::ArduPilot(_) => "an ArduPilot JSON SITL flight computer (sim.ardupilot(...))",
         }
     }
 
     /// True for a flight computer behind a protocol.
     pub fn is_flight_computer(&self) -> bool {
-        matches!(self, Self::Link(_) | Self::Mavlink(_))
+        matches!(self, Self::Link(_) | Self::Mavlink(_) | Self::ArduPilot(_))
     }
 
     /// Chooses `new` as the loop closer; an error naming both when one was chosen already.

@@ -10,6 +10,7 @@
 //! (writes) or the script's folder and the output folder (reads), by relative paths.
 
 mod api_aircraft;
+mod api_ardupilot;
 mod api_batch;
 mod api_files;
 mod api_fit;
@@ -173,6 +174,7 @@ pub fn engine(ctx: Arc<Context>, hash: String) -> Engine {
     api_nav::register(&mut e);
     api_plot_xy::register(&mut e, ctx.clone());
     api_mavlink::register(&mut e);
+    api_ardupilot::register(&mut e);
     api_flightgear::register(&mut e);
     api_batch::register(&mut e, ctx.clone(), hash);
     api_mat::register(&mut e, ctx.clone());
