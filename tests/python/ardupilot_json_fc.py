@@ -111,6 +111,8 @@ def main():
     last_ts = None
     dt = 1.0 / a.rate
     state = first
+    # Printed at the end: a pipe that fills while the flight goes would stall the loop.
+    printed = []
     sock.settimeout(a.quiet_timeout)
     while True:
         # The loop on the newest state.
@@ -120,8 +122,8 @@ def main():
         else:
             last_ts = ts
             summary["states"] += 1
-            if (summary["states"] - 1) % a.print_every == 0:
-                print("STATE " + json.dumps(state), flush=False)
+            if summary["states"] % a.print_every == 0:
+                printed.append("STATE " + json.dumps(state))
             phi, theta, _ = state["attitude"]
             p, q, r = state["imu"]["gyro"]
             v = state.get("airspeed", 0.0)
@@ -175,7 +177,8 @@ def main():
             continue
         state = states[-1]
     summary["last_timestamp"] = last_ts
-    sys.stdout.flush()
+    for line in printed:
+        print(line)
     print(json.dumps(summary))
 
 
