@@ -62,7 +62,7 @@ fn ap_stat(out: &str, what: &str) -> u64 {
         .unwrap_or_else(|| panic!("no ardupilot report in\n{out}"));
     line.split([',', ';', ':'])
         .find(|p| p.trim_end().ends_with(what))
-        .and_then(|p| p.trim().split_whitespace().next())
+        .and_then(|p| p.split_whitespace().next())
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("{what} in {line}"))
 }
