@@ -10,7 +10,7 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root, Csv};
 use std::path::{Path, PathBuf};
 
 /// Scripts that have a check here; a new script without one fails `every_script_is_checked`.
-const CHECKED: [&str; 19] = [
+const CHECKED: [&str; 20] = [
     // Checked in tests/tests/nav.rs (approach bands, fc-sil, VOR-NAV).
     "ils_approach",
     "vor_nav",
@@ -22,6 +22,8 @@ const CHECKED: [&str; 19] = [
     "hil_udp_sil",
     // Checked in tests/tests/mavlink_hil.rs, with the pymavlink flight computer.
     "hil_mavlink",
+    // Checked in tests/tests/ardupilot_json.rs, with the ArduPilot JSON SITL stand-in.
+    "hil_ardupilot",
     // Checked in tests/tests/flightgear.rs, with flightgear-python decoding the packets.
     "flightgear_view",
     // Checked in tests/tests/mat_files.rs, with scipy reading its MAT-files.
