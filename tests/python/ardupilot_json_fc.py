@@ -13,7 +13,7 @@ level, a yaw damper and an airspeed hold on the throttle, with ArduPlane's defau
 neutral, rolls right, pitches up, yaws right; the throttle opens from 1000 to 2000 us).
 
   ardupilot_json_fc.py [--sim 127.0.0.1:9002] [--rate 400] [--channels 16|32] [--print-every 40]
-                       [--hostile]
+                       [--hostile] [--stop-after N]
 
 Prints every --print-every-th decoded state as `STATE {json}` (the values as decoded, in
 Python's shortest repr, which reads back to the same double) and a summary line of JSON at the
@@ -60,6 +60,7 @@ def main():
     ap.add_argument("--connect-timeout", type=float, default=30.0)
     ap.add_argument("--quiet-timeout", type=float, default=2.0)
     ap.add_argument("--hostile", action="store_true")
+    ap.add_argument("--stop-after", type=int, default=0, help="stop answering after N frames")
     a = ap.parse_args()
     host, port = a.sim.rsplit(":", 1)
     sim = (host, int(port))
@@ -146,6 +147,8 @@ def main():
             pwm[2] = int(round(clip(1500 + 50 * thr, 1000, 2000)))
             pwm[3] = int(round(1500 + 375 * clip(yaw, -1, 1)))
             frame += 1
+            if a.stop_after and frame > a.stop_after:
+                break
             if a.hostile and frame == 100:
                 good = packet(a.rate, frame, pwm, a.channels)
                 bad = [

@@ -8,12 +8,14 @@
 use dasmat_tests::hil::{assert_replay_is_exact, link_stat as stat};
 use dasmat_tests::interop::{finish_client, start_client};
 use dasmat_tests::qemu::free_port;
-use dasmat_tests::{have_program, run_dasmat, scratch_dir, skip_or_fail, workspace_root, Csv};
+use dasmat_tests::{dasmat_bin, have_program, run_dasmat, scratch_dir, skip_or_fail, workspace_root, Csv};
 use serde_json::Value;
 use std::path::PathBuf;
 
 /// A Python 3 (the stand-in needs its standard library only): `$DASMAT_PYTHON`, else `python3`.
 fn python() -> Option<PathBuf> {
+    // The simulator built before any stand-in starts: a stand-in gives up waiting for it.
+    dasmat_bin();
     let py = std::env::var_os("DASMAT_PYTHON")
         .map(PathBuf::from)
         .unwrap_or_else(|| "python3".into());
@@ -189,6 +191,44 @@ fn hostile_packets_are_refused_and_counted() {
     assert_eq!(stat(&out, "rejected"), 2, "{out}");
     assert_eq!(stat(&out, "oversize"), 1, "{out}");
     assert!(out.contains("first rejected command at t = "), "{out}");
+}
+
+#[test]
+fn an_ardupilot_that_stops_aborts_the_run_and_the_recording_replays_partially() {
+    let Some(py) = python() else { return };
+    let port = free_port();
+    let dir = scratch_dir("ardupilot_stops");
+    let fc = start_client(
+        &py,
+        "ardupilot_json_fc.py",
+        &["--sim", &format!("127.0.0.1:{port}"), "--stop-after", "400"],
+    );
+    let src = format!(
+        "let ac = aircraft(\"beaver\");\nlet sim = simulation(ac, ac.trim(#{{ tas: 45.0, altitude: 1828.8 }}));\nsim.integrator(\"rk4\", 0.0025);\nsim.ardupilot(#{{ bind: \"127.0.0.1:{port}\", timeout: 0.3, on_timeout: \"abort\", record: \"a.hil\" }});\nsim.run(60.0);\n"
+    );
+    std::fs::write(dir.join("a.rhai"), src).unwrap();
+    let (ok, _, err) = run_dasmat(&dir, &["run", "a.rhai", "--quiet", "--out", dir.to_str().unwrap()]);
+    let _ = finish_client(fc);
+    assert!(!ok);
+    assert!(
+        err.contains("ardupilot: no servo packet for t = 1 s within 300 ms (timeout policy: abort)")
+            && err.contains("holds the flight up to here"),
+        "{err}"
+    );
+    let (ok, _, err) = run_dasmat(
+        &dir,
+        &[
+            "replay",
+            "--partial",
+            "a.hil",
+            "-o",
+            dir.join("p.csv").to_str().unwrap(),
+        ],
+    );
+    assert!(ok, "{err}");
+    // The 400 applied frames, and the held controls of the sample that timed out.
+    let rows = Csv::read(&dir.join("p.csv")).column("t").len();
+    assert!((400..=402).contains(&rows), "{rows} rows");
 }
 
 #[test]

@@ -285,17 +285,7 @@ impl ArduPilotController {
 
     /// After a failed run: flushes the recording; a line saying where the flight so far is.
     pub fn flush_recording(&mut self) -> String {
-        match self.recorder.as_mut() {
-            Some(r) => match r.flush() {
-                Ok(()) => format!(
-                    "\nthe recording {} holds the flight up to here: `dasmat replay --partial {} -o FILE.csv` gives its trajectory",
-                    r.path(),
-                    r.path()
-                ),
-                Err(e) => format!("\n{e}"),
-            },
-            None => String::new(),
-        }
+        self.recorder.as_mut().map(Recorder::keep_partial).unwrap_or_default()
     }
 
     /// The ArduPilot-specific part of the report.

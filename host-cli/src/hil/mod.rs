@@ -514,14 +514,7 @@ impl<T: Transport> LinkController<T> {
         }
         let mut s = format!("{why}\n{}", self.stats.report());
         if let Some(r) = self.recorder.as_mut() {
-            s += &match r.flush() {
-                Ok(()) => format!(
-                    "\nthe recording {} holds the flight up to here: `dasmat replay --partial {} -o FILE.csv` gives its trajectory",
-                    r.path(),
-                    r.path()
-                ),
-                Err(e) => format!("\n{e}"),
-            };
+            s += &r.keep_partial();
         }
         s
     }

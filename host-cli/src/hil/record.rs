@@ -167,6 +167,18 @@ impl Recorder {
         }
         Ok(())
     }
+    /// After a failed run, for every protocol: flushes the recording (without its end mark) and
+    /// says where the flight so far is (`dasmat replay --partial`), or why it is not; a line
+    /// to append to the run's error.
+    pub fn keep_partial(&mut self) -> String {
+        match self.flush() {
+            Ok(()) => format!(
+                "\nthe recording {} holds the flight up to here: `dasmat replay --partial {} -o FILE.csv` gives its trajectory",
+                self.path, self.path
+            ),
+            Err(e) => format!("\n{e}"),
+        }
+    }
     /// Ends (with the file's checksum) and flushes the file; a second call does nothing.
     pub fn finish(&mut self) -> Result<(), String> {
         if self.finished {
@@ -176,10 +188,6 @@ impl Recorder {
         self.put(3, 0.0, &crc.to_le_bytes())?;
         self.finished = true;
         self.flush()
-    }
-    /// The file's path.
-    pub fn path(&self) -> &str {
-        &self.path
     }
 }
 

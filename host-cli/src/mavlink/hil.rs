@@ -137,17 +137,7 @@ impl<T: Transport> MavlinkController<T> {
     /// After a failed run: flushes the recording (without its end mark: `dasmat replay
     /// --partial` replays it); a line saying where the flight so far is, or why it is not.
     pub fn flush_recording(&mut self) -> String {
-        match self.recorder.as_mut() {
-            Some(r) => match r.flush() {
-                Ok(()) => format!(
-                    "\nthe recording {} holds the flight up to here: `dasmat replay --partial {} -o FILE.csv` gives its trajectory",
-                    r.path(),
-                    r.path()
-                ),
-                Err(e) => format!("\n{e}"),
-            },
-            None => String::new(),
-        }
+        self.recorder.as_mut().map(Recorder::keep_partial).unwrap_or_default()
     }
 
     fn queue(&mut self, msgid: u32, payload: &[u8]) {
