@@ -279,6 +279,36 @@ fn fuzz_mavlink_parser() {
 }
 
 #[test]
+fn fuzz_ardupilot_servo_packets() {
+    use crate::ardupilot::{encode_packet, parse, PwmChannel, ServoPacket};
+    let corpus = [16, 32]
+        .map(|channels| {
+            encode_packet(&ServoPacket {
+                frame_rate: 400,
+                frame_count: 12,
+                channels,
+                pwm: [1500; 32],
+            })
+        })
+        .to_vec();
+    let n = fuzz("ardupilot", corpus, 256, |b| {
+        if let Ok(p) = parse(b) {
+            assert!(p.channels == 16 || p.channels == 32);
+            let c = PwmChannel {
+                control: 0,
+                channel: 0,
+                at_1000: -1.0,
+                at_2000: 1.0,
+            };
+            for w in p.pwm {
+                assert!(c.value(w).abs() <= 1.0);
+            }
+        }
+    });
+    assert!(n > 10);
+}
+
+#[test]
 fn fuzz_json_readers() {
     use crate::files::linear_model::LinearModelFile;
     use crate::files::operating_point::OperatingPoint;
