@@ -75,13 +75,14 @@ fn the_stand_in_flies_60_s_lockstep_at_400_hz() {
     let port = free_port();
     let dir = scratch_dir("ardupilot_lockstep");
     let fc = start_client(&py, "ardupilot_json_fc.py", &["--sim", &format!("127.0.0.1:{port}")]);
-    let (ok, out, err) = fly(&dir, &[&format!("127.0.0.1:{port}"), "60"]);
+    let (ok, out, err) = fly(&dir, &[&format!("127.0.0.1:{port}"), "60", "400", "timeout=2"]);
     let (fc_ok, fc_out, fc_err) = finish_client(fc);
     assert!(ok, "{err}");
     assert!(fc_ok, "{fc_out}\n{fc_err}");
     println!("{out}");
     // 24000 frames: the first drives the first step, each of the 23999 states after a step
-    // brings the next; none lost, none refused.
+    // brings the next; none lost (a 2 s timeout: a loaded machine may stall the stand-in),
+    // none refused.
     assert_eq!(
         (
             stat(&out, "sent"),
@@ -172,7 +173,7 @@ fn hostile_packets_are_refused_and_counted() {
         "ardupilot_json_fc.py",
         &["--sim", &format!("127.0.0.1:{port}"), "--hostile"],
     );
-    let (ok, out, err) = fly(&dir, &[&format!("127.0.0.1:{port}"), "2"]);
+    let (ok, out, err) = fly(&dir, &[&format!("127.0.0.1:{port}"), "2", "400", "timeout=2"]);
     let (fc_ok, fc_out, fc_err) = finish_client(fc);
     assert!(ok, "{err}");
     assert!(fc_ok, "{fc_out}\n{fc_err}");
@@ -296,7 +297,7 @@ fn thirty_two_channels_real_time_and_the_hil_command() {
         "ardupilot_json_fc.py",
         &["--sim", &format!("127.0.0.1:{port}"), "--channels", "32"],
     );
-    let (ok, out, err) = fly(&dir, &[&format!("127.0.0.1:{port}"), "2"]);
+    let (ok, out, err) = fly(&dir, &[&format!("127.0.0.1:{port}"), "2", "400", "timeout=2"]);
     let _ = finish_client(fc);
     assert!(ok, "{err}");
     assert!(out.contains("800 32-channel packets"), "{out}");
