@@ -60,7 +60,9 @@ enum Command {
     /// Run a Rhai script with the dasmat API (simulations, analyses, plots, batches).
     Run(commands::run::Args),
     /// Fly the standard flight-computer-in-the-loop scenario (scripts/hil_udp_sil.rhai, built in)
-    /// against a flight computer over UDP, TCP or a serial line, in lockstep or real time.
+    /// against a flight computer over UDP, TCP or a serial line, in lockstep or real time; or,
+    /// with --protocol ardupilot-json, ArduPilot over its JSON SITL interface
+    /// (scripts/hil_ardupilot.rhai).
     #[command(allow_negative_numbers = true)]
     Hil(commands::hil::Args),
     /// Run the flight computer's logic (autopilot and link session) as a host process on UDP,
