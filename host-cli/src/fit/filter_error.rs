@@ -29,7 +29,7 @@
 use super::data::FlightData;
 use super::model::{FitAircraft, Polynomial, Template};
 use super::output_error::{prepare, OeOptions, OeResult, Param, Prepared, Setup};
-use super::regression::{coloured_sum, correlation_lag};
+use super::regression::{coloured_sum_outputs, correlation_lag};
 use crate::model::MAX_CONTROLS;
 use crate::sim::Column;
 use dasmat_core::math::Vec3;
@@ -491,12 +491,13 @@ fn information(runs: &[Run], sens: &Sens, coloured: bool) -> Option<(DMatrix<f64
         info += &trace;
         mid += &trace;
         if coloured {
-            for j in 0..ny {
-                let v: Vec<f64> = (0..n).map(|k| eps[(j, k)]).collect();
-                let lag = correlation_lag(&v);
-                let a = DMatrix::from_fn(n, np, |k, p| x[(k * ny + j, p)]);
-                mid += coloured_sum(&a, &v, lag);
-            }
+            // The whitened innovations' auto- and cross-correlation, to the longest lag any
+            // output needs.
+            let lag = (0..ny)
+                .map(|j| correlation_lag(&(0..n).map(|k| eps[(j, k)]).collect::<Vec<_>>()))
+                .max()
+                .unwrap_or(0);
+            mid += coloured_sum_outputs(&x, &eps, lag);
         } else {
             mid += &xtx;
         }

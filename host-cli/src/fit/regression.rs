@@ -76,6 +76,51 @@ pub fn coloured_sum(a: &DMatrix<f64>, v: &[f64], lag: usize) -> DMatrix<f64> {
     a.transpose() * y
 }
 
+/// The form of [`coloured_sum`] for several outputs at once: Xᵀ Y with
+/// Y_t = Σ_τ w_τ (R̂(τ) X_{t+τ} + R̂(τ)ᵀ X_{t−τ}) (τ from 1; R̂(0) X_t at τ = 0), where X_t is
+/// the `ny` × p block of sample t in `x` (rows t·ny … t·ny + ny − 1), R̂(τ) the residuals' ny × ny
+/// cross-correlation at lag τ, R̂_jk(τ) = (1/N) Σ_s e_j(s) e_k(s + τ), of `e` (ny × N), and w_τ the
+/// Bartlett weights to `lag`. It keeps the lagged cross-correlation of outputs that one
+/// disturbance drives together (a vertical gust moves α, q and the normal acceleration at once),
+/// which the output-by-output sum drops; for one output it is [`coloured_sum`].
+pub fn coloured_sum_outputs(x: &DMatrix<f64>, e: &DMatrix<f64>, lag: usize) -> DMatrix<f64> {
+    let (ny, n) = e.shape();
+    let p = x.ncols();
+    if n == 0 || ny == 0 || x.nrows() != n * ny {
+        return DMatrix::zeros(p, p);
+    }
+    let lag = lag.min(n - 1);
+    let r: Vec<DMatrix<f64>> = (0..=lag)
+        .map(|tau| {
+            let w = 1.0 - tau as f64 / (lag as f64 + 1.0);
+            DMatrix::from_fn(ny, ny, |j, k| {
+                w * (0..n - tau).map(|s| e[(j, s)] * e[(k, s + tau)]).sum::<f64>() / n as f64
+            })
+        })
+        .collect();
+    let mut y = DMatrix::<f64>::zeros(n * ny, p);
+    for c in 0..p {
+        for t in 0..n {
+            for j in 0..ny {
+                let mut sum = 0.0;
+                for k in 0..ny {
+                    sum += r[0][(j, k)] * x[(t * ny + k, c)];
+                    for (tau, rt) in r.iter().enumerate().skip(1) {
+                        if t + tau < n {
+                            sum += rt[(j, k)] * x[((t + tau) * ny + k, c)];
+                        }
+                        if t >= tau {
+                            sum += rt[(k, j)] * x[((t - tau) * ny + k, c)];
+                        }
+                    }
+                }
+                y[(t * ny + j, c)] = sum;
+            }
+        }
+    }
+    x.transpose() * y
+}
+
 /// Least squares of z on the columns of x.
 pub fn least_squares(x: &DMatrix<f64>, z: &[f64]) -> Result<LsFit, String> {
     let (n, p) = x.shape();
@@ -157,4 +202,66 @@ pub fn correlations(x: &DMatrix<f64>) -> DMatrix<f64> {
         }
     }
     c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pseudo-random sequence (xorshift) in [−1, 1).
+    fn noise(seed: &mut u64) -> f64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        (*seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+
+    #[test]
+    fn the_outputs_coloured_sum_is_the_one_output_sum_for_one_output() {
+        let mut seed = 7u64;
+        let n = 200;
+        // A coloured residual (first-order filter) and three sensitivities.
+        let mut v = vec![0.0; n];
+        for k in 1..n {
+            v[k] = 0.8 * v[k - 1] + noise(&mut seed);
+        }
+        let a = DMatrix::from_fn(n, 3, |_, _| noise(&mut seed));
+        let e = DMatrix::from_row_slice(1, n, &v);
+        let one = coloured_sum(&a, &v, 12);
+        let many = coloured_sum_outputs(&a, &e, 12);
+        assert!((&one - &many).amax() < 1e-12 * one.amax(), "{one} vs {many}");
+    }
+
+    #[test]
+    fn the_outputs_coloured_sum_keeps_lagged_cross_correlation() {
+        // Two outputs driven by one coloured disturbance, the second a sample later; the
+        // sensitivities of one parameter follow the same pattern. The cross terms add what
+        // the output-by-output sum leaves out, and the sum stays symmetric.
+        let mut seed = 11u64;
+        let n = 400;
+        let mut d = vec![0.0; n + 1];
+        for k in 1..=n {
+            d[k] = 0.9 * d[k - 1] + noise(&mut seed);
+        }
+        let e = DMatrix::from_fn(2, n, |j, k| d[k + 1 - j]);
+        let x = DMatrix::from_fn(
+            2 * n,
+            2,
+            |r, c| if c == 0 { d[r / 2 + 1 - r % 2] } else { noise(&mut seed) },
+        );
+        let both = coloured_sum_outputs(&x, &e, 20);
+        let mut separate = DMatrix::<f64>::zeros(2, 2);
+        for j in 0..2 {
+            let v: Vec<f64> = (0..n).map(|k| e[(j, k)]).collect();
+            let a = DMatrix::from_fn(n, 2, |k, c| x[(2 * k + j, c)]);
+            separate += coloured_sum(&a, &v, 20);
+        }
+        assert!((both[(0, 1)] - both[(1, 0)]).abs() < 1e-9 * both.amax());
+        assert!(
+            both[(0, 0)] > 1.5 * separate[(0, 0)],
+            "cross terms: {} against {}",
+            both[(0, 0)],
+            separate[(0, 0)]
+        );
+    }
 }
