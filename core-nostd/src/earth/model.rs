@@ -2,7 +2,8 @@
 //! one interface ([`EarthModel`]).
 
 use super::wgs84::{
-    ecef_to_geodetic_point, geodetic_to_ecef, gravitation_j2, gravitation_point, Geodetic, GeodeticPoint, Wgs84,
+    ecef_to_geodetic_point, geodetic_to_ecef, gravitation_j2, gravitation_point, longitude_sin_cos, Geodetic,
+    GeodeticPoint, Wgs84,
 };
 use super::EarthError;
 use crate::math::Vec3;
@@ -180,11 +181,7 @@ impl EarthModel {
                 if !(d > S::c(1000.0)) {
                     return Err(EarthError::BelowCentre);
                 }
-                let (sin_longitude, cos_longitude) = if p > S::ZERO {
-                    (r.y / p, r.x / p)
-                } else {
-                    (S::ZERO, S::ONE)
-                };
+                let (sin_longitude, cos_longitude) = longitude_sin_cos(r.x, r.y, p);
                 Ok(GeodeticPoint {
                     geodetic: Geodetic {
                         latitude: r.z.atan2(p),

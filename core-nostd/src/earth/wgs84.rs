@@ -105,11 +105,7 @@ pub fn ecef_to_geodetic_point<S: Scalar>(r: &Vec3<S>) -> Option<GeodeticPoint<S>
     if !(distance > S::c(1000.0)) {
         return None;
     }
-    let (sin_longitude, cos_longitude) = if rho > S::ZERO {
-        (y / rho, x / rho)
-    } else {
-        (S::ZERO, S::ONE)
-    };
+    let (sin_longitude, cos_longitude) = longitude_sin_cos(x, y, rho);
     let longitude = y.atan2(x);
     let (latitude, sin_latitude, cos_latitude, height) = if distance > S::c(CLOSED_FORM_BEYOND) {
         closed_form(rho2, rho, z)
@@ -127,6 +123,16 @@ pub fn ecef_to_geodetic_point<S: Scalar>(r: &Vec3<S>) -> Option<GeodeticPoint<S>
         sin_longitude,
         cos_longitude,
     })
+}
+
+/// sin λ = y/ρ and cos λ = x/ρ of an ECEF position's x, y and its distance from the axis
+/// ρ = √(x² + y²) (m); (0, 1) on the axis, where λ = atan2(0, 0) = 0.
+pub(super) fn longitude_sin_cos<S: Scalar>(x: S, y: S, rho: S) -> (S, S) {
+    if rho > S::ZERO {
+        (y / rho, x / rho)
+    } else {
+        (S::ZERO, S::ONE)
+    }
 }
 
 /// Vermeille's closed form (see [`ecef_to_geodetic_point`]): (φ, sin φ, cos φ, h) of the

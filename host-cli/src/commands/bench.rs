@@ -237,12 +237,7 @@ fn file_aircraft_figures(seconds: f64) -> Result<Vec<Figure>, String> {
         return Err("aircraft/f16.toml: expected no engine states".into());
     };
     // The check cases' level flight (case 11), trimmed.
-    let req = dasmat_core::trim::TrimRequest::level(172.4165, 3052.0, 0.0, {
-        let mut u = [0.0; MAX_CONTROLS];
-        u[3] = 0.2;
-        u
-    });
-    let t = f16.trim(&req).map_err(|e| format!("F-16 trim: {e}"))?;
+    let t = crate::nesc::aircraft_loads::case_11_trim(&f16)?;
     let f16_rate = eval_rate(t.x, seconds, |x| f16.derivatives(x, &t.u, &WindInput::CALM));
     let f16_rk4 = step_rate(t.x, seconds, |_, x| f16.derivatives(x, &t.u, &WindInput::CALM));
     let f16_wgs84_rk4 =

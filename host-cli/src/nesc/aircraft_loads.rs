@@ -81,6 +81,19 @@ pub fn state_from_flat(
     InertialState::from_geodetic(earth, at, v_ned, &euler, rates)
 }
 
+/// The aircraft trimmed in the NESC case 11's level flight (172.4165 m/s at 3052 m, the
+/// throttle started at 0.2): the bench's and the profiling loop's operating point.
+pub fn case_11_trim(
+    aircraft: &DataAircraft<0, 12>,
+) -> Result<dasmat_core::trim::TrimResult<f64, 12, { crate::model::MAX_CONTROLS }>, String> {
+    let req = dasmat_core::trim::TrimRequest::level(172.4165, 3052.0, 0.0, {
+        let mut u = [0.0; crate::model::MAX_CONTROLS];
+        u[3] = 0.2;
+        u
+    });
+    aircraft.trim(&req).map_err(|e| format!("F-16 trim: {e}"))
+}
+
 /// What `measure` (the bench's step timer) makes of the rotating-Earth derivatives of the
 /// aircraft flying the flat trim `x`, `u` on the WGS-84 rotating Earth at the NESC case 11's place (KFFA, 36.019° N,
 /// 75.674° W, the trim's height).
@@ -135,12 +148,7 @@ mod profile {
         let AnyAircraft::Data0(f16) = crate::definition::build::load(&path).unwrap().1 else {
             panic!("f16: expected no engine states");
         };
-        let req = dasmat_core::trim::TrimRequest::level(172.4165, 3052.0, 0.0, {
-            let mut u = [0.0; crate::model::MAX_CONTROLS];
-            u[3] = 0.2;
-            u
-        });
-        let t = f16.trim(&req).unwrap();
+        let t = case_11_trim(&f16).unwrap();
         let start = std::time::Instant::now();
         let acc = if flat {
             let mut acc = 0.0;
