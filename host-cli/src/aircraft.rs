@@ -1,8 +1,12 @@
-//! The aircraft the host knows by name, and name suggestions for every kind of name.
+//! The aircraft the host knows by name: the built-in ones and definition files by path.
 
+use crate::definition::native::{self, Definition};
 use crate::model::AnyAircraft;
+use crate::names::suggest;
 use dasmat_core::aircraft::beaver::{beaver, beaver_lagged};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
 
 /// Names of the known aircraft.
 pub const NAMES: [&str; 2] = ["beaver", "beaver-lagged"];
@@ -49,11 +53,11 @@ pub fn lookup(name: &str) -> Result<AnyAircraft, String> {
         _ => {}
     }
     if name.ends_with(".toml") || name.contains('/') || name.contains('\\') {
-        return crate::definition::build::load(Path::new(name)).map(|x| x.1);
+        return load(Path::new(name)).map(|x| x.1);
     }
     let files = builtin_files();
     if let Some((_, p)) = files.iter().find(|(n, _)| n.eq_ignore_ascii_case(name)) {
-        return crate::definition::build::load(p).map(|x| x.1);
+        return load(p).map(|x| x.1);
     }
     let mut names: Vec<&str> = NAMES.to_vec();
     names.extend(files.iter().map(|(n, _)| n.as_str()));
@@ -72,28 +76,63 @@ pub fn beaver_with_engine_lag(tau: f64) -> Result<AnyAircraft, String> {
     Ok(AnyAircraft::BeaverLagged(Box::new(beaver_lagged(tau))))
 }
 
-/// Levenshtein distance between two strings (by characters).
-pub fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
+/// Resolves a name or path to a definition file.
+pub fn definition_path(name: &str) -> Result<PathBuf, String> {
+    if name.ends_with(".toml") || name.contains('/') || name.contains('\\') {
+        return Ok(PathBuf::from(name));
     }
-    prev[b.len()]
+    let files = builtin_files();
+    files
+        .iter()
+        .find(|(n, _)| n.eq_ignore_ascii_case(name))
+        .map(|(_, p)| p.clone())
+        .ok_or_else(|| {
+            let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+            format!(
+                "no definition file `{name}`{}; the built-in ones are: {}",
+                suggest(name, &names),
+                names.join(", ")
+            )
+        })
 }
 
-/// " (did you mean `x`?)" for the nearest candidate within a small distance, else "".
-pub fn suggest(name: &str, candidates: &[&str]) -> String {
-    let lower = name.to_ascii_lowercase();
-    candidates
-        .iter()
-        .map(|c| (edit_distance(&lower, &c.to_ascii_lowercase()), c))
-        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| format!(" (did you mean `{c}`?)"))
-        .unwrap_or_default()
+type Cache = Mutex<HashMap<(std::path::PathBuf, u64), (Definition, AnyAircraft)>>;
+
+/// Aircraft name → the definition file it was loaded from (absolute), for every file loaded.
+fn files() -> &'static Mutex<HashMap<String, String>> {
+    static FILES: OnceLock<Mutex<HashMap<String, String>>> = OnceLock::new();
+    FILES.get_or_init(Default::default)
+}
+
+/// The definition file the aircraft `name` was loaded from in this process, if any.
+pub fn file_of(name: &str) -> Option<String> {
+    files().lock().ok()?.get(name).cloned()
+}
+
+fn hash(bytes: &[u8]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    bytes.hash(&mut h);
+    h.finish()
+}
+
+/// Loads (or takes from the cache) the aircraft in the definition file `path`, with its
+/// compiled definition.
+pub fn load(path: &Path) -> Result<(Definition, AnyAircraft), String> {
+    static CACHE: OnceLock<Cache> = OnceLock::new();
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let key = (path.to_path_buf(), hash(&bytes));
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some(hit) = cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+        return Ok(hit);
+    }
+    let def = native::load(path).map_err(|p| p.to_string().trim_end().to_string())?;
+    let ac = AnyAircraft::from_definition(&def)?;
+    if let (Ok(abs), Ok(mut f)) = (std::fs::canonicalize(path), files().lock()) {
+        f.insert(def.name.clone(), abs.display().to_string());
+    }
+    if let Ok(mut c) = cache.lock() {
+        c.insert(key, (def.clone(), ac.clone()));
+    }
+    Ok((def, ac))
 }

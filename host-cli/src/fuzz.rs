@@ -178,7 +178,7 @@ fn fuzz_aircraft_definition_reader() {
         let text = String::from_utf8_lossy(b);
         if let Ok(d) = crate::definition::native::parse(&path, &label, &text) {
             // Whatever loads builds an aircraft and evaluates without panicking.
-            if let Ok(ac) = crate::definition::build::aircraft(&d) {
+            if let Ok(ac) = crate::model::AnyAircraft::from_definition(&d) {
                 let _ = ac.nx();
             }
         }
@@ -318,8 +318,8 @@ fn fuzz_json_readers() {
     let path = dir.join("f.json");
     let n = fuzz("json", vec![seed.to_vec()], 1 << 14, |b| {
         if std::fs::write(&path, b).is_ok() {
-            let _ = crate::files::read_json::<OperatingPoint>(&path, crate::files::operating_point::FORMAT);
-            let _ = crate::files::read_json::<LinearModelFile>(&path, crate::files::linear_model::FORMAT);
+            let _ = crate::fileio::read_json::<OperatingPoint>(&path, crate::files::operating_point::FORMAT);
+            let _ = crate::fileio::read_json::<LinearModelFile>(&path, crate::files::linear_model::FORMAT);
         }
     });
     let _ = std::fs::remove_dir_all(&dir);

@@ -1,46 +1,8 @@
-//! `dasmat`: the host tool of dasmat-rs.
-//!
-//! Subcommands live in `commands/`, one file each.
-
-// Printing that survives a closed stdout or stderr (`dasmat trim | head -1`): these shadow std's
-// macros in every module below (textual scope), see `output`.
-macro_rules! println {
-    () => { $crate::output::stdout_fmt(format_args!("\n")) };
-    ($($arg:tt)*) => { $crate::output::stdout_fmt(format_args!("{}\n", format_args!($($arg)*))) };
-}
-macro_rules! print {
-    ($($arg:tt)*) => { $crate::output::stdout_fmt(format_args!($($arg)*)) };
-}
-macro_rules! eprintln {
-    () => { $crate::output::stderr_fmt(format_args!("\n")) };
-    ($($arg:tt)*) => { $crate::output::stderr_fmt(format_args!("{}\n", format_args!($($arg)*))) };
-}
-
-mod output;
-
-mod aircraft;
-mod ardupilot;
-mod commands;
-mod definition;
-mod envelope;
-mod files;
-mod fit;
-mod flightgear;
-mod fuzz;
-mod hil;
-mod mavlink;
-mod memory;
-mod model;
-mod nav_flags;
-mod nesc;
-mod plot;
-mod plot_xy;
-mod script;
-mod sim;
-mod site;
-mod view;
+//! `dasmat`: the host tool of dasmat-rs. This file only parses the command line; the work is
+//! the library's (`dasmat::commands`, one file per subcommand).
 
 use clap::{Parser, Subcommand};
+use dasmat::commands;
 use std::process::ExitCode;
 
 /// dasmat — flight-dynamics simulation and analysis, in the line of DASMAT and FDC.
@@ -103,11 +65,11 @@ enum Command {
 
 /// The heap, counted (for the scripts' memory budget).
 #[global_allocator]
-static ALLOCATOR: memory::Counting = memory::Counting;
+static ALLOCATOR: dasmat::memory::Counting = dasmat::memory::Counting;
 
 fn main() -> ExitCode {
     // SIGPIPE stays ignored (Rust's default): a reader that goes away (`| head -1`) closes
-    // stdout, the printing macros above stop printing, and the command finishes its files and
+    // stdout, the library's printing stops, and the command finishes its files and
     // exits normally instead of dying half-way.
     let cli = Cli::parse();
     let result = match cli.command {
@@ -129,7 +91,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            dasmat::output::stderr_fmt(format_args!("error: {e}\n"));
             ExitCode::FAILURE
         }
     }

@@ -51,9 +51,24 @@ pub fn in_use() -> usize {
     IN_USE.load(Ordering::Relaxed)
 }
 
-/// Sets the budget (bytes; 0 for none).
-pub fn set_budget(bytes: usize) {
+/// True when [`Counting`] is the program's global allocator (the `dasmat` binary's; a program
+/// using the library installs it with `#[global_allocator] static A: dasmat::memory::Counting =
+/// dasmat::memory::Counting;`). Without it nothing is counted.
+pub fn counting() -> bool {
+    let probe = std::hint::black_box(Box::new(0u64));
+    let counted = in_use() > 0;
+    drop(probe);
+    counted
+}
+
+/// Sets the budget (bytes; 0 for none); an error when nothing counts the heap ([`counting`]),
+/// since a budget that cannot be kept must not look kept.
+pub fn set_budget(bytes: usize) -> Result<(), String> {
+    if bytes > 0 && !counting() {
+        return Err("a memory budget needs dasmat::memory::Counting as the program's global allocator (the dasmat binary has it); install it with #[global_allocator], or run without a budget".into());
+    }
     BUDGET.store(bytes, Ordering::Relaxed);
+    Ok(())
 }
 
 /// The message when the heap exceeds the budget, else `None`.

@@ -5,6 +5,9 @@
 //! compiled loop with static dispatch. [`AnyAircraft`] holds one of the known aircraft; its
 //! [`crate::dispatch!`] macro picks the type once per run, never per step.
 
+use crate::definition::build::build_f64;
+use crate::definition::data_aircraft::DataAircraft;
+use crate::definition::native::Definition;
 use dasmat_core::aero::Aerodynamics;
 use dasmat_core::atmosphere::{Atmosphere, SelectableAtmosphere};
 use dasmat_core::linearize::{LinearModel, WIND_INPUTS};
@@ -194,22 +197,6 @@ pub enum AnyAircraft {
     Data3(Box<DataAircraft<3, 15>>),
 }
 
-/// Largest number of controls of an aircraft loaded from a definition file.
-pub const MAX_CONTROLS: usize = 10;
-/// Register capacity of a loaded aircraft's programs (see [`crate::definition::compile`]).
-pub const REGISTERS: usize = crate::definition::compile::MAX_REGISTERS;
-
-/// An aircraft loaded from a definition file, with `K` engine states (`N` = 12 + `K`).
-pub type DataAircraft<const K: usize, const N: usize> = Aircraft<
-    f64,
-    SelectableAtmosphere,
-    dasmat_core::aero::ProgramAero<'static, f64, REGISTERS>,
-    dasmat_core::propulsion::ProgramPropulsion<'static, f64, K, REGISTERS>,
-    dasmat_core::mass::ProgramMass<'static, f64, REGISTERS>,
-    N,
-    MAX_CONTROLS,
->;
-
 /// Runs `$body` with `$ac` bound to the concrete aircraft inside an [`AnyAircraft`].
 #[macro_export]
 macro_rules! dispatch {
@@ -282,8 +269,26 @@ pub fn control_index(controls: &[ControlSpec<f64>], name: &str) -> Result<usize,
     names.iter().position(|n| *n == name).ok_or_else(|| {
         format!(
             "unknown control `{name}`{}; the controls are: {}",
-            crate::aircraft::suggest(name, &names),
+            crate::names::suggest(name, &names),
             names.join(", ")
         )
     })
+}
+
+impl AnyAircraft {
+    /// The aircraft a definition describes, sized by its number of engine and fuel states.
+    pub fn from_definition(d: &Definition) -> Result<Self, String> {
+        Ok(match d.states.len() {
+            0 => Self::Data0(Box::new(build_f64::<0, 12>(d)?)),
+            1 => Self::Data1(Box::new(build_f64::<1, 13>(d)?)),
+            2 => Self::Data2(Box::new(build_f64::<2, 14>(d)?)),
+            3 => Self::Data3(Box::new(build_f64::<3, 15>(d)?)),
+            n => {
+                return Err(format!(
+                    "{}: {n} engine and fuel states; 0 to 3 are supported",
+                    d.path.display()
+                ))
+            }
+        })
+    }
 }

@@ -68,26 +68,6 @@ enum Cmd {
     },
 }
 
-/// Resolves a name or path to a definition file.
-pub fn definition_path(name: &str) -> Result<PathBuf, String> {
-    if name.ends_with(".toml") || name.contains('/') || name.contains('\\') {
-        return Ok(PathBuf::from(name));
-    }
-    let files = crate::aircraft::builtin_files();
-    files
-        .iter()
-        .find(|(n, _)| n.eq_ignore_ascii_case(name))
-        .map(|(_, p)| p.clone())
-        .ok_or_else(|| {
-            let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
-            format!(
-                "no definition file `{name}`{}; the built-in ones are: {}",
-                crate::aircraft::suggest(name, &names),
-                names.join(", ")
-            )
-        })
-}
-
 /// The largest difference of each shot, relative to its tolerance: (shot, worst |Δ|, worst
 /// |Δ|/tol, signal of the worst).
 pub struct ShotResult {
@@ -226,7 +206,7 @@ fn setting(s: &str, names: &[String], what: &str) -> Result<(usize, f64), String
         let all: Vec<&str> = names.iter().map(String::as_str).collect();
         format!(
             "--{what} {s}: unknown {what} `{n}`{}; the {what}s are: {}",
-            crate::aircraft::suggest(n, &all),
+            crate::names::suggest(n, &all),
             all.join(", ")
         )
     })?;
@@ -246,7 +226,7 @@ fn eval_as<S: dasmat_core::Scalar, const K: usize, const N: usize>(
     dt: Option<f64>,
     bits: impl Fn(S) -> String,
 ) -> Result<(), String> {
-    use crate::model::MAX_CONTROLS;
+    use crate::definition::data_aircraft::MAX_CONTROLS;
     use dasmat_core::wind::WindInput;
     let ac = build::build_as::<S, K, N>(d)?;
     let x0: [S; N] = core::array::from_fn(|i| S::c(x.get(i).copied().unwrap_or(0.0)));
@@ -286,11 +266,11 @@ pub fn run(a: &Args) -> Result<(), String> {
             Ok(())
         }
         Cmd::Check { file } => {
-            let path = definition_path(file)?;
+            let path = crate::aircraft::definition_path(file)?;
             let t0 = Instant::now();
             let def = crate::definition::native::load(&path).map_err(|p| p.to_string().trim_end().to_string())?;
             let ms = t0.elapsed().as_secs_f64() * 1e3;
-            build::aircraft(&def)?;
+            crate::model::AnyAircraft::from_definition(&def)?;
             summary(&def, ms);
             let mut failed = 0;
             for check in &def.shots {
@@ -328,7 +308,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             rk4_step,
             bits,
         } => {
-            let path = definition_path(file)?;
+            let path = crate::aircraft::definition_path(file)?;
             let def = crate::definition::native::load(&path).map_err(|p| p.to_string().trim_end().to_string())?;
             let mut snames: Vec<String> = [
                 "V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H",
@@ -392,18 +372,20 @@ pub fn run(a: &Args) -> Result<(), String> {
             }
         }
         Cmd::Export { file, toml } => {
-            let path = definition_path(file)?;
+            let path = crate::aircraft::definition_path(file)?;
             let def = crate::definition::native::load(&path).map_err(|p| p.to_string().trim_end().to_string())?;
             let text = crate::definition::export::native_toml(&def)?;
-            crate::files::write_atomic(toml, text.as_bytes()).map_err(|e| format!("--toml {}: {e}", toml.display()))?;
+            crate::fileio::write_atomic(toml, text.as_bytes())
+                .map_err(|e| format!("--toml {}: {e}", toml.display()))?;
             println!("wrote {} ({} bytes) for `{}`", toml.display(), text.len(), def.name);
             Ok(())
         }
         Cmd::Compile { file, rust } => {
-            let path = definition_path(file)?;
+            let path = crate::aircraft::definition_path(file)?;
             let def = crate::definition::native::load(&path).map_err(|p| p.to_string().trim_end().to_string())?;
             let text = crate::definition::codegen::rust_module(&def)?;
-            crate::files::write_atomic(rust, text.as_bytes()).map_err(|e| format!("--rust {}: {e}", rust.display()))?;
+            crate::fileio::write_atomic(rust, text.as_bytes())
+                .map_err(|e| format!("--rust {}: {e}", rust.display()))?;
             println!("wrote {} ({} bytes) for `{}`", rust.display(), text.len(), def.name);
             Ok(())
         }

@@ -87,7 +87,7 @@ pub struct Args {
 
 /// The path of a template named by file or built-in name (as `dasmat aircraft` resolves it).
 pub fn template_path(name: &str) -> Result<PathBuf, String> {
-    super::aircraft::definition_path(name).map_err(|e| format!("--aircraft: {e}"))
+    crate::aircraft::definition_path(name).map_err(|e| format!("--aircraft: {e}"))
 }
 
 fn read(path: &Path, map: &[MapEntry], from: Option<f64>, to: Option<f64>) -> Result<FlightData, String> {
@@ -134,7 +134,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             x0[1] = first("alpha");
             x0[7] = first("theta");
             x0[11] = first("H");
-            let mut u0 = [0.0; crate::model::MAX_CONTROLS];
+            let mut u0 = [0.0; crate::definition::data_aircraft::MAX_CONTROLS];
             for (i, c) in template.controls.iter().enumerate() {
                 u0[i] = d
                     .channels
@@ -229,7 +229,7 @@ pub fn run(a: &Args) -> Result<(), String> {
     model_file::write_fitted(&req.template, &poly, &fitted, &note)?;
     let write = |name: &str, text: &str| {
         let p = a.out.join(name);
-        crate::files::write_atomic(&p, text.as_bytes()).map_err(|e| format!("{}: {e}", p.display()))
+        crate::fileio::write_atomic(&p, text.as_bytes()).map_err(|e| format!("{}: {e}", p.display()))
     };
     write("report.json", &report.to_json())?;
     if a.reconstruct {

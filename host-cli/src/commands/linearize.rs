@@ -1,11 +1,11 @@
 //! `dasmat linearize`: A, B, C, D about a trim or a saved operating point, and the modes.
 
-use super::trim::{describe, Condition};
+use super::trim::Condition;
 use crate::aircraft;
 use crate::dispatch;
+use crate::fileio::{num, write_csv, write_json};
 use crate::files::linear_model::LinearModelFile;
-use crate::files::operating_point::OperatingPoint;
-use crate::files::{num, write_csv, write_json};
+use crate::files::operating_point::{describe, OperatingPoint};
 use crate::model::Model;
 use dasmat_core::linearize::{LATERAL_STATES, LONGITUDINAL_STATES};
 use dasmat_core::modes::analyse;
@@ -45,7 +45,7 @@ fn parse_outputs(names: &[String]) -> Result<Vec<SignalId>, String> {
             dasmat_core::outputs::find(n.trim()).map(|s| s.id).ok_or_else(|| {
                 format!(
                     "--outputs: unknown signal `{n}`{}; `dasmat signals` lists them",
-                    aircraft::suggest(n, &all)
+                    crate::names::suggest(n, &all)
                 )
             })
         })
@@ -72,17 +72,17 @@ fn print_matrix(name: &str, rows: &[String], cols: &[String], m: &[Vec<f64>]) {
 pub fn run(a: &Args) -> Result<(), String> {
     let name = match &a.from {
         // The file names its aircraft (and the definition file of one loaded from a file).
-        Some(path) => match crate::files::extension(path).as_str() {
+        Some(path) => match crate::fileio::extension(path).as_str() {
             // FDC's files hold the Beaver (or the aircraft given with --aircraft).
             "tri" | "lin" => a.condition.aircraft.clone(),
-            "mat" => crate::files::mat::layout::text_or(
-                &crate::files::mat::read(path)?,
+            "mat" => crate::files::mat_layout::text_or(
+                &crate::fileio::mat::read(path)?,
                 "aircraft",
                 &a.condition.aircraft,
                 &path.display().to_string(),
             )?,
             _ => {
-                let op = crate::files::read_json::<OperatingPoint>(path, crate::files::operating_point::FORMAT)?;
+                let op = crate::fileio::read_json::<OperatingPoint>(path, crate::files::operating_point::FORMAT)?;
                 match op.aircraft_file {
                     Some(f) if std::path::Path::new(&f).is_file() => f,
                     _ => op.aircraft,

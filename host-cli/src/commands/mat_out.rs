@@ -1,10 +1,12 @@
 //! `--mat FILE` of `dasmat trim`, `linearize` and `run`: the result as a MATLAB MAT-file
 //! (`docs/file-formats.md`, *MAT-files*), or in FDC 1.3's layout for a `.tri` / `.lin` name.
 
+use crate::fileio::extension;
+use crate::fileio::mat::{self, Level, MatVar};
+use crate::files::fdc;
 use crate::files::linear_model::LinearModelFile;
-use crate::files::mat::{self, layout, Level, MatVar};
+use crate::files::mat_layout as layout;
 use crate::files::operating_point::OperatingPoint;
-use crate::files::{extension, fdc};
 use std::path::{Path, PathBuf};
 
 /// The MAT-file flags.

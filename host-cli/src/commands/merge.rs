@@ -252,7 +252,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         text.push_str(r);
         text.push('\n');
     }
-    crate::files::write_text(&a.out, &text)?;
+    crate::fileio::write_text(&a.out, &text)?;
     println!("merged {} shards, {} jobs, into {}", n, rows.len(), a.out.display());
     Ok(())
 }

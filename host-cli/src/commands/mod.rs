@@ -2,11 +2,6 @@
 
 pub mod aircraft;
 pub mod bench;
-pub mod bench_batch;
-pub mod bench_firmware;
-pub mod bench_fit;
-pub mod bench_link;
-pub mod bench_spread;
 pub mod fc_sil;
 pub mod fit;
 pub mod hil;

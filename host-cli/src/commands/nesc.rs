@@ -1,7 +1,7 @@
 //! `dasmat nesc`: NASA's NESC six-degree-of-freedom check cases 1–16 on the rotating Earth,
 //! each output's largest distance outside the participants' spread, CSV and overlay plots.
 
-use crate::files::write_atomic;
+use crate::fileio::write_atomic;
 use crate::nesc::case::Case;
 use crate::nesc::report::{distances_json, write_csv, write_plots};
 use crate::nesc::run::fly;
@@ -97,7 +97,6 @@ fn case_key(n: &str) -> Option<String> {
 /// Flies a case of the built-in F-16 (`aircraft/f16.toml`), trimmed straight and level on the
 /// rotating Earth.
 fn fly_aircraft(case: &Case, models: &Path, quiet: bool) -> Result<crate::nesc::run::Trajectory, String> {
-    use crate::definition::build;
     use crate::model::AnyAircraft;
     use crate::nesc::aircraft_loads::FlatModelLoads;
     let trim = case
@@ -105,7 +104,7 @@ fn fly_aircraft(case: &Case, models: &Path, quiet: bool) -> Result<crate::nesc::
         .trim
         .as_ref()
         .ok_or("the F-16 cases are trimmed: give [trim] true_airspeed_kt (or _ft_s) and course_deg")?;
-    let (_, ac) = build::load(&crate::aircraft::builtin_dir().join("f16.toml"))?;
+    let (_, ac) = crate::aircraft::load(&crate::aircraft::builtin_dir().join("f16.toml"))?;
     let AnyAircraft::Data0(ac) = ac else {
         return Err("aircraft/f16.toml: expected no engine states".into());
     };

@@ -139,7 +139,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         ));
     }
     // The budget counts what the script builds on top of what the program holds already.
-    crate::memory::set_budget(crate::memory::in_use().saturating_add(a.max_memory_mb << 20));
+    crate::memory::set_budget(crate::memory::in_use().saturating_add(a.max_memory_mb << 20))?;
     let ctx = context(
         script_dir,
         out_dir.clone(),
@@ -217,7 +217,7 @@ fn write_runs(a: &Args, ctx: &Context) -> Result<(), String> {
     let (mut vars, mut kept) = (vec![], 0);
     for (k, r) in runs.iter().enumerate() {
         let name = format!("run{}", k + 1);
-        match crate::files::mat::layout::recording_vars(r, &name) {
+        match crate::files::mat_layout::recording_vars(r, &name) {
             Ok(v) => {
                 vars.extend(v);
                 kept += 1;

@@ -2,8 +2,8 @@
 
 use crate::aircraft;
 use crate::dispatch;
-use crate::files::operating_point::OperatingPoint;
-use crate::files::{num, write_csv, write_json};
+use crate::fileio::{num, write_csv, write_json};
+use crate::files::operating_point::{describe, OperatingPoint};
 use crate::model::{control_index, default_controls, Model};
 use dasmat_core::outputs::SignalId;
 use dasmat_core::trim::{Airspeed, FlightPath, RollAxis, TrimKind, TrimRequest, TrimResult, Turn};
@@ -217,41 +217,6 @@ impl Condition {
     }
 }
 
-/// A readable one-line description of a request.
-pub fn describe<const M: usize>(req: &TrimRequest<f64, M>) -> String {
-    let speed = match req.airspeed {
-        Airspeed::Tas(v) => format!("TAS {v} m/s"),
-        Airspeed::Eas(v) => format!("EAS {v} m/s"),
-        Airspeed::Cas(v) => format!("CAS {v} m/s"),
-        Airspeed::Mach(m) => format!("Mach {m}"),
-    };
-    let path = match req.flight_path {
-        FlightPath::Gamma(g) => format!("gamma {:.3} deg", g.to_degrees()),
-        FlightPath::Power(p) => format!("power {p}"),
-    };
-    let kind = match req.kind {
-        TrimKind::WingsLevel => "wings level".to_string(),
-        TrimKind::Turn { turn, sideslip } => format!(
-            "turn {}, {}",
-            match turn {
-                Turn::Rate(w) => format!("rate {:.3} deg/s", w.to_degrees()),
-                Turn::Radius(r) => format!("radius {r} m"),
-                Turn::Bank(b) => format!("bank {:.3} deg", b.to_degrees()),
-            },
-            sideslip
-                .map(|b| format!("sideslip {:.3} deg", b.to_degrees()))
-                .unwrap_or_else(|| "coordinated".into())
-        ),
-        TrimKind::PullUp { q } => format!("pull-up {:.3} deg/s", q.to_degrees()),
-        TrimKind::Roll { p, axis } => format!("roll {:.3} deg/s about the {axis:?} axis", p.to_degrees()),
-    };
-    format!(
-        "{speed}, H {} m, heading {:.3} deg, {path}, {kind}",
-        req.altitude,
-        req.heading.to_degrees()
-    )
-}
-
 /// Prints the trim report.
 pub fn report<A: Model<N, M>, const N: usize, const M: usize>(
     ac: &A,
@@ -409,7 +374,7 @@ fn sweep<A: Model<N, M>, const N: usize, const M: usize>(
     if !vars.contains(&var.as_str()) {
         return Err(format!(
             "--sweep: unknown variable `{var}`{}; choose one of {}",
-            aircraft::suggest(&var, &vars),
+            crate::names::suggest(&var, &vars),
             vars.join(", ")
         ));
     }

@@ -87,7 +87,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             buckets: a.draw_points,
         },
     )?;
-    crate::files::write_text(&out, &page)?;
+    crate::fileio::write_text(&out, &page)?;
     let samples: usize = runs.iter().map(|r| r.time.len()).sum();
     if page.len() > 200_000_000 {
         eprintln!(

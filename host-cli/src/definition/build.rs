@@ -1,10 +1,9 @@
-//! A compiled [`Definition`] as one of the host's aircraft: the core's generic model with the
-//! program aerodynamics, propulsion and constant mass, its sizes chosen by the number of engine
-//! states. Loads are cached by path and content, so a file loaded again (a batch, a script in a
-//! loop) shares the first load's data.
+//! A compiled [`Definition`] as an aircraft: the core's generic model with the program
+//! aerodynamics, propulsion and constant mass, for a given number of engine states. Which size a
+//! file gets, and the cache of loaded files, are the catalogue's (`crate::aircraft::load`).
 
-use super::native::{self, Definition, Role};
-use crate::model::{AnyAircraft, DataAircraft, MAX_CONTROLS};
+use super::data_aircraft::{DataAircraft, DataAircraftOf, MAX_CONTROLS, REGISTERS};
+use super::native::{Definition, Role};
 use dasmat_core::aero::ProgramAero;
 use dasmat_core::atmosphere::SelectableAtmosphere;
 use dasmat_core::calc::Program;
@@ -13,9 +12,6 @@ use dasmat_core::math::Vec3;
 use dasmat_core::model::{Aircraft, ControlSpec, Envelope, Geometry, NavigationAids, SensorLocations, TrimControls};
 use dasmat_core::propulsion::{EngineMount, FuelTank, ProgramEngine, ProgramPropulsion};
 use dasmat_core::Scalar;
-use std::collections::HashMap;
-use std::path::Path;
-use std::sync::{Mutex, OnceLock};
 
 fn leak(s: &str) -> &'static str {
     Box::leak(s.to_string().into_boxed_str())
@@ -24,18 +20,6 @@ fn leak(s: &str) -> &'static str {
 fn v3<S: Scalar>(a: [f64; 3]) -> Vec3<S> {
     Vec3::new(S::c(a[0]), S::c(a[1]), S::c(a[2]))
 }
-
-/// A loaded aircraft in scalar type `S` (the host runs f64; f32 is the flight computer's, for
-/// the bit-for-bit check of compiled firmware data).
-pub type DataAircraftOf<S, const K: usize, const N: usize> = Aircraft<
-    S,
-    SelectableAtmosphere,
-    ProgramAero<'static, S, { crate::model::REGISTERS }>,
-    ProgramPropulsion<'static, S, K, { crate::model::REGISTERS }>,
-    ProgramMass<'static, S, { crate::model::REGISTERS }>,
-    N,
-    MAX_CONTROLS,
->;
 
 /// The program's data in scalar type `S` (each number converted as `S::c` does), leaked.
 pub fn leak_as<S: Scalar>(p: &super::compile::OwnedProgram) -> Program<'static, S> {
@@ -60,7 +44,9 @@ pub fn leak_as<S: Scalar>(p: &super::compile::OwnedProgram) -> Program<'static, 
     }
 }
 
-fn build<const K: usize, const N: usize>(d: &Definition) -> Result<DataAircraft<K, N>, String> {
+/// The aircraft of `d` in f64 with `K` engine states, its programs compiled to machine code
+/// where the code generator takes them (`DASMAT_JIT`).
+pub fn build_f64<const K: usize, const N: usize>(d: &Definition) -> Result<DataAircraft<K, N>, String> {
     let mut a = build_as::<f64, K, N>(d)?;
     if super::jit::enabled() {
         // Machine code for the three programs; a program the code generator cannot take keeps
@@ -163,7 +149,7 @@ pub fn build_as<S: Scalar, const K: usize, const N: usize>(d: &Definition) -> Re
         }),
     };
     for (what, p) in [("aerodynamics", aero.program), ("propulsion", prop.program)] {
-        p.validate::<{ crate::model::REGISTERS }>()
+        p.validate::<REGISTERS>()
             .map_err(|e| format!("{}: {what}: internal compilation error {e:?}", d.path.display()))?;
     }
     let (va, aa, bm, ha) = d.envelope;
@@ -206,69 +192,15 @@ pub fn build_as<S: Scalar, const K: usize, const N: usize>(d: &Definition) -> Re
     })
 }
 
-/// The aircraft a definition describes.
-pub fn aircraft(d: &Definition) -> Result<AnyAircraft, String> {
-    Ok(match d.states.len() {
-        0 => AnyAircraft::Data0(Box::new(build::<0, 12>(d)?)),
-        1 => AnyAircraft::Data1(Box::new(build::<1, 13>(d)?)),
-        2 => AnyAircraft::Data2(Box::new(build::<2, 14>(d)?)),
-        3 => AnyAircraft::Data3(Box::new(build::<3, 15>(d)?)),
-        n => {
-            return Err(format!(
-                "{}: {n} engine and fuel states; 0 to 3 are supported",
-                d.path.display()
-            ))
-        }
-    })
-}
-
-type Cache = Mutex<HashMap<(std::path::PathBuf, u64), (Definition, AnyAircraft)>>;
-
-/// Aircraft name → the definition file it was loaded from (absolute), for every file loaded.
-fn files() -> &'static Mutex<HashMap<String, String>> {
-    static FILES: OnceLock<Mutex<HashMap<String, String>>> = OnceLock::new();
-    FILES.get_or_init(Default::default)
-}
-
-/// The definition file the aircraft `name` was loaded from in this process, if any.
-pub fn file_of(name: &str) -> Option<String> {
-    files().lock().ok()?.get(name).cloned()
-}
-
-fn hash(bytes: &[u8]) -> u64 {
-    use std::hash::{Hash, Hasher};
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    bytes.hash(&mut h);
-    h.finish()
-}
-
-/// Loads (or takes from the cache) the aircraft in the definition file `path`, with its
-/// compiled definition.
-pub fn load(path: &Path) -> Result<(Definition, AnyAircraft), String> {
-    static CACHE: OnceLock<Cache> = OnceLock::new();
-    let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    let key = (path.to_path_buf(), hash(&bytes));
-    let cache = CACHE.get_or_init(Default::default);
-    if let Some(hit) = cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
-        return Ok(hit);
-    }
-    let def = native::load(path).map_err(|p| p.to_string().trim_end().to_string())?;
-    let ac = aircraft(&def)?;
-    if let (Ok(abs), Ok(mut f)) = (std::fs::canonicalize(path), files().lock()) {
-        f.insert(def.name.clone(), abs.display().to_string());
-    }
-    if let Ok(mut c) = cache.lock() {
-        c.insert(key, (def.clone(), ac.clone()));
-    }
-    Ok((def, ac))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aircraft::load;
+    use crate::model::AnyAircraft;
     use crate::model::Model;
     use dasmat_core::aircraft::beaver::beaver;
     use dasmat_core::wind::WindInput;
+    use std::path::Path;
 
     fn repo(p: &str) -> std::path::PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
@@ -343,8 +275,11 @@ mod tests {
 #[cfg(test)]
 mod profile {
     use super::*;
+    use crate::aircraft::load;
+    use crate::model::AnyAircraft;
     use dasmat_core::aircraft::beaver::{beaver, fdc_cruise_trim};
     use dasmat_core::wind::WindInput;
+    use std::path::Path;
 
     /// A loop for profilers (`cargo test --release -p dasmat profile_loop -- --ignored`):
     /// `DASMAT_PROFILE` = `rust` (the hand-written Beaver) or a built-in file's name,

@@ -335,7 +335,7 @@ impl<'a> Compiler<'a> {
                 names.extend(self.bind.inputs.keys().map(String::as_str));
                 names.extend(self.bind.constants.keys().map(String::as_str));
                 names.extend(self.bind.aliases.keys().map(String::as_str));
-                let hint = crate::aircraft::suggest(name, &names);
+                let hint = crate::names::suggest(name, &names);
                 let what = if self.tables.contains_key(name) {
                     format!("`{name}` is a table: call it with its arguments, `{name}(...)`")
                 } else {
@@ -501,7 +501,7 @@ impl<'a> Compiler<'a> {
             let what = if self.vars.contains_key(name) {
                 format!("`{name}` is a variable, not a table: write it without `(...)`")
             } else {
-                format!("unknown table `{name}`{}", crate::aircraft::suggest(name, &names))
+                format!("unknown table `{name}`{}", crate::names::suggest(name, &names))
             };
             self.problems.push(loc, what);
             return None;

@@ -35,7 +35,7 @@ pub fn enabled() -> bool {
 
 /// The three programs of a loaded aircraft: aerodynamics, propulsion, mass.
 pub fn programs_mut<const K: usize, const N: usize>(
-    a: &mut crate::model::DataAircraft<K, N>,
+    a: &mut crate::definition::data_aircraft::DataAircraft<K, N>,
 ) -> [&mut Program<'static, f64>; 3] {
     [
         &mut a.aerodynamics.program,
@@ -47,8 +47,8 @@ pub fn programs_mut<const K: usize, const N: usize>(
 /// The aircraft `a` with its programs interpreted (as `DASMAT_JIT=0` and the flight computer
 /// run them): for comparisons.
 pub fn interpreted<const K: usize, const N: usize>(
-    a: &crate::model::DataAircraft<K, N>,
-) -> crate::model::DataAircraft<K, N> {
+    a: &crate::definition::data_aircraft::DataAircraft<K, N>,
+) -> crate::definition::data_aircraft::DataAircraft<K, N> {
     let mut b = *a;
     for p in programs_mut(&mut b) {
         p.native = None;
@@ -556,8 +556,9 @@ impl Gen<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::definition::build::load;
-    use crate::model::{AnyAircraft, DataAircraft};
+    use crate::aircraft::load;
+    use crate::definition::data_aircraft::DataAircraft;
+    use crate::model::AnyAircraft;
     use dasmat_core::calc::Op;
     use dasmat_core::wind::WindInput;
     use std::path::Path;
@@ -591,7 +592,7 @@ mod tests {
                     _ => rng(&mut seed),
                 };
             }
-            let mut u = [0.0; crate::model::MAX_CONTROLS];
+            let mut u = [0.0; crate::definition::data_aircraft::MAX_CONTROLS];
             for (k, c) in a.used_controls().iter().enumerate() {
                 let f = 0.5 * (rng(&mut seed) + 1.0);
                 u[k] = c.min + f * (c.max - c.min);

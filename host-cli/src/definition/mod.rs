@@ -7,6 +7,7 @@
 pub mod build;
 pub mod codegen;
 pub mod compile;
+pub mod data_aircraft;
 pub mod daveml;
 pub mod export;
 pub mod expr;

@@ -272,7 +272,7 @@ fn only_keys(doc: &mut Doc<'_>, t: &DeTable<'_>, known: &[&str], section: &str) 
         let name = k.get_ref().as_ref();
         if !known.contains(&name) {
             let l = Loc::at_offset(&doc.file, doc.text, k.span().start);
-            let hint = crate::aircraft::suggest(name, known);
+            let hint = crate::names::suggest(name, known);
             doc.problems.push(
                 &l,
                 format!(
@@ -1550,7 +1550,7 @@ fn import(
         return;
     }
     let base = path.parent().unwrap_or(Path::new("."));
-    if let Err(m) = crate::script::paths::no_links(base, rel, file) {
+    if let Err(m) = crate::fileio::paths::no_links(base, rel, file) {
         doc.bad(fv, format!("import `{name}`: {m}"));
         return;
     }
@@ -1596,10 +1596,7 @@ fn import(
                         let l = Loc::at_offset(&doc.file, doc.text, k.span().start);
                         doc.problems.push(
                             &l,
-                            format!(
-                                "`{id}` is not a variable of {file}{}",
-                                crate::aircraft::suggest(&id, &ids)
-                            ),
+                            format!("`{id}` is not a variable of {file}{}", crate::names::suggest(&id, &ids)),
                         );
                         continue;
                     };
@@ -1652,7 +1649,7 @@ fn import(
                             &l,
                             format!(
                                 "`{id}` is not an input or constant of {file}{}; `set` gives those a value",
-                                crate::aircraft::suggest(&id, &ids)
+                                crate::names::suggest(&id, &ids)
                             ),
                         );
                         continue;

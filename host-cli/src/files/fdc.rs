@@ -15,9 +15,9 @@
 //! project's order; today FDC's order and the project's are the same.
 
 use super::linear_model::LinearModelFile;
-use super::mat::layout::{matrix, scalar_or, strings, vector};
-use super::mat::{self, Level, MatValue, MatVar};
+use super::mat_layout::{matrix, scalar_or, strings, vector};
 use super::operating_point::{Named, OperatingPoint};
+use crate::fileio::mat::{self, Level, MatValue, MatVar};
 use crate::model::Model;
 use dasmat_core::linearize::{WIND_INPUT_NAMES, WIND_INPUT_UNITS};
 use std::path::Path;
@@ -110,7 +110,7 @@ pub fn read_tri<A: Model<N, M>, const N: usize, const M: usize>(path: &Path, ac:
         format: super::operating_point::FORMAT.into(),
         version: super::operating_point::VERSION,
         aircraft: ac.name().into(),
-        aircraft_file: crate::definition::build::file_of(ac.name()),
+        aircraft_file: crate::aircraft::file_of(ac.name()),
         condition: format!("FDC operating point {file}"),
         states: Named {
             names: states.iter().map(|s| s.to_string()).collect(),

@@ -1,7 +1,7 @@
 //! The linear-model file (`"format": "dasmat-linear-model"`, version 1) and its CSV matrices.
 
 use super::operating_point::Named;
-use super::{num, write_csv};
+use crate::fileio::{num, write_csv};
 use crate::model::{HostLinear, Model};
 use dasmat_core::linearize::{WIND_INPUT_NAMES, WIND_INPUT_UNITS};
 use dasmat_core::modes::Modes;
@@ -149,24 +149,6 @@ impl LinearModelFile {
             written.push(path);
         }
         Ok(written)
-    }
-
-    /// Reads a linear-model file and checks its shape.
-    /// A `.mat` file (level 4 or 5) and an FDC 1.3 `.lin` file are read by their extension;
-    /// anything else as JSON.
-    pub fn load(path: &Path) -> Result<Self, String> {
-        let shown = path.display().to_string();
-        let l: Self = match super::extension(path).as_str() {
-            "mat" => super::mat::layout::linear_model_from(&super::mat::read(path)?, &shown)?,
-            "lin" => super::fdc::read_lin(path)?,
-            "tri" => {
-                return Err(format!(
-                    "{shown}: an FDC .tri file is an operating point, not a linear model: linearize about it with `dasmat linearize --from {shown}`"
-                ))
-            }
-            _ => super::read_json(path, FORMAT)?,
-        };
-        l.verify(path)
     }
 
     /// Checks a read linear model's shapes and values and recomputes its modes.

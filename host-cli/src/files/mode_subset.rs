@@ -45,7 +45,7 @@ pub fn modes_of_subset(a: &[Vec<f64>], states: &[String], subset: &[String]) -> 
             let all: Vec<&str> = states.iter().map(String::as_str).collect();
             format!(
                 "no state `{s}`{}; the model's states are {}",
-                crate::aircraft::suggest(s, &all),
+                crate::names::suggest(s, &all),
                 all.join(", ")
             )
         })?;

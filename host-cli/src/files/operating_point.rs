@@ -1,7 +1,7 @@
 //! The operating-point file (`"format": "dasmat-operating-point"`, version 1).
 
 use crate::model::Model;
-use dasmat_core::trim::TrimResult;
+use dasmat_core::trim::{Airspeed, FlightPath, TrimKind, TrimRequest, TrimResult, Turn};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -63,7 +63,7 @@ impl OperatingPoint {
             format: FORMAT.into(),
             version: VERSION,
             aircraft: ac.name().into(),
-            aircraft_file: crate::definition::build::file_of(ac.name()),
+            aircraft_file: crate::aircraft::file_of(ac.name()),
             condition,
             states: Named {
                 names: (0..N).map(|i| ac.state_name(i).to_string()).collect(),
@@ -81,24 +81,6 @@ impl OperatingPoint {
             gamma: t.gamma,
             turn_rate: t.turn_rate,
         }
-    }
-
-    /// Reads and checks a file: format, version, aircraft, vector sizes and names, finite values.
-    /// A `.mat` file (level 4 or 5, `docs/file-formats.md`, *MAT-files*) and an FDC 1.3 `.tri`
-    /// file are read by their extension; anything else as JSON.
-    pub fn load<A: Model<N, M>, const N: usize, const M: usize>(path: &Path, ac: &A) -> Result<Self, String> {
-        let shown = path.display().to_string();
-        let op: Self = match super::extension(path).as_str() {
-            "mat" => super::mat::layout::operating_point_from(&super::mat::read(path)?, &shown)?,
-            "tri" => super::fdc::read_tri(path, ac)?,
-            "lin" => {
-                return Err(format!(
-                    "{shown}: an FDC .lin file is a linear model, not an operating point (`dasmat modes {shown}` shows its modes)"
-                ))
-            }
-            _ => super::read_json(path, FORMAT)?,
-        };
-        op.verify(path, ac)
     }
 
     /// Checks a read operating point against `ac` (see [`OperatingPoint::load`]) and
@@ -174,4 +156,39 @@ fn check(n: &Named, names: &[&str], path: &str, field: &str) -> Result<(), Strin
         ));
     }
     Ok(())
+}
+
+/// A readable one-line description of a request.
+pub fn describe<const M: usize>(req: &TrimRequest<f64, M>) -> String {
+    let speed = match req.airspeed {
+        Airspeed::Tas(v) => format!("TAS {v} m/s"),
+        Airspeed::Eas(v) => format!("EAS {v} m/s"),
+        Airspeed::Cas(v) => format!("CAS {v} m/s"),
+        Airspeed::Mach(m) => format!("Mach {m}"),
+    };
+    let path = match req.flight_path {
+        FlightPath::Gamma(g) => format!("gamma {:.3} deg", g.to_degrees()),
+        FlightPath::Power(p) => format!("power {p}"),
+    };
+    let kind = match req.kind {
+        TrimKind::WingsLevel => "wings level".to_string(),
+        TrimKind::Turn { turn, sideslip } => format!(
+            "turn {}, {}",
+            match turn {
+                Turn::Rate(w) => format!("rate {:.3} deg/s", w.to_degrees()),
+                Turn::Radius(r) => format!("radius {r} m"),
+                Turn::Bank(b) => format!("bank {:.3} deg", b.to_degrees()),
+            },
+            sideslip
+                .map(|b| format!("sideslip {:.3} deg", b.to_degrees()))
+                .unwrap_or_else(|| "coordinated".into())
+        ),
+        TrimKind::PullUp { q } => format!("pull-up {:.3} deg/s", q.to_degrees()),
+        TrimKind::Roll { p, axis } => format!("roll {:.3} deg/s about the {axis:?} axis", p.to_degrees()),
+    };
+    format!(
+        "{speed}, H {} m, heading {:.3} deg, {path}, {kind}",
+        req.altitude,
+        req.heading.to_degrees()
+    )
 }

@@ -16,7 +16,8 @@
 
 use super::data::FlightData;
 use super::model::{Monomial, Point, Template};
-use crate::model::{Model, MAX_CONTROLS};
+use crate::definition::data_aircraft::MAX_CONTROLS;
+use crate::model::Model;
 use dasmat_core::atmosphere::Atmosphere;
 use dasmat_core::mass::MassModel;
 use dasmat_core::math::Vec3;

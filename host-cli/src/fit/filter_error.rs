@@ -30,7 +30,7 @@ use super::data::FlightData;
 use super::model::{FitAircraft, Polynomial, Template};
 use super::output_error::{prepare, OeOptions, OeResult, Param, Prepared, Setup};
 use super::regression::{coloured_sum_outputs, correlation_lag};
-use crate::model::MAX_CONTROLS;
+use crate::definition::data_aircraft::MAX_CONTROLS;
 use crate::sim::Column;
 use dasmat_core::math::Vec3;
 use dasmat_core::wind::WindInput;
@@ -38,7 +38,7 @@ use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
 /// The filter's states by name: the model's twelve, then the rotary gusts p_g, q_g, r_g.
-const STATES: [&str; NA] = [
+pub const STATES: [&str; NA] = [
     "V", "alpha", "beta", "p", "q", "r", "psi", "theta", "phi", "xe", "ye", "H", "p_gust", "q_gust", "r_gust",
 ];
 /// The filter's state size.

@@ -5,7 +5,7 @@
 //! constant α̇ and β̇ derivatives. The file is the template: its propulsion, mass, geometry
 //! and controls are kept, and the polynomial coefficients are what a fit changes.
 
-use crate::model::{DataAircraft, MAX_CONTROLS, REGISTERS};
+use crate::definition::data_aircraft::{DataAircraft, MAX_CONTROLS, REGISTERS};
 use dasmat_core::aero::{AeroCoefficients, AeroInput, Aerodynamics, CoefficientAxes, Coeffs6};
 use dasmat_core::atmosphere::SelectableAtmosphere;
 use dasmat_core::math::Vec3;
@@ -239,7 +239,7 @@ fn coeffs_of(v: Option<&toml::Value>, what: &str) -> Result<[f64; 6], String> {
 impl Template {
     /// Loads a definition file whose aerodynamics identification can work on, or says why not.
     pub fn load(path: &Path) -> Result<Self, String> {
-        let (def, any) = crate::definition::build::load(path)?;
+        let (def, any) = crate::aircraft::load(path)?;
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let fail = |why: &str| {
             Err(format!(

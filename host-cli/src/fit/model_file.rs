@@ -74,12 +74,12 @@ pub fn write_fitted(t: &Template, poly: &Polynomial, path: &Path, note: &str) ->
         .to_string();
     let text = fitted_text(t, poly, &name, note)?;
     let check = std::env::temp_dir().join(format!("dasmat-fit-check-{}-{name}.toml", std::process::id()));
-    crate::files::write_atomic(&check, text.as_bytes()).map_err(|e| format!("{}: {e}", check.display()))?;
+    crate::fileio::write_atomic(&check, text.as_bytes()).map_err(|e| format!("{}: {e}", check.display()))?;
     let loaded = Template::load(&check);
     let _ = std::fs::remove_file(&check);
     let loaded = loaded.map_err(|e| format!("the fitted file does not load (a bug): {e}"))?;
     if loaded.poly.coef != poly.coef {
         return Err("the fitted file does not read back to the fitted coefficients (a bug)".into());
     }
-    crate::files::write_atomic(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+    crate::fileio::write_atomic(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
 }

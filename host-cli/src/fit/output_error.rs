@@ -18,7 +18,7 @@
 use super::data::FlightData;
 use super::model::{FitAircraft, Monomial, Polynomial, Template, AXES};
 use super::regression::{coloured_sum, correlation_lag};
-use crate::model::MAX_CONTROLS;
+use crate::definition::data_aircraft::MAX_CONTROLS;
 use crate::sim::signal::HostSignal;
 use crate::sim::{simulate, Column, Method, SimSpec};
 use nalgebra::{DMatrix, DVector};

@@ -14,6 +14,7 @@ pub mod internal;
 pub mod measure;
 pub mod pacing;
 pub mod record;
+pub mod replay;
 pub mod stats;
 pub mod transport;
 

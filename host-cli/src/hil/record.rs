@@ -103,7 +103,7 @@ impl Recorder {
     /// ([`Recorder::flush`]): an older recording of that name stays whole until then, and a
     /// killed run leaves `NAME.partial` (`dasmat replay --partial` reads it).
     pub fn create(path: &Path, run: &RunHeader) -> Result<Self, String> {
-        let partial = crate::files::partial_path(path);
+        let partial = crate::fileio::partial_path(path);
         let f = std::fs::File::create(&partial)
             .map_err(|e| format!("cannot create the recording {}: {e}", partial.display()))?;
         let head = serde_json::to_string(run).map_err(|e| e.to_string())?;

@@ -138,7 +138,7 @@ impl Transport for Udp {
 /// comes within tens of microseconds. While it asks it yields the CPU after each try, so that a
 /// flight computer sharing this CPU (an emulator on the same machine, a loaded runner) runs and
 /// answers, instead of waiting for this thread's time slice to end.
-const SPIN: Duration = Duration::from_micros(50);
+pub const SPIN: Duration = Duration::from_micros(50);
 
 /// Receives a datagram within `timeout`: tries, yielding the CPU between tries, for up to
 /// [`SPIN`], then waits in the kernel (`poll`) until the socket is readable or the time is up.

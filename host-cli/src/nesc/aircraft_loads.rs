@@ -10,7 +10,7 @@
 //! does, is the rotating equations'). Aerodynamics that use α̇ or β̇ would see the flat model's
 //! values of them: the F-16's use neither.
 
-use crate::model::DataAircraft;
+use crate::definition::data_aircraft::DataAircraft;
 use dasmat_core::earth::eom::{FlightCondition, InertialState, Loads, VehicleLoads};
 use dasmat_core::earth::{dcm_ecef_to_ned, EarthError, EarthModel, Geodetic};
 use dasmat_core::frames::{airspeed_angles, body_velocity, EulerAngles};
@@ -23,7 +23,7 @@ pub struct FlatModelLoads<'a> {
     /// The aircraft.
     pub aircraft: &'a DataAircraft<0, 12>,
     /// Its control inputs (held).
-    pub u: [f64; crate::model::MAX_CONTROLS],
+    pub u: [f64; crate::definition::data_aircraft::MAX_CONTROLS],
 }
 
 impl VehicleLoads<f64> for FlatModelLoads<'_> {
@@ -85,9 +85,9 @@ pub fn state_from_flat(
 /// throttle started at 0.2): the bench's and the profiling loop's operating point.
 pub fn case_11_trim(
     aircraft: &DataAircraft<0, 12>,
-) -> Result<dasmat_core::trim::TrimResult<f64, 12, { crate::model::MAX_CONTROLS }>, String> {
+) -> Result<dasmat_core::trim::TrimResult<f64, 12, { crate::definition::data_aircraft::MAX_CONTROLS }>, String> {
     let req = dasmat_core::trim::TrimRequest::level(172.4165, 3052.0, 0.0, {
-        let mut u = [0.0; crate::model::MAX_CONTROLS];
+        let mut u = [0.0; crate::definition::data_aircraft::MAX_CONTROLS];
         u[3] = 0.2;
         u
     });
@@ -100,7 +100,7 @@ pub fn case_11_trim(
 pub fn rotating_rk4_rate<R>(
     aircraft: &DataAircraft<0, 12>,
     x: &[f64; 12],
-    u: &[f64; crate::model::MAX_CONTROLS],
+    u: &[f64; crate::definition::data_aircraft::MAX_CONTROLS],
     measure: impl FnOnce(
         [f64; dasmat_core::earth::eom::STATES],
         &mut dyn FnMut(
@@ -145,7 +145,7 @@ mod profile {
             .unwrap_or(10_000_000);
         let flat = std::env::var("DASMAT_PROFILE").is_ok_and(|v| v == "flat");
         let path = crate::aircraft::builtin_dir().join("f16.toml");
-        let AnyAircraft::Data0(f16) = crate::definition::build::load(&path).unwrap().1 else {
+        let AnyAircraft::Data0(f16) = crate::aircraft::load(&path).unwrap().1 else {
             panic!("f16: expected no engine states");
         };
         let t = case_11_trim(&f16).unwrap();

@@ -104,7 +104,7 @@ pub struct CaseFile {
     #[serde(default = "yes")]
     pub airspeed_floor: bool,
     /// A control law flying the F-16 (cases 13.x, 15, 16; with `[trim]`).
-    pub autopilot: Option<super::autopilot::AutopilotFile>,
+    pub autopilot: Option<super::autopilot_file::AutopilotFile>,
 }
 
 fn yes() -> bool {

@@ -9,6 +9,7 @@
 
 pub mod aircraft_loads;
 pub mod autopilot;
+pub mod autopilot_file;
 pub mod case;
 pub mod report;
 pub mod run;

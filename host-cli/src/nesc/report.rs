@@ -4,7 +4,7 @@
 
 use super::run::Trajectory;
 use super::spread::{Distance, Participant};
-use crate::files::write_atomic;
+use crate::fileio::write_atomic;
 use crate::plot_xy::{plot_xy, Curve, XyPlot};
 use dasmat_core::outputs::nesc::NESC_OUTPUTS;
 use std::fmt::Write as _;

@@ -10,7 +10,7 @@
 //! participants leave it (their roll angle stays 0).
 
 use super::aircraft_loads::{state_from_flat, FlatModelLoads};
-use crate::model::{DataAircraft, MAX_CONTROLS};
+use crate::definition::data_aircraft::{DataAircraft, MAX_CONTROLS};
 use dasmat_core::atmosphere::Isa1976;
 use dasmat_core::earth::eom::{InertialState, RotatingEarthEom, StillAir};
 use dasmat_core::earth::{dcm_ecef_to_ned, EarthModel, Geodetic};

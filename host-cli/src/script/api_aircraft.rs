@@ -8,9 +8,9 @@ use super::convert::{array, fail, field, finite, lift, num_opt, numbers, only_ke
 use super::Context;
 use crate::aircraft;
 use crate::dispatch;
+use crate::fileio::write_json;
 use crate::files::linear_model::LinearModelFile;
 use crate::files::operating_point::OperatingPoint;
-use crate::files::write_json;
 use crate::model::{control_index, default_controls, AnyAircraft, Model};
 use dasmat_core::atmosphere::SelectableAtmosphere;
 use dasmat_core::math::Vec3;
@@ -52,7 +52,7 @@ pub fn signal_id(name: &str) -> Result<SignalId, String> {
         let all: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
         format!(
             "unknown signal `{name}`{}; `dasmat signals` lists the {} signals",
-            aircraft::suggest(name, &all),
+            crate::names::suggest(name, &all),
             all.len()
         )
     })
@@ -202,7 +202,7 @@ impl OpPoint {
         let all: Vec<&str> = self.states.iter().chain(&self.controls).map(String::as_str).collect();
         fail(format!(
             "`{name}` is neither a state nor a control{}; they are: {}",
-            aircraft::suggest(name, &all),
+            crate::names::suggest(name, &all),
             all.join(", ")
         ))
     }
@@ -313,7 +313,7 @@ fn atmosphere(name: &str) -> Result<SelectableAtmosphere, String> {
         "fdc" => Ok(SelectableAtmosphere::fdc()),
         o => Err(format!(
             "unknown atmosphere `{o}`{}; use \"isa\" or \"fdc\"",
-            aircraft::suggest(o, &["isa", "fdc"])
+            crate::names::suggest(o, &["isa", "fdc"])
         )),
     }
 }
@@ -333,7 +333,7 @@ fn set_sensor(ac: &mut AnyAircraft, name: &str, p: &[f64]) -> R<()> {
             let all = ["accelerometer", "alpha_vane", "beta_vane", "static_port"];
             return fail(format!(
                 "unknown sensor `{o}`{}; the sensors are: {}",
-                aircraft::suggest(o, &all),
+                crate::names::suggest(o, &all),
                 all.join(", ")
             ));
         }
@@ -421,7 +421,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             let ac = ac.as_ref();
             let req = trim_request(ac, &m)?;
             let t = ac.trim(&req).map_err(|e| format!("trim failed: {e}"))?;
-            Ok(op_from(ac, OperatingPoint::from_trim(ac, &t, crate::commands::trim::describe(&req))))
+            Ok(op_from(ac, OperatingPoint::from_trim(ac, &t, crate::files::operating_point::describe(&req))))
         })
     });
     e.register_fn(
@@ -444,7 +444,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
                 for (k, v) in states.iter() {
                     if !op.states.iter().any(|s| s == k.as_str()) {
                         let all: Vec<&str> = op.states.iter().map(String::as_str).collect();
-                        return fail(format!("operating_point: unknown state `{k}`{}", aircraft::suggest(k, &all)));
+                        return fail(format!("operating_point: unknown state `{k}`{}", crate::names::suggest(k, &all)));
                     }
                     op.set(k, finite(v, &format!("operating_point: {k}"))?)?;
                 }

@@ -2,8 +2,9 @@
 //! rate, timing, policies, the servo channels' mapping to controls, recording); the run then has
 //! ArduPilot as its loop closer.
 
-use super::api_sim::SimH;
+use super::closer::ardupilot::ArduPilotSpec;
 use super::convert::{fail, num_opt, only_keys, str_opt, R};
+use super::sim_handle::SimH;
 use crate::ardupilot::link::{ArduPilotController, ArduPilotOptions};
 use crate::ardupilot::PwmChannel;
 use crate::hil::LinkStats;
@@ -13,19 +14,6 @@ use crate::sim::{simulate, SimSpec};
 use dasmat_core::model::ControlRole;
 use rhai::{Engine, Map};
 use std::time::Duration;
-
-/// ArduPilot as a script set it up.
-#[derive(Clone, Debug)]
-pub struct ArduPilotSpec {
-    /// Where the simulator listens (ArduPilot sends to port 9002).
-    pub bind: String,
-    /// Rate, timeout, pacing, channels.
-    pub options: ArduPilotOptions,
-    /// How long to wait for the first servo packet (s).
-    pub connect_timeout: f64,
-    /// Recording file, if any (`dasmat replay` reads it).
-    pub record: Option<String>,
-}
 
 /// The default channels, as ArduPlane's default servo functions: SERVO1 aileron, SERVO2
 /// elevator, SERVO3 throttle, SERVO4 rudder. A surface is at its trim value at 1500 µs; PWM above

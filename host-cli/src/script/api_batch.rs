@@ -5,10 +5,9 @@
 //! b.metric("max_abs", "phi"); let r = b.run(60.0); r.write_csv("mc.csv");` (each job flies
 //! 60 s, as `sim.run(60.0)` would).
 
-use super::api_sim::{progress_bar, resolved, SimH};
 use super::convert::{array, fail, finite, lift, numbers, R};
+use super::sim_handle::{progress_bar, resolved, SimH};
 use super::Context;
-use crate::aircraft;
 use crate::dispatch;
 use crate::model::{control_index, Model};
 use crate::sim::batch::{BatchResult, BatchSpec, Draw, Param, Statistic, MAX_JOBS};
@@ -42,7 +41,7 @@ fn param<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, key: &str) -> R
             .iter()
             .position(|n| *n == s)
             .map(Param::InitialState)
-            .ok_or_else(|| format!("{}{}", bad(), aircraft::suggest(s, &states))),
+            .ok_or_else(|| format!("{}{}", bad(), crate::names::suggest(s, &states))),
         Some(("u0", c)) => control_index(ac.controls(), c).map(Param::Control),
         Some(("input_scale", c)) => control_index(ac.controls(), c).map(Param::InputScale),
         Some(("wind", "speed")) => Ok(Param::WindSpeed),

@@ -2,8 +2,8 @@
 //! `load_linear_model`, `table_csv`, `out_dir`.
 
 use super::api_aircraft::{AircraftH, LinModel, OpPoint};
-use super::api_sim::ResultsH;
 use super::convert::{fail, field, lift, num_or, only_keys, str_opt, strings, R};
+use super::sim_handle::ResultsH;
 use super::Context;
 use crate::dispatch;
 use crate::files::linear_model::LinearModelFile;
@@ -76,7 +76,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         if cols.iter().any(|c| c.len() != len) {
             return fail("write_csv: all columns must have the same length");
         }
-        let mut s = crate::files::csv_table::line(&names) + "\n";
+        let mut s = crate::fileio::csv_table::line(&names) + "\n";
         for k in 0..len {
             s.push_str(&cols.iter().map(|c| format!("{:?}", c[k])).collect::<Vec<_>>().join(","));
             s.push('\n');
@@ -115,7 +115,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         "table_csv",
         move |file: &str, tcol: &str, ucol: &str| -> R<HostSignal> {
             let path = lift(c.input_path(file))?;
-            let (header, cols) = lift(crate::files::csv_table::read_columns(&path, file))?;
+            let (header, cols) = lift(crate::fileio::csv_table::read_columns(&path, file))?;
             let find = |n: &str| {
                 header
                     .iter()
@@ -124,7 +124,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
                         let all: Vec<&str> = header.iter().map(String::as_str).collect();
                         format!(
                             "{file}: no column `{n}`{}; the columns are: {}",
-                            crate::aircraft::suggest(n, &all),
+                            crate::names::suggest(n, &all),
                             all.join(", ")
                         )
                     })

@@ -3,8 +3,8 @@
 //! `fit_filter_error`)
 //! and what a fit gives (`params`, `validate`, `write_model`, `write_report`, `plot_fit`).
 
-use super::api_sim::{ResultsH, SimH};
 use super::convert::{array, fail, field, lift, num_opt, num_or, only_keys, str_opt, strings, R};
+use super::sim_handle::{ResultsH, SimH};
 use super::Context;
 use crate::fit::data::{parse_map, FlightData};
 use crate::fit::equation_error::{default_candidates, EeOptions};
@@ -134,7 +134,7 @@ fn request(ctx: &Context, data: &Dynamic, m: &Map, method: Method) -> R<FitReque
     let path = if name.ends_with(".toml") || name.contains('/') {
         lift(ctx.input_path(&name))?
     } else {
-        lift(crate::commands::fit::template_path(&name))?
+        lift(crate::aircraft::definition_path(&name))?
     };
     let mut template = lift(Template::load(&path))?;
     if let Some(sv) = field(m, "sensors") {

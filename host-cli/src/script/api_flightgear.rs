@@ -3,8 +3,8 @@
 //! `--native-fdm=socket,in,RATE,,PORT,udp --fdm=null`).
 
 use super::api_mavlink::site;
-use super::api_sim::SimH;
 use super::convert::{fail, num_opt, only_keys, str_opt, R};
+use super::sim_handle::SimH;
 use crate::flightgear::sink::{FlightGearSink, Surfaces};
 use crate::sim::Stream;
 use crate::site::Site;

@@ -2,57 +2,14 @@
 //! its timing, policies and scenario commands), the run with the link as the controller, and
 //! the link's report.
 
-use super::api_sim::{ResultsH, SimH};
+use super::closer::link::{LinkSpec, Peer};
 use super::convert::{choice, fail, num_opt, only_keys, str_opt, R};
+use super::sim_handle::{ResultsH, SimH};
 use super::Context;
 use crate::model::Model;
 use crate::sim::record::Recording;
 use crate::sim::{simulate, SimSpec};
 use rhai::{Array, Engine, Map};
-
-/// How to reach a flight computer.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Peer {
-    /// UDP from `bind` to `peer` (both host:port).
-    Udp {
-        /// Local address.
-        bind: String,
-        /// The flight computer's address.
-        peer: String,
-    },
-    /// A serial device at a baud rate.
-    Serial {
-        /// The device (/dev/ttyUSB0, /dev/pts/3, COM4).
-        device: String,
-        /// Baud rate (8N1).
-        baud: u32,
-    },
-    /// A TCP connection to host:port.
-    Tcp {
-        /// The flight computer's address.
-        addr: String,
-    },
-    /// The flight computer's logic in this process (`hil::internal`).
-    Internal,
-}
-
-/// A flight computer on a link, as a script set it up.
-#[derive(Clone, Debug)]
-pub struct LinkSpec {
-    /// Where it is.
-    pub peer: Peer,
-    /// Timing, policies, pacing, injected faults.
-    pub options: crate::hil::LinkOptions,
-    /// Recording file, if any.
-    pub record: Option<String>,
-    /// Scenario commands.
-    pub commands: Vec<crate::hil::Scheduled>,
-    /// How long to try the handshake (s).
-    pub handshake_timeout: f64,
-    /// Seeded receiver noise on the navigation deviations: (seed, localizer σ, glideslope σ)
-    /// in DDM.
-    pub nav_noise: Option<(u64, f64, f64)>,
-}
 
 /// The session recorder for `file`, if any: the run's header (aircraft, initial state, trim,
 /// step, control `period`, wind field, turbulence, recorded columns) first.

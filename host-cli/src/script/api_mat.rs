@@ -3,10 +3,11 @@
 //! `load_linear_model` (which also read FDC's `.tri` and `.lin` files).
 
 use super::api_aircraft::{LinModel, OpPoint};
-use super::api_sim::ResultsH;
 use super::convert::{fail, lift, only_keys, R};
+use super::sim_handle::ResultsH;
 use super::Context;
-use crate::files::mat::{self, layout, Level, MatValue, MatVar};
+use crate::fileio::mat::{self, Level, MatValue, MatVar};
+use crate::files::mat_layout as layout;
 use crate::files::operating_point::OperatingPoint;
 use rhai::{Array, Dynamic, Engine, Map};
 use std::sync::Arc;
@@ -81,7 +82,7 @@ fn vars_of(name: &str, v: &Dynamic) -> R<Vec<MatVar>> {
 }
 
 fn save(ctx: &Context, file: &str, value: &Dynamic, level: Level) -> R<()> {
-    if crate::files::extension(std::path::Path::new(file)) != "mat" {
+    if crate::fileio::extension(std::path::Path::new(file)) != "mat" {
         return fail(format!("save_mat: the file must end in .mat, got `{file}`"));
     }
     let vars = if let Some(m) = value.read_lock::<Map>() {

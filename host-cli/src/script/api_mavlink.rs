@@ -2,8 +2,9 @@
 //! MAVLink 2 link (transport, message rates, actuator channels, site); the run then has it as
 //! the controller.
 
-use super::api_sim::SimH;
+use super::closer::mavlink::{MavPeer, MavlinkSpec};
 use super::convert::{fail, num_opt, numbers, only_keys, str_opt, R};
+use super::sim_handle::SimH;
 use crate::hil::transport::{Serial, Tcp, Transport, Udp};
 use crate::hil::LinkStats;
 use crate::mavlink::hil::{Channel, MavlinkController, MavlinkOptions};
@@ -13,42 +14,6 @@ use crate::sim::{simulate, SimSpec};
 use crate::site::Site;
 use rhai::{Engine, Map};
 use std::time::Duration;
-
-/// Where the MAVLink flight computer is.
-#[derive(Clone, Debug, PartialEq)]
-pub enum MavPeer {
-    /// UDP from `bind` to `peer`.
-    Udp {
-        /// Local address.
-        bind: String,
-        /// The flight computer's address.
-        peer: String,
-    },
-    /// TCP, connecting to the flight computer.
-    TcpClient(String),
-    /// TCP, listening for the flight computer (PX4 SITL connects to the simulator's port 4560).
-    TcpServer(String),
-    /// A serial device.
-    Serial {
-        /// Device path.
-        device: String,
-        /// Baud rate.
-        baud: u32,
-    },
-}
-
-/// A MAVLink flight computer, as a script set it up.
-#[derive(Clone, Debug)]
-pub struct MavlinkSpec {
-    /// Where it is.
-    pub peer: MavPeer,
-    /// Rates, timeout, channels, site.
-    pub options: MavlinkOptions,
-    /// How long to wait for its HEARTBEAT (s).
-    pub heartbeat_timeout: f64,
-    /// Recording file, if any (`dasmat replay` reads it).
-    pub record: Option<String>,
-}
 
 /// Bytes per second the simulator sends: HIL_SENSOR 77, HIL_GPS 51, HIL_STATE_QUATERNION 76 and
 /// HEARTBEAT 21 bytes a packet (MAVLink 2 with full payloads), at their rates.

@@ -4,40 +4,19 @@
 use super::api_aircraft::{signal_id, AircraftH, OpPoint};
 use super::closer::LoopCloser;
 use super::convert::{array, fail, finite, lift, num_opt, numbers, only_keys, str_opt, strings, R};
+use super::sim_handle::{default_record, progress_bar, resolved, OutputsH, ResultsH, SimH};
 use super::Context;
-use crate::aircraft;
 use crate::dispatch;
-use crate::model::{control_index, AnyAircraft, Model};
+use crate::model::{control_index, Model};
 use crate::sim::controller::{ActuatorSpec, BlockSpec, ControllerSpec, LawSpec};
 use crate::sim::file_law::FileLawSpec;
-use crate::sim::record::Recording;
 use crate::sim::signal::HostSignal;
-use crate::sim::{simulate, whole_steps, ClosureController, Column, Method, SimSpec, StopCondition, TurbulenceSpec};
+use crate::sim::{columns, simulate, ClosureController, Method, SimSpec, TurbulenceSpec};
 use dasmat_core::outputs::{Outputs, SignalId, SIGNALS};
 use dasmat_core::turbulence::{AirspeedMode, DrydenParameters, Intensity, Severity};
 use dasmat_core::wind::{AnyWind, ConstantWind, Downburst, Profile, ProfileWind};
 use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
 use std::sync::Arc;
-
-/// A simulation being set up.
-#[derive(Clone, Debug)]
-pub struct SimH {
-    /// The aircraft.
-    pub ac: AnyAircraft,
-    /// The run.
-    pub spec: SimSpec,
-    /// Recorded names (resolved against the aircraft at run time).
-    pub record: Vec<String>,
-    /// Recording interval (s); 0: every step.
-    pub record_dt: f64,
-    /// Stop conditions: (name, above, value, text).
-    pub stop: Vec<(String, bool, f64, String)>,
-    /// How the loop is closed: one choice (open loop, a native controller, a closure, a flight
-    /// computer behind a protocol).
-    pub closer: LoopCloser,
-    /// The instrumentation's errors (`sim.sensors`), applied to the recording.
-    pub sensors: Option<crate::sim::sensors::SensorSet>,
-}
 
 /// A chain of blocks.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,90 +25,6 @@ pub struct BlockH(pub Vec<BlockSpec>);
 /// A controller being set up.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControllerH(pub ControllerSpec);
-
-/// Simulation results (and the link's statistics when a flight computer flew).
-#[derive(Clone, Debug)]
-pub struct ResultsH(pub Arc<Recording>, pub Option<Arc<crate::hil::LinkStats>>);
-
-/// Outputs handed to a closure controller.
-#[derive(Clone, Debug)]
-pub struct OutputsH(pub Arc<Outputs<f64>>);
-
-/// The recorded columns: default all 12 states (and engine states) and the controls.
-pub fn default_record(ac: &AnyAircraft) -> Vec<String> {
-    let mut v: Vec<String> = ac.state_names().iter().map(|s| s.to_string()).collect();
-    v.extend(ac.controls().iter().map(|c| c.name.to_string()));
-    v
-}
-
-/// Resolves recorded names to columns.
-pub fn columns<A: Model<N, M>, const N: usize, const M: usize>(
-    ac: &A,
-    names: &[String],
-) -> Result<Vec<Column>, String> {
-    names
-        .iter()
-        .map(|n| {
-            if let Some(i) = ac.controls().iter().position(|c| c.name == n) {
-                return Ok(Column::Control(i));
-            }
-            if let Some(k) = (12..N).find(|&k| ac.state_name(k) == n) {
-                return Ok(Column::EngineState(k));
-            }
-            if let Some(s) = dasmat_core::outputs::find(n) {
-                return Ok(Column::Output(s.id));
-            }
-            let mut all: Vec<&str> = SIGNALS.iter().map(|s| s.name).collect();
-            all.extend(ac.controls().iter().map(|c| c.name));
-            Err(format!(
-                "cannot record `{n}`{}: not an output signal, a control or an engine state",
-                aircraft::suggest(n, &all)
-            ))
-        })
-        .collect()
-}
-
-/// The complete run for an aircraft: columns and stop conditions resolved.
-pub fn resolved<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, sim: &SimH) -> Result<SimSpec, String> {
-    let mut spec = sim.spec.clone();
-    spec.controller = match &sim.closer {
-        LoopCloser::Native(c) => Some(c.clone()),
-        _ => None,
-    };
-    spec.record = columns(ac, &sim.record)?;
-    spec.record_every = if sim.record_dt > 0.0 {
-        whole_steps(sim.record_dt, spec.dt, "the recording interval")?.max(1)
-    } else {
-        1
-    };
-    spec.stop = vec![];
-    for (name, above, value, text) in &sim.stop {
-        let col = columns(ac, std::slice::from_ref(name))?[0];
-        spec.stop.push(StopCondition {
-            column: col,
-            above: *above,
-            value: *value,
-            text: text.clone(),
-        });
-    }
-    Ok(spec)
-}
-
-/// A progress bar on stderr when enabled.
-pub fn progress_bar(ctx: &Context, len: u64, what: &str) -> indicatif::ProgressBar {
-    if !ctx.progress {
-        return indicatif::ProgressBar::hidden();
-    }
-    let pb = indicatif::ProgressBar::new(len);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{prefix:12} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta} {msg}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    pb.set_prefix(what.to_string());
-    pb
-}
 
 struct ScriptController<'a, 'b> {
     ctx: &'a NativeCallContext<'b>,
@@ -155,7 +50,7 @@ impl ClosureController for ScriptController<'_, '_> {
                 let all: Vec<&str> = self.controls.iter().map(String::as_str).collect();
                 format!(
                     "controller returned unknown control `{k}`{}",
-                    aircraft::suggest(k, &all)
+                    crate::names::suggest(k, &all)
                 )
             })?;
             dev[i] = super::convert::num(v, k).map_err(|e| e.to_string())?;
@@ -177,7 +72,7 @@ fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R
             .spec
             .stream_to
             .as_deref()
-            .map(crate::files::partial_path)
+            .map(crate::fileio::partial_path)
             .filter(|p| {
                 std::fs::metadata(p)
                     .and_then(|m| m.modified())
@@ -356,7 +251,7 @@ fn wind_field(m: &Map) -> R<AnyWind<f64>> {
             let all = ["none", "constant", "boundary_layer", "log", "power", "downburst"];
             return fail(format!(
                 "wind_field: unknown kind `{o}`{}; use one of {}",
-                aircraft::suggest(o, &all),
+                crate::names::suggest(o, &all),
                 all.join(", ")
             ));
         }
@@ -427,7 +322,7 @@ fn law_file_path(ctx: &Context, file: &str) -> Result<std::path::PathBuf, String
             let base = crate::aircraft::builtin_dir();
             let rel = std::path::Path::new(file);
             if rel.components().all(|c| matches!(c, std::path::Component::Normal(_))) {
-                crate::script::paths::no_links(&base, rel, file)?;
+                crate::fileio::paths::no_links(&base, rel, file)?;
                 let full = base.join(rel);
                 if full.is_file() {
                     return Ok(full);
@@ -483,7 +378,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             o => {
                 return fail(format!(
                     "integrator: unknown method `{o}`{}; use \"rk4\", \"euler\" or \"dp54\"",
-                    aircraft::suggest(o, &["rk4", "euler", "dp54"])
+                    crate::names::suggest(o, &["rk4", "euler", "dp54"])
                 ))
             }
         };

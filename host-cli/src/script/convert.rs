@@ -72,7 +72,7 @@ pub fn only_keys(m: &Map, allowed: &[&str], what: &str) -> R<()> {
         if !allowed.contains(&k.as_str()) {
             return fail(format!(
                 "{what}: unknown key `{k}`{}; the keys are: {}",
-                crate::aircraft::suggest(k, allowed),
+                crate::names::suggest(k, allowed),
                 allowed.join(", ")
             ));
         }

@@ -23,9 +23,8 @@ mod api_plot_xy;
 mod api_signals;
 mod api_sim;
 mod closer;
-pub(crate) mod paths;
+mod sim_handle;
 
-pub use api_sim::columns as api_sim_columns;
 mod convert;
 
 use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope};
@@ -63,7 +62,7 @@ impl Context {
     /// A path for a file the script writes: relative, no `..`, inside the output folder.
     pub fn output_path(&self, name: &str) -> Result<PathBuf, String> {
         let p = relative(name, "write")?;
-        paths::no_links(&self.out_dir, &p, name)?;
+        crate::fileio::paths::no_links(&self.out_dir, &p, name)?;
         Ok(self.out_dir.join(p))
     }
     /// Notes a file as written (after its write succeeded: `dasmat run` reports the count).
@@ -89,7 +88,7 @@ impl Context {
         for base in [&self.out_dir, &self.script_dir] {
             let full = base.join(&p);
             if std::fs::symlink_metadata(&full).is_ok() {
-                paths::no_links(base, &p, name)?;
+                crate::fileio::paths::no_links(base, &p, name)?;
             }
             if full.is_file() {
                 return Ok(full);
@@ -222,7 +221,7 @@ pub fn run_source(source: &str, shown: &str, ctx: Arc<Context>, args: &[String])
                 .map(String::as_str)
                 .filter(|n| !n.starts_with("get$") && !n.starts_with("set$"))
                 .collect();
-            msg.push_str(&crate::aircraft::suggest(name, &refs));
+            msg.push_str(&crate::names::suggest(name, &refs));
         }
         msg
     })

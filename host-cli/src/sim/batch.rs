@@ -67,7 +67,7 @@ impl Statistic {
                 let all = ["max", "min", "max_abs", "final", "mean", "rms"];
                 return Err(format!(
                     "unknown statistic `{s}`{}; use one of {}",
-                    crate::aircraft::suggest(s, &all),
+                    crate::names::suggest(s, &all),
                     all.join(", ")
                 ));
             }
@@ -332,7 +332,7 @@ impl BatchResult {
         let i = self.metric_names.iter().position(|n| n == name).ok_or_else(|| {
             format!(
                 "no metric `{name}`{}; the metrics are {}",
-                crate::aircraft::suggest(name, &names),
+                crate::names::suggest(name, &names),
                 names.join(", ")
             )
         })?;

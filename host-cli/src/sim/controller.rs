@@ -13,7 +13,7 @@
 
 use super::file_law::{FileLaw, FileLawSpec};
 use super::signal::HostSignal;
-use crate::aircraft::suggest;
+use crate::names::suggest;
 use dasmat_core::control::{
     Block, Delay, FirstOrder, Gain, LeadLag, Pid, RateLimit, Saturation, SecondOrder, StateSpace, TransferFunction,
 };

@@ -14,10 +14,10 @@
 //! - a `set` value is in the variable's own unit (as in an aircraft file's `set`);
 //! - an output reads in SI: `el` declared in deg reads in rad, `PWR` in pct as a fraction.
 
-use crate::aircraft::suggest;
 use crate::definition::compile::{Bindings, Compiler, OwnedProgram};
 use crate::definition::daveml::{self, DaveVar};
 use crate::definition::units;
+use crate::names::suggest;
 use dasmat_core::calc::Program;
 use std::collections::HashMap;
 use std::path::PathBuf;

@@ -459,3 +459,30 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
     }
     Ok(rec)
 }
+
+/// Resolves recorded names to columns.
+pub fn columns<A: Model<N, M>, const N: usize, const M: usize>(
+    ac: &A,
+    names: &[String],
+) -> Result<Vec<Column>, String> {
+    names
+        .iter()
+        .map(|n| {
+            if let Some(i) = ac.controls().iter().position(|c| c.name == n) {
+                return Ok(Column::Control(i));
+            }
+            if let Some(k) = (12..N).find(|&k| ac.state_name(k) == n) {
+                return Ok(Column::EngineState(k));
+            }
+            if let Some(s) = dasmat_core::outputs::find(n) {
+                return Ok(Column::Output(s.id));
+            }
+            let mut all: Vec<&str> = dasmat_core::outputs::SIGNALS.iter().map(|s| s.name).collect();
+            all.extend(ac.controls().iter().map(|c| c.name));
+            Err(format!(
+                "cannot record `{n}`{}: not an output signal, a control or an engine state",
+                crate::names::suggest(n, &all)
+            ))
+        })
+        .collect()
+}

@@ -124,7 +124,7 @@ impl CsvStream {
                 )
             })?;
         }
-        let partial = crate::files::partial_path(path);
+        let partial = crate::fileio::partial_path(path);
         let file = std::fs::File::create(&partial).map_err(|e| format!("cannot create {}: {e}", partial.display()))?;
         let mut buf = csv_header(names, units);
         buf.push('\n');
@@ -203,7 +203,7 @@ impl Recording {
         self.column(name).map(|c| self.data[c].as_slice()).ok_or_else(|| {
             format!(
                 "`{name}` was not recorded{}; recorded: t, {}",
-                crate::aircraft::suggest(name, &names),
+                crate::names::suggest(name, &names),
                 names.join(", ")
             )
         })
@@ -232,7 +232,7 @@ impl Recording {
     /// Writes the CSV file atomically, row by row (the text is never held whole in memory).
     pub fn write_csv(&self, path: &Path) -> Result<(), String> {
         self.in_memory()?;
-        crate::files::write_atomic_with(path, |w| self.csv_to(w))
+        crate::fileio::write_atomic_with(path, |w| self.csv_to(w))
             .map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
     /// An error when the samples were streamed to a file instead of kept.
@@ -268,7 +268,7 @@ impl Recording {
             time: &self.time,
             data: &self.data,
         };
-        crate::files::write_atomic_with(path, |w| {
+        crate::fileio::write_atomic_with(path, |w| {
             serde_json::to_writer(&mut *w, &f).map_err(std::io::Error::other)?;
             w.write_all(b"\n")
         })
@@ -276,9 +276,9 @@ impl Recording {
     }
 }
 
-/// Writes text atomically, creating parent folders (see [`crate::files::write_atomic`]).
+/// Writes text atomically, creating parent folders (see [`crate::fileio::write_atomic`]).
 pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
-    crate::files::write_text(path, text)
+    crate::fileio::write_text(path, text)
 }
 
 impl Drop for CsvStream {
@@ -298,5 +298,5 @@ pub fn csv_header(names: &[String], units: &[String]) -> String {
     let fields: Vec<String> = std::iter::once("t [s]".to_string())
         .chain(names.iter().zip(units).map(|(n, u)| format!("{n} [{u}]")))
         .collect();
-    crate::files::csv_table::line(&fields)
+    crate::fileio::csv_table::line(&fields)
 }

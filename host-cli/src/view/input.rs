@@ -168,7 +168,7 @@ fn read_hil(path: &Path, o: HilOptions) -> Result<Run, String> {
             path.display()
         ));
     }
-    let r = crate::commands::replay::replay_recording(&rec, None)?;
+    let r = crate::hil::replay::replay_recording(&rec, None)?;
     Ok(Run {
         label: file_label(path),
         source: path.display().to_string(),

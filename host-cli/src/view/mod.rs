@@ -4,12 +4,12 @@
 //! time slider.
 //!
 //! - [`input`]: the runs, read from their files (every sample kept);
-//! - [`decimate`]: which samples are drawn (plots and trajectory lines), never which are kept;
+//! - [`crate::plot::decimate`]: which samples are drawn (plots and trajectory lines), never
+//!   which are kept;
 //! - [`encode`]: the samples as base64 of little-endian f64 (exact, compact);
 //! - [`page`]: the page, from the template in `page/` and the JavaScript libraries that
 //!   `host-cli/build.rs` embeds from `host-cli/view/node_modules/` (`npm ci` there).
 
-pub mod decimate;
 pub mod encode;
 pub mod input;
 pub mod libs;

@@ -2,10 +2,10 @@
 //! project's own code), the embedded libraries ([`super::libs`]), and the runs as JSON with
 //! their samples in base64 ([`super::encode`]). One file, nothing fetched when it is opened.
 
-use super::decimate;
 use super::encode;
 use super::input::Run;
 use super::libs;
+use crate::plot::decimate;
 use dasmat_core::model::NavigationAids;
 use serde_json::{json, Value};
 
@@ -62,7 +62,7 @@ pub fn signals(first: &Run, chosen: &[String]) -> Result<Vec<String>, String> {
             return Err(format!(
                 "--signals: `{c}` is not a column of {}{}; its columns: {}",
                 first.source,
-                crate::aircraft::suggest(c, &names),
+                crate::names::suggest(c, &names),
                 names.join(", ")
             ));
         }

@@ -35,7 +35,7 @@ use std::sync::Arc;
 use roxmltree::{Document, Node, ParsingOptions};
 
 use super::ir::{Binary, Calculations, Expr, Loc, Problems, Table, Variable};
-use crate::aircraft::suggest;
+use crate::names::suggest;
 use numbers::{constant, parse_number, tokens};
 use tables::GridDef;
 

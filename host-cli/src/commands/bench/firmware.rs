@@ -109,7 +109,7 @@ fn qemu(elf: &Path, serial: &str, extra: &[&str]) -> Result<Child, String> {
 /// firmware flight computer, over `samples` samples after the handshake and trim.
 fn round_trips<T: Transport>(transport: T, samples: u32) -> Result<(f64, f64), String> {
     let ac = beaver::<f64>();
-    let t = super::bench::cruise_trim(&ac)?;
+    let t = super::workload::cruise_trim(&ac)?;
     let opt = LinkOptions {
         timeout: Duration::from_millis(500),
         on_timeout: TimeoutPolicy::Abort,

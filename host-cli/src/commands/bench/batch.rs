@@ -4,7 +4,7 @@
 //! and on every CPU this process may use, in runs per second, and the parallel efficiency
 //! rate(k threads) / (k · rate(one thread)).
 
-use super::bench_spread::Spread;
+use super::spread::Spread;
 use crate::sim::batch::{BatchSpec, Draw, MonteCarlo, Param, Statistic};
 use crate::sim::{Column, Method, SimSpec};
 use dasmat_core::outputs::SignalId;
@@ -25,7 +25,7 @@ pub struct BatchFigures {
 
 fn spec() -> Result<BatchSpec, String> {
     let ac = dasmat_core::aircraft::beaver::beaver::<f64>();
-    let t = super::bench::cruise_trim(&ac)?;
+    let t = super::workload::cruise_trim(&ac)?;
     let mut base = SimSpec::new(t.x.to_vec(), t.u.to_vec());
     base.method = Method::Rk4;
     base.dt = 0.02;

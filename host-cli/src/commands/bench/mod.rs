@@ -5,11 +5,18 @@
 //! other work), of a loop long enough (≥ 0.05 s) for the clock to be exact, printed with the
 //! median and the range of the repetitions ([`Spread`]).
 
-use super::bench_spread::{Spread, Value};
+pub mod batch;
+pub mod firmware;
+pub mod fit;
+pub mod link;
+pub mod spread;
+pub mod workload;
+
 use dasmat_core::aircraft::beaver::{beaver, cruise_request, fdc_cruise_trim, Beaver, NU, NX};
 use dasmat_core::integrators::rk4_step;
 use dasmat_core::wind::WindInput;
 use dasmat_core::Scalar;
+use spread::{Spread, Value};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -211,10 +218,11 @@ fn step_work<S: Scalar, const N: usize, E>(
 /// Figures of the aircraft loaded from definition files: the Beaver's file against the
 /// hand-written Beaver, the F-16 from DAVE-ML, and the time to load and check a file.
 fn file_aircraft_figures(seconds: f64) -> Result<Vec<Figure>, String> {
-    use crate::definition::{build, native};
-    use crate::model::{AnyAircraft, MAX_CONTROLS};
+    use crate::definition::data_aircraft::MAX_CONTROLS;
+    use crate::definition::native;
+    use crate::model::AnyAircraft;
     let dir = crate::aircraft::builtin_dir();
-    let (_, beaver_file) = build::load(&dir.join("beaver-file.toml"))?;
+    let (_, beaver_file) = crate::aircraft::load(&dir.join("beaver-file.toml"))?;
     let AnyAircraft::Data0(bf) = beaver_file else {
         return Err("aircraft/beaver-file.toml: expected no engine states".into());
     };
@@ -232,7 +240,7 @@ fn file_aircraft_figures(seconds: f64) -> Result<Vec<Figure>, String> {
     // The same file with the core's interpreter instead of the machine code made at load.
     let interpreted = crate::definition::jit::interpreted(&bf);
     let interpreted_rate = eval_rate(x, seconds, |x| interpreted.derivatives(x, &u, &WindInput::CALM));
-    let (_, f16) = build::load(&dir.join("f16.toml"))?;
+    let (_, f16) = crate::aircraft::load(&dir.join("f16.toml"))?;
     let AnyAircraft::Data0(f16) = f16 else {
         return Err("aircraft/f16.toml: expected no engine states".into());
     };
@@ -313,11 +321,6 @@ fn file_aircraft_figures(seconds: f64) -> Result<Vec<Figure>, String> {
             Some(Target::AtMost(50.0)),
         ),
     ])
-}
-
-/// The Beaver trimmed at FDC's cruise ([`cruise_request`]).
-pub fn cruise_trim(ac: &Beaver<f64>) -> Result<dasmat_core::trim::TrimResult<f64, NX, NU>, String> {
-    ac.trim(&cruise_request()).map_err(|e| e.to_string())
 }
 
 /// Microseconds per trim of the cruise condition (from the default initial guess).
@@ -401,7 +404,7 @@ fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<Spread, String> {
     use crate::sim::{simulate, Column, SimSpec, TurbulenceSpec};
     use dasmat_core::turbulence::{AirspeedMode, Intensity, Severity};
     let ac = beaver::<f64>();
-    let t = cruise_trim(&ac)?;
+    let t = workload::cruise_trim(&ac)?;
     let mut spec = SimSpec::new(t.x.to_vec(), t.u.to_vec());
     spec.t_end = 30.0;
     spec.record = vec![Column::Output(dasmat_core::outputs::SignalId::H)];
@@ -428,9 +431,9 @@ fn sim_steps_per_s(seconds: f64, turbulence: bool) -> Result<Spread, String> {
     Ok(repeated(&rates))
 }
 
-/// The firmware's figures under QEMU (see [`super::bench_firmware`]).
+/// The firmware's figures under QEMU (see [`firmware`]).
 fn firmware_figures(dir: &std::path::Path) -> Result<Vec<Figure>, String> {
-    use super::bench_firmware as fw;
+    use firmware as fw;
     let elf = |name: &str| {
         let p = dir.join(name);
         if p.is_file() {
@@ -536,7 +539,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         if !GROUPS.contains(&g.as_str()) {
             return Err(format!(
                 "--only {g}: no such group of figures{}; the groups are {}",
-                crate::aircraft::suggest(g, &GROUPS),
+                crate::names::suggest(g, &GROUPS),
                 GROUPS.join(", ")
             ));
         }
@@ -662,21 +665,21 @@ pub fn run(a: &Args) -> Result<(), String> {
         figures.push(fig(
             "fit_equation_error_s",
             "Stepwise regression, 1e5 samples x 30 candidates",
-            super::bench_fit::equation_error_seconds()?,
+            fit::equation_error_seconds()?,
             "s",
             Some(Target::AtMost(0.5)),
         ));
         figures.push(fig(
             "fit_output_error_s",
             "Output error, longitudinal Beaver, 8 parameters, 60 s at 50 Hz, one core",
-            super::bench_fit::output_error_seconds()?,
+            fit::output_error_seconds()?,
             "s",
             Some(Target::AtMost(5.0)),
         ));
         figures.push(fig(
             "fit_filter_error_s",
             "Filter error, the same case in light turbulence (process and measurement noise estimated), one core",
-            super::bench_fit::filter_error_seconds()?,
+            fit::filter_error_seconds()?,
             "s",
             None,
         ));
@@ -685,7 +688,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         figures.extend(link_figures(s)?);
     }
     if want("batch") {
-        let b = super::bench_batch::measure(s)?;
+        let b = batch::measure(s)?;
         figures.push(fig(
             "batch_runs_per_s_1_thread",
             "Monte Carlo batch (monte_carlo.rhai, 60 s runs), 1 thread",
@@ -839,7 +842,7 @@ fn link_figures(s: f64) -> Result<Vec<Figure>, String> {
             ],
         ),
     ] {
-        let Some(l) = super::bench_link::measure(s, one_cpu)? else {
+        let Some(l) = link::measure(s, one_cpu)? else {
             continue;
         };
         let (a, b, c, d) = if one_cpu {

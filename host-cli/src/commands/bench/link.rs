@@ -6,7 +6,7 @@
 //! (`sched_setaffinity`), as when a flight computer is emulated on the simulator's machine or a
 //! CI runner is loaded.
 
-use super::bench_spread::Spread;
+use super::spread::Spread;
 use std::net::UdpSocket;
 use std::time::{Duration, Instant};
 
@@ -97,7 +97,7 @@ fn measure_here(seconds: f64) -> Result<LinkFigures, String> {
     use crate::hil::{LinkController, LinkOptions, RestartPolicy, TimeoutPolicy};
     use crate::sim::{simulate, SimSpec};
     let ac = dasmat_core::aircraft::beaver::beaver::<f64>();
-    let t = super::bench::cruise_trim(&ac)?;
+    let t = super::workload::cruise_trim(&ac)?;
     // The plain ping-pong: frames of a sensor frame's size, blocking receives.
     let mut frame = [0u8; dasmat_core::link::MAX_WIRE];
     let bytes = dasmat_core::link::encode(
@@ -126,7 +126,7 @@ fn measure_here(seconds: f64) -> Result<LinkFigures, String> {
     // The lockstep with the stand-in flight computer.
     let sock = UdpSocket::bind("127.0.0.1:0").map_err(|e| e.to_string())?;
     let addr = sock.local_addr().map_err(|e| e.to_string())?.to_string();
-    let args = super::fc_sil::Args {
+    let args = super::super::fc_sil::Args {
         bind: addr.clone(),
         period: 0.01,
         drop_every: 0,
@@ -138,7 +138,7 @@ fn measure_here(seconds: f64) -> Result<LinkFigures, String> {
         serial_pty: false,
         tcp: false,
     };
-    let server = std::thread::spawn(move || super::fc_sil::serve(&sock, &args));
+    let server = std::thread::spawn(move || super::super::fc_sil::serve(&sock, &args));
     let udp = Udp::new("127.0.0.1:0", &addr)?;
     let opt = LinkOptions {
         on_timeout: TimeoutPolicy::Abort,

@@ -7,7 +7,6 @@
 //! MATLAB classes (structs, sparse and complex matrices, objects) are refused by name. Why the
 //! project has its own reader and writer: `docs/design-notes.md`, *MAT-files*.
 
-pub mod layout;
 pub mod level4;
 pub mod level5;
 

@@ -1,6 +1,8 @@
 //! Time-response plots: several panels over time, labelled axes with units, legends; PNG or
 //! SVG. The font (DejaVu Sans) is compiled in, so plots render on a machine without fonts.
 
+pub mod decimate;
+
 use crate::sim::record::Recording;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -228,7 +230,7 @@ where
         for (i, (name, v, k, _)) in series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
             let n = v.len().min(rec.time.len());
-            let drawn = crate::view::decimate::indices(n, &[&v[..n]], width.max(1));
+            let drawn = decimate::indices(n, &[&v[..n]], width.max(1));
             chart
                 .draw_series(LineSeries::new(
                     drawn

@@ -2,11 +2,11 @@
 //! regressors, and one output-error and one filter-error fit of the longitudinal Beaver (8
 //! coefficients, 60 s at 50 Hz), each on one core.
 
+use crate::definition::data_aircraft::MAX_CONTROLS;
 use crate::fit::data::FlightData;
 use crate::fit::model::{Monomial, Template};
 use crate::fit::output_error::{fit, OeOptions};
 use crate::fit::stepwise::{f_threshold, stepwise, Options};
-use crate::model::MAX_CONTROLS;
 use crate::sim::signal::HostSignal;
 use crate::sim::{simulate, Column, Method, SimSpec};
 use dasmat_core::outputs::find;

@@ -4,11 +4,15 @@
 //! own link, MAVLink HIL, ArduPilot's JSON SITL). Choosing a second one is an error that names both; nothing is
 //! silently dropped.
 
-use super::api_ardupilot::ArduPilotSpec;
-use super::api_link::LinkSpec;
-use super::api_mavlink::MavlinkSpec;
+pub mod ardupilot;
+pub mod link;
+pub mod mavlink;
+
 use super::convert::{fail, R};
 use crate::sim::controller::ControllerSpec;
+use ardupilot::ArduPilotSpec;
+use link::LinkSpec;
+use mavlink::MavlinkSpec;
 use rhai::FnPtr;
 
 /// The one way a simulation's controls are produced.

@@ -13,7 +13,7 @@
 //! are cell arrays of strings in level 5 and character matrices in level 4. A prefix (`cruise_`)
 //! puts several of them in one file (a script's `save_mat`).
 
-use super::{find, MatValue, MatVar};
+use crate::fileio::mat::{find, MatValue, MatVar};
 use crate::files::linear_model::LinearModelFile;
 use crate::files::operating_point::{Named, OperatingPoint};
 use crate::sim::record::Recording;
