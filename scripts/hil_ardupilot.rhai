@@ -8,7 +8,9 @@
 //
 // BIND: where the simulator listens (default 127.0.0.1:9002, as ArduPilot's
 // `--model JSON:127.0.0.1` expects). Options: mode=realtime (wall-clock pacing; default
-// lockstep), timeout=S (the longest wait for a servo packet; the last controls are held).
+// lockstep), timeout=S (the longest wait for a servo packet; the last controls are held),
+// on_restart=stop (a restarted ArduPilot, whose frame counter starts again, stops the run;
+// default resync: fly on with it).
 // Channels as ArduPlane's defaults: SERVO1 aileron, SERVO2 elevator, SERVO3 throttle (manifold
 // pressure), SERVO4 rudder; 1500 µs is the surfaces' trim. Every datagram both ways is
 // recorded in hil_ardupilot.hil; `dasmat replay` re-runs the flight from it.
@@ -16,7 +18,7 @@
 let bind = if ARGS.len() > 0 { ARGS[0] } else { "127.0.0.1:9002" };
 let seconds = if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 60.0 };
 let rate = if ARGS.len() > 2 { parse_float(ARGS[2]) } else { 400.0 };
-let options = #{ mode: "lockstep", timeout: 0.2 };
+let options = #{ mode: "lockstep", timeout: 0.2, on_restart: "resync" };
 for i in 3..ARGS.len() {
     let a = ARGS[i];
     let kv = a.split("=");
@@ -24,8 +26,10 @@ for i in 3..ARGS.len() {
         options.mode = kv[1];
     } else if kv.len() == 2 && kv[0] == "timeout" {
         options.timeout = parse_float(kv[1]);
+    } else if kv.len() == 2 && kv[0] == "on_restart" {
+        options.on_restart = kv[1];
     } else {
-        throw `unknown option ${a}: use mode=realtime or timeout=S`;
+        throw `unknown option ${a}: use mode=realtime, timeout=S or on_restart=stop`;
     }
 }
 

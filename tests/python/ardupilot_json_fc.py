@@ -13,12 +13,13 @@ level, a yaw damper and an airspeed hold on the throttle, with ArduPlane's defau
 neutral, rolls right, pitches up, yaws right; the throttle opens from 1000 to 2000 us).
 
   ardupilot_json_fc.py [--sim 127.0.0.1:9002] [--rate 400] [--channels 16|32] [--print-every 40]
-                       [--hostile] [--stop-after N]
+                       [--hostile] [--stop-after N] [--restart-at N]
 
 Prints every --print-every-th decoded state as `STATE {json}` (the values as decoded, in
 Python's shortest repr, which reads back to the same double) and a summary line of JSON at the
 end. --hostile first sends what a simulator must refuse (a bad magic number, wrong sizes, a
-zero frame rate, absurd PWM, an out-of-order frame counter) between good frames.
+zero frame rate, absurd PWM) between good frames. --restart-at N restarts at frame N as ArduPilot
+does when it is restarted: from a new socket, its frame counter starting again.
 """
 
 import argparse
@@ -61,6 +62,8 @@ def main():
     ap.add_argument("--quiet-timeout", type=float, default=2.0)
     ap.add_argument("--hostile", action="store_true")
     ap.add_argument("--stop-after", type=int, default=0, help="stop answering after N frames")
+    ap.add_argument("--restart-at", type=int, default=0,
+                    help="at frame N, restart as ArduPilot does: a new socket (new port), the frame counter from 1")
     a = ap.parse_args()
     host, port = a.sim.rsplit(":", 1)
     sim = (host, int(port))
@@ -149,6 +152,13 @@ def main():
             frame += 1
             if a.stop_after and frame > a.stop_after:
                 break
+            if a.restart_at and frame == a.restart_at and not summary.get("restarted"):
+                sock.close()
+                sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+                sock.bind(("127.0.0.1", 0))
+                sock.settimeout(a.quiet_timeout)
+                frame = 1
+                summary["restarted"] = True
             if a.hostile and frame == 100:
                 good = packet(a.rate, frame, pwm, a.channels)
                 bad = [
@@ -160,7 +170,6 @@ def main():
                     packet(0, frame, pwm, a.channels),  # zero rate
                     packet(a.rate, frame, [0] + pwm[1:], a.channels),  # an undriven (0 us) aileron
                     packet(a.rate, frame, [1500, 65535] + pwm[2:], a.channels),  # absurd elevator
-                    packet(a.rate, frame - 50, pwm, a.channels),  # out of order
                     b"",
                     b"\xff" * 3000,  # oversized
                 ]

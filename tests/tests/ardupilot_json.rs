@@ -180,18 +180,58 @@ fn hostile_packets_are_refused_and_counted() {
     println!("{out}");
     assert!(!err.contains("panicked") && !out.contains("panicked"));
     let (s, _) = client_output(&fc_out);
-    assert_eq!(s["hostile_sent"].as_u64(), Some(11), "{s}");
+    assert_eq!(s["hostile_sent"].as_u64(), Some(10), "{s}");
     // Each refused, the good frame after them taken: nothing lost.
     assert_eq!((stat(&out, "answered"), stat(&out, "lost")), (800, 0), "{out}");
     assert_eq!(ap_stat(&out, "bad magic"), 1, "{out}");
     // Cut short, too long, shorter than the header, empty, 16 channels under the 32-channel magic.
     assert_eq!(ap_stat(&out, "wrong size"), 5, "{out}");
     assert_eq!(ap_stat(&out, "zero rate"), 1, "{out}");
-    assert_eq!(ap_stat(&out, "out of order"), 1, "{out}");
     // An undriven (0 µs) and an absurd (65535 µs) channel.
     assert_eq!(stat(&out, "rejected"), 2, "{out}");
     assert_eq!(stat(&out, "oversize"), 1, "{out}");
     assert!(out.contains("first rejected command at t = "), "{out}");
+}
+
+/// ArduPilot restarted mid-run (the stand-in at frame 300: a new socket, its frame counter from
+/// 1 again, as ArduPilot's description says a restart does): the shared restart policy decides.
+/// "resync" (the default) flies on with the new ArduPilot, answering it at its new address;
+/// "stop" ends the run with what happened and keeps the recording for `dasmat replay --partial`.
+#[test]
+fn a_restarted_ardupilot_is_resynchronised_or_stops_the_run_as_its_policy_says() {
+    let Some(py) = python() else { return };
+    let dir = scratch_dir("ardupilot_restart");
+    let port = free_port();
+    let sim = format!("127.0.0.1:{port}");
+    let fc = start_client(&py, "ardupilot_json_fc.py", &["--sim", &sim, "--restart-at", "300"]);
+    let (ok, out, err) = fly(&dir, &[&sim, "2", "400", "timeout=2"]);
+    let (fc_ok, fc_out, fc_err) = finish_client(fc);
+    assert!(ok, "{err}");
+    assert!(fc_ok, "{fc_out}\n{fc_err}");
+    println!("{out}");
+    // 800 frames answered, none lost: 299 before the restart, 501 after it (frames 1 to 501).
+    assert_eq!(
+        (stat(&out, "answered"), stat(&out, "lost"), stat(&out, "restarts")),
+        (800, 0, 1),
+        "{out}"
+    );
+    assert!(out.contains("last frame 501"), "{out}");
+    assert_eq!(ap_stat(&out, "from another address"), 0, "{out}");
+    let (s, _) = client_output(&fc_out);
+    assert_eq!(s["restarted"].as_bool(), Some(true), "{s}");
+
+    let port = free_port();
+    let sim = format!("127.0.0.1:{port}");
+    let fc = start_client(&py, "ardupilot_json_fc.py", &["--sim", &sim, "--restart-at", "300"]);
+    let (ok, _, err) = fly(&dir, &[&sim, "2", "400", "timeout=2", "on_restart=stop"]);
+    let _ = finish_client(fc);
+    assert!(!ok);
+    assert!(
+        err.contains("ardupilot: ArduPilot restarted at t = ")
+            && err.contains("(frame 1 after frame 299, from 127.0.0.1:")
+            && err.contains("holds the flight up to here"),
+        "{err}"
+    );
 }
 
 #[test]

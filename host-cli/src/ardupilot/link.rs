@@ -15,11 +15,12 @@
 //! with what to set.
 
 use super::{encode_state, parse, PacketError, PwmChannel, ServoPacket, PWM_RANGE};
+use crate::hil::driver::FlightComputer;
 use crate::hil::measure::measure;
 use crate::hil::pacing::Pacer;
 use crate::hil::record::Recorder;
 use crate::hil::transport::{recv_hybrid, MAX_DATAGRAM, RECV_BUFFER};
-use crate::hil::{LinkStats, Pacing, TimeoutPolicy};
+use crate::hil::{LinkError, LinkStats, Pacing, RestartPolicy, TimeoutPolicy};
 use crate::sim::ClosureController;
 use crate::site::Site;
 use dasmat_core::outputs::Outputs;
@@ -35,6 +36,9 @@ pub struct ArduPilotOptions {
     pub timeout: Duration,
     /// What to do when none comes.
     pub on_timeout: TimeoutPolicy,
+    /// What to do when ArduPilot restarts (its frame counter starts again, as ArduPilot's
+    /// description of the interface has it, from the same or a new address).
+    pub on_restart: RestartPolicy,
     /// Lockstep or real time.
     pub pacing: Pacing,
     /// Servo channels driving controls.
@@ -52,8 +56,6 @@ pub struct ArduPilotCounters {
     pub zero_rate: u64,
     /// Datagrams from an address other than the one ArduPilot spoke from first.
     pub other_sender: u64,
-    /// Frames older than the last one applied.
-    pub out_of_order: u64,
     /// The same frame again (answered with the last state again).
     pub repeated: u64,
     /// Frames ArduPilot skipped (the counter jumped by more than one).
@@ -129,10 +131,6 @@ impl ArduPilotController {
         if let Some(r) = self.recorder.as_mut() {
             r.frame(1, t, bytes)?;
         }
-        if self.peer.is_some_and(|p| p != from) {
-            self.counters.other_sender += 1;
-            return Ok(Got::Refused);
-        }
         if bytes.len() > MAX_DATAGRAM {
             self.stats.decoder.oversize += 1;
             return Ok(Got::Refused);
@@ -157,19 +155,30 @@ impl ArduPilotController {
             ));
         }
         if let Some(last) = self.last_frame {
-            if p.frame_count == last {
+            if p.frame_count < last {
+                // ArduPilot's frame counter starts again when it is restarted (its own process
+                // may send from a new port): the restart policy every protocol shares decides.
+                if self.opt.on_restart == RestartPolicy::Stop {
+                    return Err(format!(
+                        "ardupilot: ArduPilot restarted at t = {t} s (frame {} after frame {last}, from {from}) and on_restart is \"stop\"; give on_restart: \"resync\" to fly on with the restarted ArduPilot",
+                        p.frame_count
+                    ));
+                }
+                self.stats.restarts += 1;
+                self.peer = Some(from);
+                self.last_frame = None;
+            } else if self.peer.is_some_and(|q| q != from) {
+                self.counters.other_sender += 1;
+                return Ok(Got::Refused);
+            } else if p.frame_count == last {
                 self.counters.repeated += 1;
                 return Ok(Got::Repeat);
+            } else {
+                self.counters.skipped += u64::from(p.frame_count - last - 1);
             }
-            if p.frame_count < last {
-                self.counters.out_of_order += 1;
-                self.note_rejection(
-                    t,
-                    &format!("ardupilot: frame {} after frame {last} (out of order)", p.frame_count),
-                );
-                return Ok(Got::Refused);
-            }
-            self.counters.skipped += u64::from(p.frame_count - last - 1);
+        } else if self.peer.is_some_and(|q| q != from) {
+            self.counters.other_sender += 1;
+            return Ok(Got::Refused);
         }
         if let Some((ch, pwm)) = self
             .opt
@@ -233,7 +242,7 @@ impl ArduPilotController {
     }
 
     /// Waits (for at most `patience`) for ArduPilot's first servo packet.
-    pub fn connect(&mut self, patience: Duration) -> Result<(), String> {
+    fn connect_first(&mut self, patience: Duration) -> Result<(), String> {
         let addr = self.local_addr()?;
         match self.wait(Instant::now() + patience, 0.0)? {
             Some(p) => {
@@ -275,24 +284,11 @@ impl ArduPilotController {
         }
     }
 
-    /// Ends the recording, if any.
-    pub fn end_recording(&mut self) -> Result<(), String> {
-        match self.recorder.as_mut() {
-            Some(r) => r.finish(),
-            None => Ok(()),
-        }
-    }
-
-    /// After a failed run: flushes the recording; a line saying where the flight so far is.
-    pub fn flush_recording(&mut self) -> String {
-        self.recorder.as_mut().map(Recorder::keep_partial).unwrap_or_default()
-    }
-
     /// The ArduPilot-specific part of the report.
     pub fn report(&self) -> String {
         let c = &self.counters;
         format!(
-            "ardupilot: {} Hz; last frame {}; {} 32-channel packets; refused: {} bad magic, {} wrong size, {} zero rate, {} from another address, {} out of order; {} repeated frames answered again, {} frames skipped by ArduPilot",
+            "ardupilot: {} Hz; last frame {}; {} 32-channel packets; refused: {} bad magic, {} wrong size, {} zero rate, {} from another address; {} repeated frames answered again, {} frames skipped by ArduPilot",
             self.opt.rate_hz,
             self.last_frame.map_or("none".into(), |f| f.to_string()),
             c.wide,
@@ -300,17 +296,30 @@ impl ArduPilotController {
             c.bad_size,
             c.zero_rate,
             c.other_sender,
-            c.out_of_order,
             c.repeated,
             c.skipped
         )
     }
+}
 
+impl FlightComputer for ArduPilotController {
+    fn protocol(&self) -> &'static str {
+        "ardupilot"
+    }
+    fn connect(&mut self, patience: Duration) -> Result<(), LinkError> {
+        Ok(self.connect_first(patience)?)
+    }
+    fn recorder(&mut self) -> Option<&mut Recorder> {
+        self.recorder.as_mut()
+    }
     /// Statistics with the ArduPilot report attached.
-    pub fn finish(&self) -> LinkStats {
+    fn stats(&self) -> LinkStats {
         let mut s = self.stats.clone();
         s.notes.push(self.report());
         s
+    }
+    fn silent_advice(&self) -> &'static str {
+        "none came with a usable servo packet: check its servo outputs and SIM_RATE_HZ"
     }
 }
 

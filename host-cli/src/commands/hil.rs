@@ -100,9 +100,9 @@ pub fn run(a: &Args) -> Result<(), String> {
 
 /// ArduPilot over its JSON SITL interface.
 fn ardupilot(a: &Args) -> Result<(), String> {
-    if a.drop_every.is_some() || a.corrupt_every.is_some() || a.stop_on_restart {
+    if a.drop_every.is_some() || a.corrupt_every.is_some() {
         return Err(
-            "--drop-every, --corrupt-every and --stop-on-restart are the project link's; ArduPilot's JSON interface has no such faults or restarts here"
+            "--drop-every and --corrupt-every are the project link's fault injection; ArduPilot's JSON interface has no such faults here"
                 .into(),
         );
     }
@@ -117,6 +117,9 @@ fn ardupilot(a: &Args) -> Result<(), String> {
     ];
     if a.realtime {
         args.push("mode=realtime".into());
+    }
+    if a.stop_on_restart {
+        args.push("on_restart=stop".into());
     }
     fly(a, ARDUPILOT, "hil_ardupilot.rhai (built in)", &args)
 }

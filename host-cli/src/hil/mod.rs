@@ -10,6 +10,7 @@
 //! everything and measures the round-trip latency; it can record every frame and every applied
 //! command, and `dasmat replay` (`crate::commands::replay`) re-runs a recorded session bit for bit.
 
+pub mod driver;
 pub mod internal;
 pub mod measure;
 pub mod pacing;
@@ -374,7 +375,7 @@ impl<T: Transport> LinkController<T> {
     }
 
     /// Handshake (repeated every 300 ms until answered, for at most `patience`), then the trim.
-    pub fn connect(&mut self, patience: Duration) -> Result<(), LinkError> {
+    fn handshake(&mut self, patience: Duration) -> Result<(), LinkError> {
         let start = Instant::now();
         self.peer = None;
         loop {
@@ -477,7 +478,7 @@ impl<T: Transport> LinkController<T> {
     }
 
     /// Ends the session: asks the flight computer to stop and waits for its acknowledgement.
-    pub fn shutdown(&mut self) -> Result<(), LinkError> {
+    fn goodbye(&mut self) -> Result<(), LinkError> {
         self.exchange_status(self.last_t)?;
         let c = Command {
             kind: command::SHUTDOWN,
@@ -501,7 +502,7 @@ impl<T: Transport> LinkController<T> {
     /// Ends a run that failed with `why`: tells the flight computer the session is over (one
     /// short try: it may be gone), flushes the recording (without its end mark: `dasmat replay
     /// --partial` replays it) and returns `why` with the report and where the flight so far is.
-    pub fn abandon(&mut self, why: String) -> String {
+    fn goodbye_after_failure(&mut self, why: String) -> String {
         let c = Command {
             kind: command::SHUTDOWN,
             ..Default::default()
@@ -670,7 +671,7 @@ impl<T: Transport> LinkController<T> {
     }
 
     fn resync(&mut self, t: f64) -> Result<(), LinkError> {
-        self.connect(Duration::from_secs(10))?;
+        self.handshake(Duration::from_secs(10))?;
         self.pacer.restart();
         for i in 0..self.next {
             let c = self.schedule[i].command;
@@ -686,5 +687,32 @@ impl<T: Transport> ClosureController for LinkController<T> {
     }
     fn call(&mut self, t: f64, outputs: &Outputs<f64>, dev: &mut [f64]) -> Result<(), String> {
         self.sample_or_resync(t, outputs, dev).map_err(String::from)
+    }
+}
+
+impl<T: Transport> driver::FlightComputer for LinkController<T> {
+    fn protocol(&self) -> &'static str {
+        "link"
+    }
+    /// The handshake (protocol version and schema hash), repeated every 300 ms until answered.
+    fn connect(&mut self, patience: Duration) -> Result<(), LinkError> {
+        self.handshake(patience)
+    }
+    fn recorder(&mut self) -> Option<&mut Recorder> {
+        self.recorder.as_mut()
+    }
+    /// The last status exchange and the shutdown command, then the recording's end mark.
+    fn shutdown(&mut self) -> Result<(), LinkError> {
+        self.goodbye()
+    }
+    /// The shutdown command (one short try) and the report, then the partial recording.
+    fn abandon(&mut self, why: String) -> String {
+        self.goodbye_after_failure(why)
+    }
+    fn stats(&self) -> LinkStats {
+        self.stats.clone()
+    }
+    fn silent_advice(&self) -> &'static str {
+        "none came with a usable command: check that it runs its control laws"
     }
 }

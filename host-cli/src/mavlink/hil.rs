@@ -11,11 +11,12 @@
 
 use super::frame::{encode, Parser, Source};
 use super::messages::{self as msg, HilActuatorControls, HilGps, HilSensor, HilStateQuaternion};
+use crate::hil::driver::FlightComputer;
 use crate::hil::measure::measure;
 use crate::hil::pacing::Pacer;
 use crate::hil::record::Recorder;
 use crate::hil::transport::Transport;
-use crate::hil::{LinkStats, Pacing, TimeoutPolicy};
+use crate::hil::{LinkError, LinkStats, Pacing, TimeoutPolicy};
 use crate::sim::ClosureController;
 use crate::site::Site;
 use dasmat_core::outputs::Outputs;
@@ -126,20 +127,6 @@ impl<T: Transport> MavlinkController<T> {
         }
     }
 
-    /// Ends the recording, if any.
-    pub fn end_recording(&mut self) -> Result<(), String> {
-        match self.recorder.as_mut() {
-            Some(r) => r.finish(),
-            None => Ok(()),
-        }
-    }
-
-    /// After a failed run: flushes the recording (without its end mark: `dasmat replay
-    /// --partial` replays it); a line saying where the flight so far is, or why it is not.
-    pub fn flush_recording(&mut self) -> String {
-        self.recorder.as_mut().map(Recorder::keep_partial).unwrap_or_default()
-    }
-
     fn queue(&mut self, msgid: u32, payload: &[u8]) {
         let extra = msg::crc_extra(msgid).unwrap_or(0);
         encode(&mut self.out, self.seq, SELF, msgid, extra, payload);
@@ -197,7 +184,7 @@ impl<T: Transport> MavlinkController<T> {
 
     /// Waits (for at most `patience`) for the flight computer's HEARTBEAT, sending this side's
     /// every 300 ms meanwhile (a flight computer listening on UDP learns the address from it).
-    pub fn connect(&mut self, patience: Duration) -> Result<(), String> {
+    fn connect_heartbeat(&mut self, patience: Duration) -> Result<(), String> {
         let start = Instant::now();
         while start.elapsed() < patience {
             let hb = msg::Heartbeat {
@@ -310,12 +297,26 @@ impl<T: Transport> MavlinkController<T> {
             self.sent[0], self.sent[1], self.sent[2], self.freewheel, c.packets, c.crc_errors, c.unknown, c.v1, c.seq_gaps, self.not_lockstep
         )
     }
+}
 
+impl<T: Transport> FlightComputer for MavlinkController<T> {
+    fn protocol(&self) -> &'static str {
+        "mavlink"
+    }
+    fn connect(&mut self, patience: Duration) -> Result<(), LinkError> {
+        Ok(self.connect_heartbeat(patience)?)
+    }
+    fn recorder(&mut self) -> Option<&mut Recorder> {
+        self.recorder.as_mut()
+    }
     /// Statistics with the MAVLink report attached.
-    pub fn finish(&self) -> LinkStats {
+    fn stats(&self) -> LinkStats {
         let mut s = self.stats.clone();
         s.notes.push(self.report());
         s
+    }
+    fn silent_advice(&self) -> &'static str {
+        "none came with a usable HIL_ACTUATOR_CONTROLS: check that it runs in HIL mode and sends them"
     }
 }
 

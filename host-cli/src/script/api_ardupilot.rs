@@ -7,10 +7,11 @@ use super::convert::{fail, num_opt, only_keys, str_opt, R};
 use super::sim_handle::SimH;
 use crate::ardupilot::link::{ArduPilotController, ArduPilotOptions};
 use crate::ardupilot::PwmChannel;
+use crate::hil::driver::fly;
 use crate::hil::LinkStats;
 use crate::model::Model;
 use crate::sim::record::Recording;
-use crate::sim::{simulate, SimSpec};
+use crate::sim::SimSpec;
 use dasmat_core::model::ControlRole;
 use rhai::{Engine, Map};
 use std::time::Duration;
@@ -138,6 +139,7 @@ fn ardupilot_spec(s: &SimH, m: &Map) -> R<ArduPilotSpec> {
             rate_hz: rate,
             timeout: Duration::from_secs_f64(timeout),
             on_timeout: super::api_link::timeout_policy(m, w)?,
+            on_restart: super::api_link::restart_policy(m, w)?,
             pacing: super::api_link::pacing(m, w)?,
             channels: channels(s, m)?,
         },
@@ -155,25 +157,23 @@ pub fn run_ardupilot<A: Model<N, M>, const N: usize, const M: usize>(
     ap: &ArduPilotSpec,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<(Recording, LinkStats), String> {
-    if !spec.inputs.is_empty() {
-        return Err("ardupilot: with ArduPilot in the loop the run takes no open-loop inputs".into());
-    }
+    crate::hil::driver::alone(spec, "ardupilot")?;
     let period = 1.0 / ap.options.rate_hz;
     let recorder = super::api_link::recorder(ctx, ac, spec, sim, period, ap.record.as_deref())?;
     let mut c = ArduPilotController::new(&ap.bind, ap.options.clone(), spec.u0.clone(), recorder)?;
-    c.connect(Duration::from_secs_f64(ap.connect_timeout))?;
-    let rec = simulate(ac, spec, Some(&mut c), progress).map_err(|e| {
-        let kept = c.flush_recording();
-        format!("{e}{kept}")
-    })?;
-    c.end_recording()?;
-    Ok((rec, c.finish()))
+    Ok(fly(
+        ac,
+        spec,
+        &mut c,
+        Duration::from_secs_f64(ap.connect_timeout),
+        progress,
+    )?)
 }
 
 /// Registers the ArduPilot API.
 pub fn register(e: &mut Engine) {
     e.register_fn("ardupilot", |s: &mut SimH, m: Map| -> R<()> {
         let spec = ardupilot_spec(s, &m)?;
-        s.closer.set(super::closer::LoopCloser::ArduPilot(Box::new(spec)))
+        s.close_loop(super::closer::LoopCloser::ArduPilot(Box::new(spec)))
     });
 }

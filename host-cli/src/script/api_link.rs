@@ -6,9 +6,10 @@ use super::closer::link::{LinkSpec, Peer};
 use super::convert::{choice, fail, num_opt, only_keys, str_opt, R};
 use super::sim_handle::{ResultsH, SimH};
 use super::Context;
+use crate::hil::RestartPolicy;
 use crate::model::Model;
 use crate::sim::record::Recording;
-use crate::sim::{simulate, SimSpec};
+use crate::sim::SimSpec;
 use rhai::{Array, Engine, Map};
 
 /// The session recorder for `file`, if any: the run's header (aircraft, initial state, trim,
@@ -50,11 +51,7 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
 ) -> Result<(Recording, crate::hil::LinkStats), String> {
     use crate::hil::transport::{Serial, Tcp, Transport, Udp};
     use crate::hil::LinkController;
-    if spec.controller.is_some() || !spec.inputs.is_empty() {
-        return Err(
-            "link: with a flight computer in the loop the run has no other controller and no open-loop inputs".into(),
-        );
-    }
+    crate::hil::driver::alone(spec, "link")?;
     let recorder = recorder(ctx, ac, spec, sim, link.options.period, link.record.as_deref())?;
     let patience = std::time::Duration::from_secs_f64(link.handshake_timeout);
     let transport: Box<dyn Transport> = match &link.peer {
@@ -79,18 +76,7 @@ pub fn run_link<A: Model<N, M>, const N: usize, const M: usize>(
     // Live statistics, once a second, on the progress bar.
     let bar = bar.clone();
     lc.live = Some(Box::new(move |s: &crate::hil::LinkStats| bar.set_message(s.live())));
-    lc.connect(patience)?;
-    let rec = simulate(ac, spec, Some(&mut lc), progress).map_err(|e| lc.abandon(e))?;
-    lc.shutdown()?;
-    let s = &lc.stats;
-    if s.received == 0 && s.sent > 0 {
-        return Err(format!(
-            "link: the flight computer answered none of the {} sensor frames with a usable command; check that it runs its control laws (and the report):\n{}",
-            s.sent,
-            s.report()
-        ));
-    }
-    Ok((rec, lc.stats.clone()))
+    Ok(crate::hil::driver::fly(ac, spec, &mut lc, patience, progress)?)
 }
 
 /// `on_timeout`: "hold" (default) or "abort".
@@ -101,6 +87,16 @@ pub fn timeout_policy(m: &Map, what: &str) -> R<crate::hil::TimeoutPolicy> {
         "on_timeout",
         what,
         &[("hold", TimeoutPolicy::Hold), ("abort", TimeoutPolicy::Abort)],
+    )
+}
+
+/// `on_restart`: "resync" (default: carry on with the restarted flight computer) or "stop".
+pub fn restart_policy(m: &Map, what: &str) -> R<RestartPolicy> {
+    choice(
+        m,
+        "on_restart",
+        what,
+        &[("resync", RestartPolicy::Resync), ("stop", RestartPolicy::Stop)],
     )
 }
 
@@ -123,7 +119,7 @@ pub fn sensor_wire_bytes() -> usize {
 }
 
 fn link_spec(m: &Map) -> R<LinkSpec> {
-    use crate::hil::{Faults, LinkOptions, RestartPolicy, Scheduled};
+    use crate::hil::{Faults, LinkOptions, Scheduled};
     use dasmat_core::fc::session::command;
     use dasmat_core::link::Command;
     let w = "link";
@@ -181,12 +177,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
         return fail("link: period must be positive and timeout between 0 and 60 s");
     }
     let on_timeout = timeout_policy(m, w)?;
-    let on_restart = choice(
-        m,
-        "on_restart",
-        w,
-        &[("resync", RestartPolicy::Resync), ("stop", RestartPolicy::Stop)],
-    )?;
+    let on_restart = restart_policy(m, w)?;
     let pacing = pacing(m, w)?;
     let mut faults = Faults::default();
     if let Some(f) = m.get("faults") {
@@ -314,7 +305,7 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
 pub fn register(e: &mut Engine) {
     e.register_fn("link", |s: &mut SimH, m: Map| -> R<()> {
         let spec = link_spec(&m)?;
-        s.closer.set(super::closer::LoopCloser::Link(Box::new(spec)))
+        s.close_loop(super::closer::LoopCloser::Link(Box::new(spec)))
     });
     e.register_fn("link_modes", |r: &mut ResultsH| -> R<Array> {
         let s =

@@ -5,12 +5,13 @@
 use super::closer::mavlink::{MavPeer, MavlinkSpec};
 use super::convert::{fail, num_opt, numbers, only_keys, str_opt, R};
 use super::sim_handle::SimH;
+use crate::hil::driver::fly;
 use crate::hil::transport::{Serial, Tcp, Transport, Udp};
 use crate::hil::LinkStats;
 use crate::mavlink::hil::{Channel, MavlinkController, MavlinkOptions};
 use crate::model::Model;
 use crate::sim::record::Recording;
-use crate::sim::{simulate, SimSpec};
+use crate::sim::SimSpec;
 use crate::site::Site;
 use rhai::{Engine, Map};
 use std::time::Duration;
@@ -228,12 +229,7 @@ pub fn run_mavlink<A: Model<N, M>, const N: usize, const M: usize>(
     mav: &MavlinkSpec,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<(Recording, LinkStats), String> {
-    if spec.controller.is_some() || !spec.inputs.is_empty() {
-        return Err(
-            "mavlink: with a flight computer in the loop the run has no other controller and no open-loop inputs"
-                .into(),
-        );
-    }
+    crate::hil::driver::alone(spec, "mavlink")?;
     let patience = Duration::from_secs_f64(mav.heartbeat_timeout);
     let transport: Box<dyn Transport> = match &mav.peer {
         MavPeer::Udp { bind, peer } => Box::new(Udp::new(bind, peer)?),
@@ -243,27 +239,13 @@ pub fn run_mavlink<A: Model<N, M>, const N: usize, const M: usize>(
     };
     let recorder = super::api_link::recorder(ctx, ac, spec, sim, mav.options.period, mav.record.as_deref())?;
     let mut c = MavlinkController::new(transport, mav.options.clone(), M, recorder);
-    c.connect(patience)?;
-    let rec = simulate(ac, spec, Some(&mut c), progress).map_err(|e| {
-        let kept = c.flush_recording();
-        format!("{e}{kept}")
-    })?;
-    c.end_recording()?;
-    let stats = c.finish();
-    if stats.received == 0 && stats.sent > 0 {
-        return Err(format!(
-            "mavlink: the flight computer answered none of the {} HIL_SENSOR samples with a usable HIL_ACTUATOR_CONTROLS; check that it runs in HIL mode and sends them (and the report):\n{}",
-            stats.sent,
-            stats.report()
-        ));
-    }
-    Ok((rec, stats))
+    Ok(fly(ac, spec, &mut c, patience, progress)?)
 }
 
 /// Registers the MAVLink API.
 pub fn register(e: &mut Engine) {
     e.register_fn("mavlink", |s: &mut SimH, m: Map| -> R<()> {
         let spec = mavlink_spec(s, &m)?;
-        s.closer.set(super::closer::LoopCloser::Mavlink(Box::new(spec)))
+        s.close_loop(super::closer::LoopCloser::Mavlink(Box::new(spec)))
     });
 }

@@ -363,6 +363,12 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     });
     e.register_fn("input", |s: &mut SimH, control: &str, sig: HostSignal| -> R<()> {
         let i = dispatch!(&s.ac, ac => lift(control_index(ac.controls(), control).map_err(|m| format!("input: {m}"))))?;
+        if s.closer.is_flight_computer() {
+            return fail(format!(
+                "input: this simulation's loop is closed by {}, which produces every control itself: fly the manoeuvre from the flight computer (its scenario commands), or give the input to a simulation without it",
+                s.closer.describe()
+            ));
+        }
         s.spec.inputs.push((i, sig));
         Ok(())
     });
@@ -453,14 +459,14 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         Ok(())
     });
     e.register_fn("controller", |s: &mut SimH, c: ControllerH| -> R<()> {
-        s.closer.set(LoopCloser::Native(c.0))
+        s.close_loop(LoopCloser::Native(c.0))
     });
     e.register_fn("controller", |s: &mut SimH, period: Dynamic, f: FnPtr| -> R<()> {
         let p = finite(&period, "controller: period")?;
         if p <= 0.0 {
             return fail("controller: the period must be positive");
         }
-        s.closer.set(LoopCloser::Closure(p, f))
+        s.close_loop(LoopCloser::Closure(p, f))
     });
     let c = ctx.clone();
     e.register_fn(

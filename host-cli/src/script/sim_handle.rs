@@ -4,6 +4,7 @@
 //! `api_ardupilot`, `api_flightgear`) builds on these types, and `api_sim` runs them.
 
 use super::closer::LoopCloser;
+use super::convert::{fail, R};
 use super::Context;
 use crate::model::{AnyAircraft, Model};
 use crate::sim::record::Recording;
@@ -86,4 +87,20 @@ pub fn progress_bar(ctx: &Context, len: u64, what: &str) -> indicatif::ProgressB
     );
     pb.set_prefix(what.to_string());
     pb
+}
+
+impl SimH {
+    /// Closes the loop by `new` ([`LoopCloser::set`]: a second closer is an error naming both);
+    /// a flight computer is refused as well when the simulation has open-loop inputs, since it
+    /// produces every control itself.
+    pub fn close_loop(&mut self, new: LoopCloser) -> R<()> {
+        if new.is_flight_computer() && !self.spec.inputs.is_empty() {
+            return fail(format!(
+                "this simulation has open-loop inputs ({}); {} produces every control itself: fly the manoeuvre from the flight computer (its scenario commands), or drop the inputs",
+                self.spec.inputs.len(),
+                new.describe()
+            ));
+        }
+        self.closer.set(new)
+    }
 }

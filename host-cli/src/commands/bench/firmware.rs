@@ -7,6 +7,7 @@
 //! cores costs tens of microseconds per UART byte, which makes a round trip about six times
 //! slower.
 
+use crate::hil::driver::FlightComputer;
 use crate::hil::transport::{Serial, Tcp, Transport};
 use crate::hil::{LinkController, LinkOptions, RestartPolicy, TimeoutPolicy};
 use crate::sim::{simulate, SimSpec};

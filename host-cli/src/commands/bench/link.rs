@@ -7,6 +7,7 @@
 //! CI runner is loaded.
 
 use super::spread::Spread;
+use crate::hil::driver::FlightComputer;
 use std::net::UdpSocket;
 use std::time::{Duration, Instant};
 
