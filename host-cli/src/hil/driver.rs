@@ -90,3 +90,64 @@ pub fn fly<A: Model<N, M>, F: FlightComputer, const N: usize, const M: usize>(
     }
     Ok((rec, stats))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hil::internal::Internal;
+    use crate::hil::{LinkController, LinkOptions};
+    use crate::sim::signal::HostSignal;
+    use dasmat_core::aircraft::beaver::{beaver, cruise_request, Beaver};
+
+    fn cruise(seconds: f64) -> (Beaver<f64>, SimSpec) {
+        let ac = beaver::<f64>();
+        let t = ac.trim(&cruise_request()).unwrap();
+        let mut spec = SimSpec::new(t.x.to_vec(), t.u.to_vec());
+        spec.dt = 0.01;
+        spec.t_end = seconds;
+        spec.record = crate::sim::columns(&ac, &["H".to_string()]).unwrap();
+        (ac, spec)
+    }
+
+    fn in_process(spec: &SimSpec) -> LinkController<Internal> {
+        LinkController::new(
+            Internal::new(0.02),
+            LinkOptions::lockstep(0.02),
+            spec.u0.clone(),
+            spec.x0[7],
+            vec![],
+            None,
+        )
+    }
+
+    /// The flight computer's own logic, in this process, flown through the one driver: every
+    /// sample answered, none lost, the trimmed Beaver still at its trimmed height.
+    #[test]
+    fn the_in_process_flight_computer_flies_through_the_shared_driver() {
+        let (ac, spec) = cruise(2.0);
+        let mut fc = in_process(&spec);
+        let (rec, stats) = fly(&ac, &spec, &mut fc, Duration::from_secs(5), &|_| {}).unwrap();
+        assert_eq!((stats.sent, stats.received, stats.lost), (100, 100, 0), "{}", stats.report());
+        assert_eq!(fc.protocol(), "link");
+        assert!((rec.time.last().copied().unwrap() - 2.0).abs() < 1e-9);
+        let h = rec.names.iter().position(|n| n == "H").unwrap();
+        let drift = rec.data[h].iter().map(|v| (v - spec.x0[11]).abs()).fold(0.0, f64::max);
+        assert!(drift < 1.0, "height drifted {drift} m in 2 s from the trim");
+    }
+
+    /// Open-loop inputs or a native controller beside a flight computer: refused before a
+    /// packet is sent.
+    #[test]
+    fn a_second_way_to_close_the_loop_is_refused_before_anything_is_sent() {
+        let (ac, mut spec) = cruise(1.0);
+        spec.inputs.push((0, HostSignal::Table(vec![0.0], vec![0.01])));
+        let mut fc = in_process(&spec);
+        let e = fly(&ac, &spec, &mut fc, Duration::from_secs(5), &|_| {}).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("link: with a flight computer in the loop the run has no other controller"),
+            "{e}"
+        );
+        assert_eq!(fc.stats().sent, 0);
+    }
+}
