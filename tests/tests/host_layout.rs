@@ -96,7 +96,12 @@ fn expand(prefix: &[String], tree: &str, out: &mut Vec<Vec<String>>) {
     } else {
         let path = tree.split(" as ").next().unwrap_or(tree);
         let mut p = prefix.to_vec();
-        p.extend(path.split("::").map(str::trim).filter(|s| !s.is_empty()).map(String::from));
+        p.extend(
+            path.split("::")
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .map(String::from),
+        );
         out.push(p);
     }
 }
@@ -125,7 +130,13 @@ fn paths(m: &Module, src: &str) -> Vec<Vec<String>> {
                 .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
                 .unwrap_or(s.len());
             if !before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '$' || c == ':') {
-                out.push(s[..len].split("::").filter(|x| !x.is_empty()).map(String::from).collect());
+                out.push(
+                    s[..len]
+                        .split("::")
+                        .filter(|x| !x.is_empty())
+                        .map(String::from)
+                        .collect(),
+                );
             }
             s = &s[key.len()..];
         }
@@ -219,9 +230,17 @@ fn host_modules_have_no_import_circles_file_by_file_or_folder_by_folder() {
     let mut all = vec![];
     files(&src, &src, &mut all);
     let modules: BTreeSet<Module> = all.iter().map(|(m, ..)| m.clone()).collect();
-    assert!(modules.len() > 50, "found only {} modules under {}", modules.len(), src.display());
+    assert!(
+        modules.len() > 50,
+        "found only {} modules under {}",
+        modules.len(),
+        src.display()
+    );
     let resolve = |p: &[String]| -> Option<Module> {
-        (1..=p.len()).rev().map(|k| p[..k].to_vec()).find(|c| modules.contains(c))
+        (1..=p.len())
+            .rev()
+            .map(|k| p[..k].to_vec())
+            .find(|c| modules.contains(c))
     };
     let mut files_graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     let mut folders: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
@@ -234,11 +253,15 @@ fn host_modules_have_no_import_circles_file_by_file_or_folder_by_folder() {
             }
             let (a, b) = (m.join("::"), r.join("::"));
             files_graph.entry(a.clone()).or_default().insert(b.clone());
-            evidence.entry((a, b)).or_insert_with(|| format!("{name}: {}", p.join("::")));
+            evidence
+                .entry((a, b))
+                .or_insert_with(|| format!("{name}: {}", p.join("::")));
             let (fa, fb) = (m[0].clone(), r[0].clone());
             if fa != fb {
                 folders.entry(fa.clone()).or_default().insert(fb.clone());
-                evidence.entry((fa, fb)).or_insert_with(|| format!("{name}: {}", p.join("::")));
+                evidence
+                    .entry((fa, fb))
+                    .or_insert_with(|| format!("{name}: {}", p.join("::")));
             }
         }
     }
@@ -266,7 +289,16 @@ fn the_binary_is_only_its_argument_parser() {
         .lines()
         .filter(|l| l.trim_start().starts_with("mod ") || l.trim_start().starts_with("pub mod "))
         .collect();
-    assert!(modules.is_empty(), "main.rs declares modules (they belong in the library): {modules:?}");
-    assert!(main.contains("use dasmat::commands;"), "main.rs does not call the library's commands");
-    assert!(main.lines().count() < 200, "main.rs has grown past its argument parsing");
+    assert!(
+        modules.is_empty(),
+        "main.rs declares modules (they belong in the library): {modules:?}"
+    );
+    assert!(
+        main.contains("use dasmat::commands;"),
+        "main.rs does not call the library's commands"
+    );
+    assert!(
+        main.lines().count() < 200,
+        "main.rs has grown past its argument parsing"
+    );
 }

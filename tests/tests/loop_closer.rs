@@ -103,3 +103,39 @@ fn one_loop_closer_still_runs() {
     assert!(ok, "{err}");
     assert!(out.contains("LEN ") && out.contains("NATIVE "), "{out}");
 }
+
+/// A flight computer produces every control: an open-loop input beside one is refused when it
+/// is set, in either order, for each protocol, with what to do; the same input on an open-loop
+/// or natively controlled simulation is taken.
+#[test]
+fn open_loop_inputs_and_a_flight_computer_are_refused_when_set() {
+    let mut src = String::from(TRIM);
+    let input = "s.input(\"deltae\", step(1.0, -0.01));";
+    for (name, set, _) in CLOSERS {
+        for (order, first, second) in [("fc-first", set, input), ("input-first", input, set)] {
+            src.push_str(&format!(
+                "{{\n    let s = simulation(ac, t);\n    {first}\n    try {{\n        {second}\n        print(\"MIX {name} {order} TAKEN\");\n    }} catch (e) {{\n        print(\"MIX {name} {order} \" + e);\n    }}\n}}\n"
+            ));
+        }
+    }
+    let (ok, out, err) = run("inputs", &src);
+    assert!(ok, "{err}");
+    for (name, _, what) in CLOSERS {
+        let flight_computer = matches!(name, "link" | "mavlink" | "ardupilot");
+        for order in ["fc-first", "input-first"] {
+            let tag = format!("MIX {name} {order} ");
+            let line = out
+                .lines()
+                .find(|l| l.starts_with(&tag))
+                .unwrap_or_else(|| panic!("no result for {name} {order}:\n{out}"));
+            if !flight_computer {
+                assert!(line.ends_with("TAKEN"), "{name} {order}: {line}");
+                continue;
+            }
+            assert!(!line.ends_with("TAKEN"), "{name} {order} was taken");
+            assert!(line.contains(what), "{name} {order}: {line}");
+            assert!(line.contains("produces every control itself"), "{name} {order}: {line}");
+            assert!(line.contains("scenario commands"), "{name} {order}: no advice: {line}");
+        }
+    }
+}

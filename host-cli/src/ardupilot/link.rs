@@ -318,8 +318,8 @@ impl FlightComputer for ArduPilotController {
         s.notes.push(self.report());
         s
     }
-    fn silent_advice(&self) -> &'static str {
-        "none came with a usable servo packet: check its servo outputs and SIM_RATE_HZ"
+    fn silent(&self, sent: u64) -> String {
+        format!("ardupilot: ArduPilot answered none of the {sent} states with a usable servo packet; check its servo outputs (SERVOn_FUNCTION) and the channels' mapping")
     }
 }
 

@@ -47,9 +47,9 @@ pub trait FlightComputer: ClosureController {
     /// The statistics, with the protocol's own counters as a note.
     fn stats(&self) -> LinkStats;
 
-    /// What to check when the flight computer answered none of the samples (after "the flight
-    /// computer answered none of the N samples").
-    fn silent_advice(&self) -> &'static str;
+    /// The error when the flight computer answered none of the `sent` samples: what was sent,
+    /// what should have come back, what to check.
+    fn silent(&self, sent: u64) -> String;
 }
 
 /// Refuses a run that has a native controller or open-loop inputs besides its flight computer
@@ -81,10 +81,8 @@ pub fn fly<A: Model<N, M>, F: FlightComputer, const N: usize, const M: usize>(
     let stats = fc.stats();
     if stats.received == 0 && stats.sent > 0 {
         return Err(LinkError::Failed(format!(
-            "{}: the flight computer answered none of the {} samples; {} (and the report):\n{}",
-            fc.protocol(),
-            stats.sent,
-            fc.silent_advice(),
+            "{} (and the report):\n{}",
+            fc.silent(stats.sent),
             stats.report()
         )));
     }
@@ -127,7 +125,12 @@ mod tests {
         let (ac, spec) = cruise(2.0);
         let mut fc = in_process(&spec);
         let (rec, stats) = fly(&ac, &spec, &mut fc, Duration::from_secs(5), &|_| {}).unwrap();
-        assert_eq!((stats.sent, stats.received, stats.lost), (100, 100, 0), "{}", stats.report());
+        assert_eq!(
+            (stats.sent, stats.received, stats.lost),
+            (100, 100, 0),
+            "{}",
+            stats.report()
+        );
         assert_eq!(fc.protocol(), "link");
         assert!((rec.time.last().copied().unwrap() - 2.0).abs() < 1e-9);
         let h = rec.names.iter().position(|n| n == "H").unwrap();

@@ -712,7 +712,7 @@ impl<T: Transport> driver::FlightComputer for LinkController<T> {
     fn stats(&self) -> LinkStats {
         self.stats.clone()
     }
-    fn silent_advice(&self) -> &'static str {
-        "none came with a usable command: check that it runs its control laws"
+    fn silent(&self, sent: u64) -> String {
+        format!("link: the flight computer answered none of the {sent} sensor frames with a usable command; check that it runs its control laws")
     }
 }

@@ -315,8 +315,8 @@ impl<T: Transport> FlightComputer for MavlinkController<T> {
         s.notes.push(self.report());
         s
     }
-    fn silent_advice(&self) -> &'static str {
-        "none came with a usable HIL_ACTUATOR_CONTROLS: check that it runs in HIL mode and sends them"
+    fn silent(&self, sent: u64) -> String {
+        format!("mavlink: the flight computer answered none of the {sent} HIL_SENSOR samples with a usable HIL_ACTUATOR_CONTROLS; check that it runs in HIL mode and sends them")
     }
 }
 

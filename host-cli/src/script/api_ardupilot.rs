@@ -115,6 +115,7 @@ fn ardupilot_spec(s: &SimH, m: &Map) -> R<ArduPilotSpec> {
             "mode",
             "channels",
             "connect_timeout",
+            "on_restart",
             "record",
         ],
         w,
