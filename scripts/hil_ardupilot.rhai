@@ -15,23 +15,32 @@
 // pressure), SERVO4 rudder; 1500 µs is the surfaces' trim. Every datagram both ways is
 // recorded in hil_ardupilot.hil; `dasmat replay` re-runs the flight from it.
 
-let bind = if ARGS.len() > 0 { ARGS[0] } else { "127.0.0.1:9002" };
-let seconds = if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 60.0 };
-let rate = if ARGS.len() > 2 { parse_float(ARGS[2]) } else { 400.0 };
-let options = #{ mode: "lockstep", timeout: 0.2, on_restart: "resync" };
-for i in 3..ARGS.len() {
-    let a = ARGS[i];
-    let kv = a.split("=");
-    if kv.len() == 2 && kv[0] == "mode" {
-        options.mode = kv[1];
-    } else if kv.len() == 2 && kv[0] == "timeout" {
-        options.timeout = parse_float(kv[1]);
-    } else if kv.len() == 2 && kv[0] == "on_restart" {
-        options.on_restart = kv[1];
-    } else {
-        throw `unknown option ${a}: use mode=realtime, timeout=S or on_restart=stop`;
+// `dasmat hil --protocol ardupilot-json` hands its flags over typed, as the map OPTIONS; from
+// `dasmat run` they come as the text of ARGS, read here into the same map.
+let o = if is_def_var("OPTIONS") {
+    OPTIONS
+} else {
+    let o = #{ bind: if ARGS.len() > 0 { ARGS[0] } else { "127.0.0.1:9002" },
+               seconds: if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 60.0 },
+               rate: if ARGS.len() > 2 { parse_float(ARGS[2]) } else { 400.0 },
+               mode: "lockstep", timeout: 0.2, on_restart: "resync" };
+    for i in 3..ARGS.len() {
+        let a = ARGS[i];
+        let kv = a.split("=");
+        if kv.len() == 2 && (kv[0] == "mode" || kv[0] == "on_restart") {
+            o[kv[0]] = kv[1];
+        } else if kv.len() == 2 && kv[0] == "timeout" {
+            o.timeout = parse_float(kv[1]);
+        } else {
+            throw `unknown option ${a}: use mode=realtime, timeout=S or on_restart=stop`;
+        }
     }
-}
+    o
+};
+let bind = o.bind;
+let seconds = o.seconds;
+let rate = o.rate;
+let options = #{ mode: o.mode, timeout: o.timeout, on_restart: o.on_restart };
 
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });

@@ -13,25 +13,36 @@
 // The flight computer holds altitude and heading, then captures +50 m and a 30° heading change
 // commanded at t = 40 s. Every frame is recorded; `dasmat replay` re-runs the session.
 
-let peer = if ARGS.len() > 0 { ARGS[0] } else { "127.0.0.1:9001" };
-let timeout = 0.2;
-let options = #{ mode: "lockstep", on_restart: "resync" };
-let faults = #{};
-let rest = ARGS; rest.remove(0);
-for a in rest {
-    let kv = a.split("=");
-    if kv.len() == 1 {
-        timeout = parse_float(a);
-    } else if kv[0] == "drop" {
-        faults.drop_every = parse_int(kv[1]);
-    } else if kv[0] == "corrupt" {
-        faults.corrupt_every = parse_int(kv[1]);
-    } else if kv[0] == "mode" || kv[0] == "on_restart" {
-        options[kv[0]] = kv[1];
-    } else {
-        throw `unknown option ${a}: use TIMEOUT_S, mode=realtime, drop=N, corrupt=M or on_restart=stop`;
+// `dasmat hil` hands its flags over typed, as the map OPTIONS; from `dasmat run` they come as
+// the text of ARGS, read here into the same map.
+let o = if is_def_var("OPTIONS") {
+    OPTIONS
+} else {
+    let o = #{ peer: if ARGS.len() > 0 { ARGS[0] } else { "127.0.0.1:9001" }, timeout: 0.2,
+               mode: "lockstep", on_restart: "resync" };
+    let rest = ARGS; if rest.len() > 0 { rest.remove(0); }
+    for a in rest {
+        let kv = a.split("=");
+        if kv.len() == 1 {
+            o.timeout = parse_float(a);
+        } else if kv[0] == "drop" {
+            o.drop_every = parse_int(kv[1]);
+        } else if kv[0] == "corrupt" {
+            o.corrupt_every = parse_int(kv[1]);
+        } else if kv[0] == "mode" || kv[0] == "on_restart" {
+            o[kv[0]] = kv[1];
+        } else {
+            throw `unknown option ${a}: use TIMEOUT_S, mode=realtime, drop=N, corrupt=M or on_restart=stop`;
+        }
     }
-}
+    o
+};
+let peer = o.peer;
+let faults = #{};
+if "drop_every" in o { faults.drop_every = o.drop_every; }
+if "corrupt_every" in o { faults.corrupt_every = o.corrupt_every; }
+let options = #{ mode: o.mode, on_restart: o.on_restart };
+let timeout = o.timeout;
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 

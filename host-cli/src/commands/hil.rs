@@ -9,6 +9,7 @@
 //! packets (127.0.0.1:9002 for `--model JSON:127.0.0.1`).
 
 use super::run::{context, report_written};
+use rhai::Map;
 use std::path::PathBuf;
 
 /// The scenario.
@@ -82,20 +83,18 @@ pub fn run(a: &Args) -> Result<(), String> {
         .peer
         .clone()
         .ok_or("give the flight computer's address (host:port, tcp:host:port or a serial device)")?;
-    let mut args = vec![peer, a.timeout.to_string()];
-    if a.realtime {
-        args.push("mode=realtime".into());
-    }
+    let mut o = Map::new();
+    o.insert("peer".into(), peer.into());
+    o.insert("timeout".into(), a.timeout.into());
+    o.insert("mode".into(), mode(a).into());
+    o.insert("on_restart".into(), on_restart(a).into());
     if let Some(n) = a.drop_every {
-        args.push(format!("drop={n}"));
+        o.insert("drop_every".into(), whole(n, "--drop-every")?.into());
     }
     if let Some(n) = a.corrupt_every {
-        args.push(format!("corrupt={n}"));
+        o.insert("corrupt_every".into(), whole(n, "--corrupt-every")?.into());
     }
-    if a.stop_on_restart {
-        args.push("on_restart=stop".into());
-    }
-    fly(a, SCENARIO, "hil_udp_sil.rhai (built in)", &args)
+    fly(a, SCENARIO, "hil_udp_sil.rhai (built in)", o)
 }
 
 /// ArduPilot over its JSON SITL interface.
@@ -109,22 +108,42 @@ fn ardupilot(a: &Args) -> Result<(), String> {
     if !(a.seconds.is_finite() && a.seconds > 0.0) {
         return Err(format!("--seconds must be positive, got {}", a.seconds));
     }
-    let mut args = vec![
-        a.peer.clone().unwrap_or_else(|| "127.0.0.1:9002".into()),
-        a.seconds.to_string(),
-        a.rate_hz.to_string(),
-        format!("timeout={}", a.timeout),
-    ];
-    if a.realtime {
-        args.push("mode=realtime".into());
-    }
-    if a.stop_on_restart {
-        args.push("on_restart=stop".into());
-    }
-    fly(a, ARDUPILOT, "hil_ardupilot.rhai (built in)", &args)
+    let mut o = Map::new();
+    o.insert(
+        "bind".into(),
+        a.peer.clone().unwrap_or_else(|| "127.0.0.1:9002".into()).into(),
+    );
+    o.insert("seconds".into(), a.seconds.into());
+    o.insert("rate".into(), rhai::Dynamic::from(f64::from(a.rate_hz)));
+    o.insert("timeout".into(), a.timeout.into());
+    o.insert("mode".into(), mode(a).into());
+    o.insert("on_restart".into(), on_restart(a).into());
+    fly(a, ARDUPILOT, "hil_ardupilot.rhai (built in)", o)
 }
 
-fn fly(a: &Args, source: &str, name: &str, args: &[String]) -> Result<(), String> {
+fn mode(a: &Args) -> &'static str {
+    if a.realtime {
+        "realtime"
+    } else {
+        "lockstep"
+    }
+}
+
+fn on_restart(a: &Args) -> &'static str {
+    if a.stop_on_restart {
+        "stop"
+    } else {
+        "resync"
+    }
+}
+
+/// A count as the script's integer.
+fn whole(n: u64, flag: &str) -> Result<i64, String> {
+    i64::try_from(n).map_err(|_| format!("{flag} {n}: give at most {}", i64::MAX))
+}
+
+/// Runs the built-in `source` with the flags as its typed `OPTIONS`.
+fn fly(a: &Args, source: &str, name: &str, options: Map) -> Result<(), String> {
     let ctx = context(
         a.out.clone(),
         a.out.clone(),
@@ -134,7 +153,7 @@ fn fly(a: &Args, source: &str, name: &str, args: &[String]) -> Result<(), String
         a.wind.as_deref(),
         a.turbulence.as_deref(),
     )?;
-    let result = crate::script::run_source(source, name, ctx.clone(), args);
+    let result = crate::script::run_source_with(source, name, ctx.clone(), &[], Some(options));
     report_written(&ctx);
     result?;
     Ok(())

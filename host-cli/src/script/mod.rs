@@ -191,9 +191,26 @@ pub fn run(path: &Path, ctx: Arc<Context>, args: &[String]) -> Result<(), String
 
 /// Runs script text; `shown` names it in error messages.
 pub fn run_source(source: &str, shown: &str, ctx: Arc<Context>, args: &[String]) -> Result<(), String> {
-    // The batch identity covers what changes the jobs: the script, its arguments, and the
-    // wind and turbulence of `dasmat run --wind/--turbulence`.
+    run_source_with(source, shown, ctx, args, None)
+}
+
+/// Runs a script as [`run_source`] does, with `options` (a command's typed flags, for a
+/// built-in script) as the constant map `OPTIONS` when given.
+pub fn run_source_with(
+    source: &str,
+    shown: &str,
+    ctx: Arc<Context>,
+    args: &[String],
+    options: Option<rhai::Map>,
+) -> Result<(), String> {
+    // The batch identity covers what changes the jobs: the script, its arguments and options,
+    // and the wind and turbulence of `dasmat run --wind/--turbulence`.
     let mut identity = args.to_vec();
+    if let Some(o) = &options {
+        let mut keys: Vec<_> = o.iter().map(|(k, v)| format!("{k}={v:?}")).collect();
+        keys.sort();
+        identity.extend(keys);
+    }
     identity.push(format!("{:?} {:?}", ctx.default_wind, ctx.default_turbulence));
     if let Some(n) = &ctx.default_nav {
         identity.push(format!("{n:?}"));
@@ -205,6 +222,9 @@ pub fn run_source(source: &str, shown: &str, ctx: Arc<Context>, args: &[String])
     let mut scope = Scope::new();
     let argv: rhai::Array = args.iter().map(|a| Dynamic::from(a.clone())).collect();
     scope.push_constant("ARGS", argv);
+    if let Some(o) = options {
+        scope.push_constant("OPTIONS", o);
+    }
     engine.run_ast_with_scope(&mut scope, &ast).map_err(|e| {
         let mut msg = describe(shown, &e);
         if let EvalAltResult::ErrorFunctionNotFound(sig, _) = e.unwrap_inner() {
