@@ -3,7 +3,7 @@
 
 use dasmat_core::aero::{AeroCoefficients, AeroInput, Aerodynamics, CoefficientAxes, Coeffs6};
 use dasmat_core::aircraft::beaver::{beaver, inputs};
-use dasmat_core::atmosphere::{AtmosphereError, Isa1976};
+use dasmat_core::atmosphere::{Atmosphere, AtmosphereError, Isa1976};
 use dasmat_core::frames::{dcm_body_to_airpath, dcm_body_to_stability, EulerAngles};
 use dasmat_core::mass::{ConstantMass, MassError, MassProperties};
 use dasmat_core::math::Vec3;
@@ -475,4 +475,57 @@ fn gust_coefficients_see_the_turbulence_part_of_the_wind() {
         b.aero_coefficients.cz
     );
     assert!((b.aero_coefficients.cl + 0.3 * 0.1 * GEO.span / (2.0 * x[0])).abs() < 1e-12);
+}
+
+/// The loads alone (`loads_in_air`, for equations of motion of their own) are the full
+/// evaluation's, bit for bit, at level attitude: through the fast path for aerodynamics without
+/// α̇ and β̇ terms (the Beaver with its engine; the test glider without them), through the full
+/// evaluation for those with them; the attitude and position are not read; bad states are the
+/// same errors.
+#[test]
+fn loads_alone_are_the_full_evaluations_loads() {
+    let air = Isa1976::new().at(1828.8).unwrap();
+    let same = |a: Vec3<f64>, b: Vec3<f64>| {
+        a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits() && a.z.to_bits() == b.z.to_bits()
+    };
+    let b = beaver::<f64>();
+    let mut u = [0.0; 6];
+    (u[inputs::DELTA_E], u[inputs::DELTA_A], u[inputs::DELTA_R]) = (-0.05, 0.01, -0.02);
+    (u[inputs::N], u[inputs::PZ]) = (1800.0, 20.0);
+    for (v, alpha, beta, p, q, r) in [(45.0, 0.1, 0.0, 0.0, 0.0, 0.0), (55.0, -0.05, 0.08, 0.2, -0.1, 0.05)] {
+        let level = [v, alpha, beta, p, q, r, 0.0, 0.0, 0.0, 0.0, 0.0, 1828.8];
+        let e = b.evaluate_in_air(&level, &u, &WindInput::CALM, &air).unwrap();
+        let mut tilted = level;
+        (tilted[6], tilted[7], tilted[8], tilted[9]) = (2.0, 0.3, -0.4, 1e4);
+        let l = b.loads_in_air(&tilted, &u, &air).unwrap();
+        assert!(
+            same(l.aero_force, e.aero_force) && same(l.aero_moment, e.aero_moment),
+            "{l:?}"
+        );
+        assert!(same(l.propulsion_force, e.propulsion.force) && same(l.propulsion_moment, e.propulsion.moment));
+    }
+    for dot_terms in [false, true] {
+        let g = glider(TestAero {
+            axes: CoefficientAxes::Body,
+            reference: Vec3::new(0.3, 0.0, 0.1),
+            dot_terms,
+            folded: None,
+        });
+        let mut x = x_test();
+        (x[6], x[7], x[8]) = (0.0, 0.0, 0.0);
+        let e = g.evaluate_in_air(&x, &[0.02], &WindInput::CALM, &air).unwrap();
+        (x[6], x[7], x[8]) = (1.0, -0.2, 0.5);
+        let l = g.loads_in_air(&x, &[0.02], &air).unwrap();
+        assert!(
+            same(l.aero_force, e.aero_force) && same(l.aero_moment, e.aero_moment),
+            "α̇ terms {dot_terms}: {l:?} vs {:?}",
+            e.aero_force
+        );
+    }
+    let mut bad = [45.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1828.8];
+    bad[4] = f64::NAN;
+    assert_eq!(b.loads_in_air(&bad, &u, &air), Err(ModelError::NonFiniteState(4)));
+    bad[4] = 0.0;
+    bad[0] = 0.0;
+    assert_eq!(b.loads_in_air(&bad, &u, &air), Err(ModelError::AirspeedTooLow));
 }

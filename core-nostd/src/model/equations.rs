@@ -81,6 +81,39 @@ fn dimensional<S: Scalar>(
     (f, m + arm.cross(f))
 }
 
+/// The aerodynamic and propulsive loads of [`Aircraft::loads_in_air`]: body axes, about the
+/// centre of gravity, N and N·m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AirLoads<S> {
+    /// Aerodynamic force.
+    pub aero_force: Vec3<S>,
+    /// Aerodynamic moment.
+    pub aero_moment: Vec3<S>,
+    /// Propulsive force (thrust and the propulsion's own coefficients).
+    pub propulsion_force: Vec3<S>,
+    /// Propulsive moment.
+    pub propulsion_moment: Vec3<S>,
+}
+
+/// The loads of [`Aircraft::evaluate`] before its force equations: body axes, N and N·m.
+struct LoadParts<S> {
+    propulsion: PropulsionOutput<S>,
+    /// The aerodynamic force and moment of the base coefficients.
+    fa0: Vec3<S>,
+    ma0: Vec3<S>,
+    /// Per unit α̇ (rad/s).
+    fad: Vec3<S>,
+    mad: Vec3<S>,
+    /// Per unit β̇ (rad/s).
+    fbd: Vec3<S>,
+    mbd: Vec3<S>,
+    /// The gust terms' share of the base force and moment (zero when no gust acts).
+    gust_force: Vec3<S>,
+    gust_moment: Vec3<S>,
+    /// A table was looked up outside its breakpoints.
+    aero_outside: bool,
+}
+
 impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
 where
     S: Scalar,
@@ -138,6 +171,78 @@ where
         self.evaluate_with(x, u, wind, Some(air), true)
     }
 
+    /// The aerodynamic and propulsive loads alone (body axes, about the centre of gravity; N and
+    /// N·m) at the air-relative state `x` (V, α, β, the body rates relative to the air, the
+    /// height; the attitude and position are not read) in still air `air`: what equations of
+    /// motion of their own need from the aircraft (the rotating-Earth equations of
+    /// [`crate::earth::eom`]). The same numbers as [`Aircraft::evaluate_in_air`]'s
+    /// `aero_force`, `aero_moment` and `propulsion`, without the flat-Earth equations of motion;
+    /// aerodynamics with α̇ or β̇ terms take that full evaluation (level attitude), since their
+    /// loads depend on the flat equations' α̇ and β̇.
+    pub fn loads_in_air(&self, x: &[S; N], u: &[S; M], air: &AtmosphereState<S>) -> Result<AirLoads<S>, ModelError> {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::STATE_SIZE_OK;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(ModelError::NonFiniteState(i));
+        }
+        if let Some(i) = u.iter().position(|v| !v.is_finite()) {
+            return Err(ModelError::NonFiniteInput(i));
+        }
+        let v = x[V];
+        if !(v >= self.min_airspeed && v > S::ZERO) {
+            return Err(ModelError::AirspeedTooLow);
+        }
+        if x[BETA].cos() < S::c(1e-6) {
+            return Err(ModelError::SideslipSingular);
+        }
+        let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
+        let mass = self.mass.properties(u, x_eng).map_err(ModelError::Mass)?;
+        let mut engine_rates = [S::ZERO; N];
+        let p = self.load_parts(
+            x,
+            u,
+            &WindInput::CALM,
+            air,
+            &mass,
+            engine_rates.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []),
+            false,
+        );
+        let zero = |a: Vec3<S>| a.x == S::ZERO && a.y == S::ZERO && a.z == S::ZERO;
+        if !(zero(p.fad) && zero(p.mad) && zero(p.fbd) && zero(p.mbd)) {
+            let mut level = *x;
+            level[PSI] = S::ZERO;
+            level[THETA] = S::ZERO;
+            level[PHI] = S::ZERO;
+            let e = self.evaluate_with(&level, u, &WindInput::CALM, Some(air), false)?;
+            return Ok(AirLoads {
+                aero_force: e.aero_force,
+                aero_moment: e.aero_moment,
+                propulsion_force: e.propulsion.force,
+                propulsion_moment: e.propulsion.moment,
+            });
+        }
+        let loads = AirLoads {
+            aero_force: p.fa0,
+            aero_moment: p.ma0,
+            propulsion_force: p.propulsion.force,
+            propulsion_moment: p.propulsion.moment,
+        };
+        let all = [
+            loads.aero_force,
+            loads.aero_moment,
+            loads.propulsion_force,
+            loads.propulsion_moment,
+        ];
+        if all
+            .iter()
+            .all(|a| a.x.is_finite() && a.y.is_finite() && a.z.is_finite())
+        {
+            Ok(loads)
+        } else {
+            Err(ModelError::NonFiniteResult)
+        }
+    }
+
     /// [`Aircraft::evaluate`] in the air given (or the atmosphere model's), with the gust
     /// terms' share computed or (`gust_share` false) left zero.
     #[inline(always)]
@@ -186,98 +291,27 @@ where
         let qdyn = S::c(0.5) * atmosphere.density * v * v;
         let qs = qdyn * geo.area;
 
-        // Propulsion first: its thrust coefficient can drive slipstream aerodynamics.
         let mut xdot = [S::ZERO; N];
-        let prop_in = PropulsionInput {
-            atmosphere,
-            v,
-            alpha: x[ALPHA],
-            beta: x[BETA],
-            qdyn,
-            cg: mass.cg,
-            altitude: x[H],
-        };
-        let mut propulsion =
-            self.propulsion
-                .evaluate(&prop_in, u, x_eng, xdot.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []));
-        let (fp_c, mp_c) = dimensional(&propulsion.coefficients, qs, geo.span, geo.chord, &None, Vec3::ZERO);
-        propulsion.force += fp_c;
-        propulsion.moment += mp_c;
-
-        // Aerodynamics, with air-relative rates.
-        let w_air = omega - wind.rotary;
-        let half_b_v = geo.span / (S::c(2.0) * v);
-        let c_v = geo.chord / v;
-        let aero_in = AeroInput {
-            v,
-            alpha: x[ALPHA],
-            beta: x[BETA],
-            p_hat: w_air.x * half_b_v,
-            q_hat: w_air.y * c_v,
-            r_hat: w_air.z * half_b_v,
-            qdyn,
-            density: atmosphere.density,
-            mach: v / atmosphere.speed_of_sound,
-            altitude: x[H],
-            pressure: atmosphere.pressure,
-            temperature: atmosphere.temperature,
-            speed_of_sound: atmosphere.speed_of_sound,
-            thrust_coefficient: propulsion.thrust_coefficient,
-            u_gust: wind.gust.x / v,
-            alpha_gust: wind.gust.z / v,
-            beta_gust: wind.gust.y / v,
-            u_gust_asym: wind.rotary.z * half_b_v,
-            alpha_gust_asym: wind.rotary.x * half_b_v,
-        };
-        let AeroCoefficients {
-            base,
-            alpha_dot,
-            beta_dot,
-            outside_data: aero_outside,
-        } = self.aerodynamics.coefficients(&aero_in, u);
-        let to_body = match self.aerodynamics.axes() {
-            CoefficientAxes::Body => None,
-            CoefficientAxes::Stability => Some(dcm_body_to_stability(x[ALPHA]).transpose()),
-            CoefficientAxes::AirPath => Some(dcm_body_to_airpath(x[ALPHA], x[BETA]).transpose()),
-        };
-        let arm = datum_to_body_offset(self.aerodynamics.reference_point(), mass.cg);
-        let (fa0, ma0) = dimensional(&base, qs, geo.span, geo.chord, &to_body, arm);
-        // The gust terms' part (DASMAT's gust coefficients and forces): the base coefficients
-        // less those without the gust inputs, evaluated only while a gust acts.
-        let gusty = gust_share
-            && [
-                aero_in.u_gust,
-                aero_in.alpha_gust,
-                aero_in.beta_gust,
-                aero_in.u_gust_asym,
-                aero_in.alpha_gust_asym,
-            ]
-            .iter()
-            .any(|g| *g != S::ZERO);
-        let (gust_force, gust_moment) = if gusty {
-            let calm = AeroInput {
-                u_gust: S::ZERO,
-                alpha_gust: S::ZERO,
-                beta_gust: S::ZERO,
-                u_gust_asym: S::ZERO,
-                alpha_gust_asym: S::ZERO,
-                ..aero_in
-            };
-            let (f, m) = dimensional(
-                &self.aerodynamics.coefficients(&calm, u).base,
-                qs,
-                geo.span,
-                geo.chord,
-                &to_body,
-                arm,
-            );
-            (fa0 - f, ma0 - m)
-        } else {
-            (Vec3::ZERO, Vec3::ZERO)
-        };
-        // Per unit α̇ and β̇ (rad/s): the coefficients multiply α̇ c̄/V and β̇ b/(2V).
-        let (fad, mad) = dimensional(&alpha_dot, qs * c_v, geo.span, geo.chord, &to_body, arm);
-        let (fbd, mbd) = dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm);
+        let LoadParts {
+            propulsion,
+            fa0,
+            ma0,
+            fad,
+            mad,
+            fbd,
+            mbd,
+            gust_force,
+            gust_moment,
+            aero_outside,
+        } = self.load_parts(
+            x,
+            u,
+            wind,
+            &atmosphere,
+            &mass,
+            xdot.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []),
+            gust_share,
+        );
 
         let g = atmosphere.gravity;
         let gravity_force = Vec3::new(-euler.sth, euler.cth * euler.sphi, euler.cth * euler.cphi).scale(m * g);
@@ -392,5 +426,136 @@ where
             omega_dot,
             envelope,
         })
+    }
+
+    /// The aerodynamic and propulsive loads at the state `x` in the air `atmosphere`, before the
+    /// α̇ and β̇ terms are resolved: propulsion first (its thrust coefficient can drive
+    /// slipstream aerodynamics; the engines' state derivatives go to `engine_rates`), then the
+    /// aerodynamic coefficients made dimensional about the centre of gravity,
+    /// F = q̄ S C_F, M = q̄ S (b C_l, c̄ C_m, b C_n), with the rates made non-dimensional by the
+    /// air-relative rates p̂ = (p − p_w) b/(2V), q̂ = (q − q_w) c̄/V, r̂ = (r − r_w) b/(2V), and
+    /// per unit α̇ and β̇ (rad/s) the force and moment of the α̇ c̄/V and β̇ b/(2V) terms.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn load_parts(
+        &self,
+        x: &[S; N],
+        u: &[S; M],
+        wind: &WindInput<S>,
+        atmosphere: &AtmosphereState<S>,
+        mass: &MassProperties<S>,
+        engine_rates: &mut [S],
+        gust_share: bool,
+    ) -> LoadParts<S> {
+        let atmosphere = *atmosphere;
+        let v = x[V];
+        let geo = &self.geometry;
+        let omega = Vec3::new(x[P], x[Q], x[R]);
+        let qdyn = S::c(0.5) * atmosphere.density * v * v;
+        let qs = qdyn * geo.area;
+        let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
+
+        // Propulsion first: its thrust coefficient can drive slipstream aerodynamics.
+        let prop_in = PropulsionInput {
+            atmosphere,
+            v,
+            alpha: x[ALPHA],
+            beta: x[BETA],
+            qdyn,
+            cg: mass.cg,
+            altitude: x[H],
+        };
+        let mut propulsion = self.propulsion.evaluate(&prop_in, u, x_eng, engine_rates);
+        let (fp_c, mp_c) = dimensional(&propulsion.coefficients, qs, geo.span, geo.chord, &None, Vec3::ZERO);
+        propulsion.force += fp_c;
+        propulsion.moment += mp_c;
+
+        // Aerodynamics, with air-relative rates.
+        let w_air = omega - wind.rotary;
+        let half_b_v = geo.span / (S::c(2.0) * v);
+        let c_v = geo.chord / v;
+        let aero_in = AeroInput {
+            v,
+            alpha: x[ALPHA],
+            beta: x[BETA],
+            p_hat: w_air.x * half_b_v,
+            q_hat: w_air.y * c_v,
+            r_hat: w_air.z * half_b_v,
+            qdyn,
+            density: atmosphere.density,
+            mach: v / atmosphere.speed_of_sound,
+            altitude: x[H],
+            pressure: atmosphere.pressure,
+            temperature: atmosphere.temperature,
+            speed_of_sound: atmosphere.speed_of_sound,
+            thrust_coefficient: propulsion.thrust_coefficient,
+            u_gust: wind.gust.x / v,
+            alpha_gust: wind.gust.z / v,
+            beta_gust: wind.gust.y / v,
+            u_gust_asym: wind.rotary.z * half_b_v,
+            alpha_gust_asym: wind.rotary.x * half_b_v,
+        };
+        let AeroCoefficients {
+            base,
+            alpha_dot,
+            beta_dot,
+            outside_data: aero_outside,
+        } = self.aerodynamics.coefficients(&aero_in, u);
+        let to_body = match self.aerodynamics.axes() {
+            CoefficientAxes::Body => None,
+            CoefficientAxes::Stability => Some(dcm_body_to_stability(x[ALPHA]).transpose()),
+            CoefficientAxes::AirPath => Some(dcm_body_to_airpath(x[ALPHA], x[BETA]).transpose()),
+        };
+        let arm = datum_to_body_offset(self.aerodynamics.reference_point(), mass.cg);
+        let (fa0, ma0) = dimensional(&base, qs, geo.span, geo.chord, &to_body, arm);
+        // The gust terms' part (DASMAT's gust coefficients and forces): the base coefficients
+        // less those without the gust inputs, evaluated only while a gust acts.
+        let gusty = gust_share
+            && [
+                aero_in.u_gust,
+                aero_in.alpha_gust,
+                aero_in.beta_gust,
+                aero_in.u_gust_asym,
+                aero_in.alpha_gust_asym,
+            ]
+            .iter()
+            .any(|g| *g != S::ZERO);
+        let (gust_force, gust_moment) = if gusty {
+            let calm = AeroInput {
+                u_gust: S::ZERO,
+                alpha_gust: S::ZERO,
+                beta_gust: S::ZERO,
+                u_gust_asym: S::ZERO,
+                alpha_gust_asym: S::ZERO,
+                ..aero_in
+            };
+            let (f, m) = dimensional(
+                &self.aerodynamics.coefficients(&calm, u).base,
+                qs,
+                geo.span,
+                geo.chord,
+                &to_body,
+                arm,
+            );
+            (fa0 - f, ma0 - m)
+        } else {
+            (Vec3::ZERO, Vec3::ZERO)
+        };
+        // Per unit α̇ and β̇ (rad/s): the coefficients multiply α̇ c̄/V and β̇ b/(2V).
+        let (fad, mad) = dimensional(&alpha_dot, qs * c_v, geo.span, geo.chord, &to_body, arm);
+        let (fbd, mbd) = dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm);
+
+        LoadParts {
+            propulsion,
+            fa0,
+            ma0,
+            fad,
+            mad,
+            fbd,
+            mbd,
+            gust_force,
+            gust_moment,
+            aero_outside,
+        }
     }
 }

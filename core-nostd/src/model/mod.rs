@@ -13,7 +13,7 @@ mod equations;
 mod error;
 pub mod state;
 
-pub use equations::Evaluation;
+pub use equations::{AirLoads, Evaluation};
 pub use error::ModelError;
 
 use crate::aero::Aerodynamics;

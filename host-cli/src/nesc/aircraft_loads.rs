@@ -3,12 +3,13 @@
 //! at the air-relative state the rotating equations give, and the flat model's trim turned into
 //! a rotating-Earth state.
 //!
-//! The flat model is evaluated at V, α, β of the air velocity, the body rates relative to the
-//! air (the Earth's, in still air), the height, and level attitude in calm air, in the air the
-//! rotating equations found (their atmosphere model's, not the aircraft file's): its
-//! aerodynamic and propulsive forces and moments do not depend on the attitude (gravity, which
-//! does, is the rotating equations'). Aerodynamics that use α̇ or β̇ would see the flat model's
-//! values of them: the F-16's use neither.
+//! The flat model's loads alone (`Aircraft::loads_in_air`: no flat equations of motion) are
+//! taken at V, α, β of the air velocity, the body rates relative to the air (the Earth's, in
+//! still air) and the height, in the air the rotating equations found (their atmosphere
+//! model's, not the aircraft file's): its aerodynamic and propulsive forces and moments do not
+//! depend on the attitude (gravity, which does, is the rotating equations'). Aerodynamics that
+//! use α̇ or β̇ would see the flat model's values of them, at level attitude: the F-16's use
+//! neither.
 
 use crate::definition::data_aircraft::DataAircraft;
 use dasmat_core::earth::eom::{FlightCondition, InertialState, Loads, VehicleLoads};
@@ -37,15 +38,12 @@ impl VehicleLoads<f64> for FlatModelLoads<'_> {
         x[Q] = c.rates_wrt_earth.y;
         x[R] = c.rates_wrt_earth.z;
         x[H] = c.position.height;
-        match self
-            .aircraft
-            .evaluate_in_air(&x, &self.u, &WindInput::CALM, &c.atmosphere)
-        {
-            Ok(e) => Loads {
-                force: e.aero_force + e.propulsion.force,
-                moment: e.aero_moment + e.propulsion.moment,
-                aero_force: e.aero_force,
-                aero_moment: e.aero_moment,
+        match self.aircraft.loads_in_air(&x, &self.u, &c.atmosphere) {
+            Ok(l) => Loads {
+                force: l.aero_force + l.propulsion_force,
+                moment: l.aero_moment + l.propulsion_moment,
+                aero_force: l.aero_force,
+                aero_moment: l.aero_moment,
             },
             Err(_) => Loads::aerodynamic(Vec3::new(f64::NAN, f64::NAN, f64::NAN), Vec3::ZERO),
         }
