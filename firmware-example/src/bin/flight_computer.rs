@@ -22,13 +22,13 @@ unsafe fn DefaultHandler(irqn: i16) {
 /// The next received byte; sleeps until one comes. Interrupts are masked between the check and
 /// the WFI, so a byte arriving in between still wakes the core (WFI wakes on a pending
 /// interrupt even when it is masked) and is never left waiting for the next one.
-fn next_byte() -> u8 {
+fn next_byte(rx: &mut uart::RxConsumer) -> u8 {
     loop {
-        if let Some(b) = uart::RX.pop() {
+        if let Some(b) = rx.dequeue() {
             return b;
         }
         cortex_m::interrupt::free(|_| {
-            if uart::RX.is_empty() {
+            if !rx.ready() {
                 cortex_m::asm::wfi();
             }
         });
@@ -37,14 +37,16 @@ fn next_byte() -> u8 {
 
 #[entry]
 fn main() -> ! {
+    // cortex-m-rt hands this to `main` as a `&'static mut` (main runs once): the ring's storage.
+    static mut RX_QUEUE: uart::RxQueue = uart::RxQueue::new();
     stack::paint();
     let session = boot::session_id(boot::count_boot());
     let mut uart = uart::Uart::uart0();
-    uart.enable_rx_interrupt();
+    let mut rx = uart.enable_rx_interrupt(RX_QUEUE);
     let mut fc = FcSession::new(session, 0.02, Gains::default());
     let mut out = [0u8; MAX_WIRE];
     loop {
-        let byte = next_byte();
+        let byte = next_byte(&mut rx);
         let Some(Ok((h, m))) = fc.decoder.push(byte) else {
             continue;
         };

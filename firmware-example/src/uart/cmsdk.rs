@@ -6,7 +6,7 @@
 //! enable, bit 3 RX interrupt enable); INTSTATUS/INTCLEAR +0x0C (bit 0 TX, bit 1 RX); BAUDDIV
 //! +0x10 (≥ 16). UART0's receive interrupt is IRQ 0 of the NVIC.
 
-use super::RX;
+use super::{RxConsumer, RxQueue, RX};
 use core::ptr::{read_volatile, write_volatile};
 
 /// The receive interrupt's number (UART0 RX on the NVIC).
@@ -64,15 +64,18 @@ impl Uart {
         unsafe { write_volatile(reg(self.base, CTRL), 0b11) };
     }
 
-    /// Enables the receiver with its interrupt: received bytes go to [`RX`], to be taken with
-    /// [`super::RxRing::pop`]. The handler is [`on_rx_interrupt`], to be called for [`IRQ`].
-    pub fn enable_rx_interrupt(&mut self) {
+    /// Enables the receiver with its interrupt: received bytes go through `queue` (attached to
+    /// [`RX`]) to the consumer end returned. The handler is [`on_rx_interrupt`], to be called for
+    /// [`IRQ`].
+    pub fn enable_rx_interrupt(&mut self, queue: &'static mut RxQueue) -> RxConsumer {
+        let rx = RX.attach(queue);
         // SAFETY: CTRL bits 0, 1 and 3 (TX, RX, RX interrupt); ISER0 bit 0 unmasks IRQ 0, whose
         // handler only touches the UART's receive side and the ring's producer end.
         unsafe {
             write_volatile(reg(self.base, CTRL), 0b1011);
             write_volatile(NVIC_ISER0 as *mut u32, 1);
         }
+        rx
     }
 
     /// A received byte, if one is waiting (STATE bit 1: RX buffer full).

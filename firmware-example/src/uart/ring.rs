@@ -1,24 +1,29 @@
-//! The receive ring between the UART interrupt and the main loop.
+//! The receive ring between the UART interrupt and the main loop: a `heapless::spsc::Queue`
+//! split into its producer end (held here, for the interrupt) and its consumer end (handed to
+//! the main loop), with a count of the bytes lost to a full ring. No `unsafe`: the queue is the
+//! entry function's `static mut`, which cortex-m-rt hands over as a `&'static mut` (once), and
+//! the producer end crosses to the interrupt in a critical-section mutex.
 
-use core::cell::UnsafeCell;
-use core::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
+use core::cell::RefCell;
+use core::sync::atomic::{AtomicU32, Ordering};
+use cortex_m::interrupt::Mutex;
+use heapless::spsc::{Consumer, Producer, Queue};
 
-/// Capacity of the receive ring (a power of two): four full link frames.
-const RING: usize = 1024;
+/// Capacity of the receive ring in bytes: four full link frames.
+pub const RING: usize = 1024;
 
-/// A single-producer (the interrupt), single-consumer (the main loop) byte ring.
+/// The queue behind the ring (`heapless` keeps one slot free: N = capacity + 1).
+pub type RxQueue = Queue<u8, { RING + 1 }>;
+
+/// The main loop's end of the ring.
+pub type RxConsumer = Consumer<'static, u8>;
+
+/// The interrupt's end of the ring, installed by [`RxRing::attach`], and the overflow count.
 pub struct RxRing {
-    buf: UnsafeCell<[u8; RING]>,
-    head: AtomicUsize,
-    tail: AtomicUsize,
-    /// Bytes lost because the ring was full.
+    producer: Mutex<RefCell<Option<Producer<'static, u8>>>>,
+    /// Bytes lost because the ring was full (or not attached yet).
     pub overflows: AtomicU32,
 }
-
-// SAFETY: `push` writes only the slot at `head` and is called only from the one interrupt;
-// `pop` reads only the slot at `tail` and is called only from the main loop; the atomics order
-// each slot's write before its read.
-unsafe impl Sync for RxRing {}
 
 impl Default for RxRing {
     fn default() -> Self {
@@ -27,43 +32,35 @@ impl Default for RxRing {
 }
 
 impl RxRing {
-    /// An empty ring.
+    /// A ring with no queue attached: every byte pushed is counted lost.
     pub const fn new() -> Self {
         Self {
-            buf: UnsafeCell::new([0; RING]),
-            head: AtomicUsize::new(0),
-            tail: AtomicUsize::new(0),
+            producer: Mutex::new(RefCell::new(None)),
             overflows: AtomicU32::new(0),
         }
     }
 
+    /// Splits `queue`: keeps its producer end for [`RxRing::push`] and returns the consumer end
+    /// for the main loop. Attaching again replaces the producer (the old consumer then sees no
+    /// more bytes).
+    pub fn attach(&self, queue: &'static mut RxQueue) -> RxConsumer {
+        let (producer, consumer) = queue.split();
+        cortex_m::interrupt::free(|cs| {
+            if let Ok(mut slot) = self.producer.borrow(cs).try_borrow_mut() {
+                *slot = Some(producer);
+            }
+        });
+        consumer
+    }
+
     /// Adds a byte (the interrupt only); counts it lost when the ring is full.
     pub fn push(&self, b: u8) {
-        let head = self.head.load(Ordering::Relaxed);
-        if head.wrapping_sub(self.tail.load(Ordering::Acquire)) >= RING {
+        let stored = cortex_m::interrupt::free(|cs| match self.producer.borrow(cs).try_borrow_mut() {
+            Ok(mut slot) => slot.as_mut().is_some_and(|p| p.enqueue(b).is_ok()),
+            Err(_) => false,
+        });
+        if !stored {
             self.overflows.fetch_add(1, Ordering::Relaxed);
-            return;
         }
-        // SAFETY: only the producer writes, and only this slot, which the consumer has freed.
-        unsafe { (*self.buf.get())[head % RING] = b };
-        self.head.store(head.wrapping_add(1), Ordering::Release);
-    }
-
-    /// The oldest received byte, if any.
-    pub fn pop(&self) -> Option<u8> {
-        let tail = self.tail.load(Ordering::Relaxed);
-        if tail == self.head.load(Ordering::Acquire) {
-            return None;
-        }
-        // SAFETY: the producer published this slot (Release/Acquire on `head`) and will not
-        // touch it again until `tail` moves past it.
-        let b = unsafe { (*self.buf.get())[tail % RING] };
-        self.tail.store(tail.wrapping_add(1), Ordering::Release);
-        Some(b)
-    }
-
-    /// Whether nothing is waiting.
-    pub fn is_empty(&self) -> bool {
-        self.tail.load(Ordering::Relaxed) == self.head.load(Ordering::Acquire)
     }
 }

@@ -6,7 +6,7 @@
 //! Bytes arriving before UE and RE are set are dropped. USART1 is interrupt 37 of the NVIC;
 //! its clock is bit 4 of RCC_APB2ENR (0x4002_3844).
 
-use super::RX;
+use super::{RxConsumer, RxQueue, RX};
 use core::ptr::{read_volatile, write_volatile};
 
 /// The receive interrupt's number (USART1 on the NVIC).
@@ -68,15 +68,18 @@ impl Uart {
         unsafe { write_volatile(reg(CR1), UE_TE | RE) };
     }
 
-    /// Enables the receiver with its interrupt: received bytes go to [`RX`]. The handler is
-    /// [`on_rx_interrupt`], to be called for [`IRQ`].
-    pub fn enable_rx_interrupt(&mut self) {
+    /// Enables the receiver with its interrupt: received bytes go through `queue` (attached to
+    /// [`RX`]) to the consumer end returned. The handler is [`on_rx_interrupt`], to be called for
+    /// [`IRQ`].
+    pub fn enable_rx_interrupt(&mut self, queue: &'static mut RxQueue) -> RxConsumer {
+        let rx = RX.attach(queue);
         // SAFETY: CR1's enable bits; ISER1 bit 5 unmasks IRQ 37, whose handler only touches
         // the USART's receive side and the ring's producer end.
         unsafe {
             write_volatile(reg(CR1), UE_TE | RE | RXNEIE);
             write_volatile(NVIC_ISER1 as *mut u32, 1 << (IRQ as u32 - 32));
         }
+        rx
     }
 
     /// A received byte, if one is waiting.
