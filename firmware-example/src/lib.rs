@@ -6,6 +6,7 @@
 pub mod aircraft;
 pub mod board;
 pub mod boot;
+pub mod dense_check;
 pub mod stack;
 pub mod step;
 pub mod uart;

@@ -160,8 +160,7 @@ pub fn parse(raw: &[u8]) -> Result<(Header, Message), FrameError> {
 /// panics, and counts every kind of error.
 #[derive(Clone, Debug)]
 pub struct Decoder {
-    buf: [u8; MAX_WIRE],
-    len: usize,
+    buf: heapless::Vec<u8, MAX_WIRE>,
     overflow: bool,
     bad_since_good: bool,
     /// The counters.
@@ -171,8 +170,7 @@ pub struct Decoder {
 impl Default for Decoder {
     fn default() -> Self {
         Self {
-            buf: [0; MAX_WIRE],
-            len: 0,
+            buf: heapless::Vec::new(),
             overflow: false,
             bad_since_good: false,
             counters: Counters::default(),
@@ -189,31 +187,27 @@ impl Decoder {
     /// Takes one byte; at a frame's end returns the frame or the error (already counted).
     pub fn push(&mut self, byte: u8) -> Option<Result<(Header, Message), FrameError>> {
         if byte != 0 {
-            match self.buf.get_mut(self.len) {
-                Some(slot) => {
-                    *slot = byte;
-                    self.len += 1;
-                }
-                None => self.overflow = true,
+            if self.buf.push(byte).is_err() {
+                self.overflow = true;
             }
             return None;
         }
         // A delimiter: the end of a frame (or an empty one between delimiters).
-        let (len, overflow) = (self.len, self.overflow);
-        self.len = 0;
+        let overflow = self.overflow;
         self.overflow = false;
-        if len == 0 && !overflow {
+        if self.buf.is_empty() && !overflow {
             return None;
         }
         let result = if overflow {
             Err(FrameError::Oversize)
         } else {
             let mut raw = [0u8; MAX_WIRE];
-            match cobs::decode(self.buf.get(..len).unwrap_or(&[]), &mut raw) {
+            match cobs::decode(&self.buf, &mut raw) {
                 Ok(n) => parse(raw.get(..n).unwrap_or(&[])),
                 Err(_) => Err(FrameError::Cobs),
             }
         };
+        self.buf.clear();
         let c = &mut self.counters;
         match &result {
             Ok(_) => {
@@ -241,9 +235,9 @@ impl Decoder {
     /// without its delimiter is counted as a COBS error and dropped, so that the next unit
     /// starts clean. Returns whether there was one.
     pub fn end_unit(&mut self) -> bool {
-        let cut = self.len > 0 || self.overflow;
+        let cut = !self.buf.is_empty() || self.overflow;
         if cut {
-            self.len = 0;
+            self.buf.clear();
             self.overflow = false;
             self.bad_since_good = true;
             self.counters.cobs_errors = self.counters.cobs_errors.wrapping_add(1);
@@ -254,7 +248,7 @@ impl Decoder {
     /// Counts a unit of the transport dropped whole because it is longer than any the link sends
     /// (an oversized datagram), and starts clean.
     pub fn count_oversize_unit(&mut self) {
-        self.len = 0;
+        self.buf.clear();
         self.overflow = false;
         self.bad_since_good = true;
         self.counters.oversize = self.counters.oversize.wrapping_add(1);
