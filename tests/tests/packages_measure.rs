@@ -42,14 +42,22 @@ fn micros(n: u32, mut f: impl FnMut()) -> f64 {
         / n as f64
 }
 
-/// The backward error of an eigenvalue λ of A: σ_min(A − λI) / ‖A‖₂ (0 for an exact one;
-/// about ε for a backward-stable algorithm).
+/// The backward error of an eigenvalue λ = a + ib of A: σ_min(A − λI) / ‖A‖₂ (0 for an exact
+/// one; a small multiple of ε for a backward-stable algorithm), the complex matrix taken as its
+/// real 2N×2N form [[A − aI, bI], [−bI, A − aI]], whose singular values are its own, twice.
+/// nalgebra's SVD sets singular values below about ε‖A‖ to 0, so 0 here means "below ε".
 fn backward_error(a: &[[f64; NX]; NX], l: C64) -> f64 {
-    let m = DMatrix::<C64>::from_fn(NX, NX, |i, j| {
-        C64::new(a[i][j], 0.0) - if i == j { l } else { C64::new(0.0, 0.0) }
+    let m = DMatrix::<f64>::from_fn(2 * NX, 2 * NX, |r, c| {
+        let (i, j) = (r % NX, c % NX);
+        let diag = if i == j { 1.0 } else { 0.0 };
+        match (r < NX, c < NX) {
+            (true, true) | (false, false) => a[i][j] - l.re * diag,
+            (true, false) => l.im * diag,
+            (false, true) => -l.im * diag,
+        }
     });
     let norm = DMatrix::<f64>::from_fn(NX, NX, |i, j| a[i][j]).singular_values().max();
-    m.singular_values().min() / norm
+    m.singular_values().iter().fold(f64::INFINITY, |s, v| s.min(*v)) / norm
 }
 
 /// The two spectra matched greedily: the largest |λ_core − λ_nalgebra| / max(|λ|, 1e-3).
@@ -104,7 +112,12 @@ fn nalgebra_against_the_core_dense_math() {
         "  largest relative gap between the spectra {:.2e}",
         spectrum_gap(&core, &na)
     );
-    println!("  backward error max sigma_min(A - lI)/|A|: core {core_bw:.2e}, nalgebra {na_bw:.2e}");
+    println!("  backward error max sigma_min(A - lI)/|A|: core {core_bw:.2e}, nalgebra {na_bw:.2e} (0: below eps)");
+    let l0 = C64::new(core[0].re, core[0].im);
+    println!(
+        "  control: the same measure at l1 (1 + 1e-9): {:.2e}",
+        backward_error(&a, l0 * (1.0 + 1e-9))
+    );
     println!("  |sum l - trace A|: core {core_tr:.2e}, nalgebra {na_tr:.2e}");
     println!("  time per call: core {t_core:.2} us, nalgebra {t_na:.2} us");
 
@@ -178,13 +191,23 @@ fn nalgebra_against_the_core_dense_math() {
     println!("  time per call: core {t_core:.3} us, nalgebra {t_na:.3} us");
 }
 
-/// A `key VALUE` pair from a whitespace-separated line.
-fn field(words: &[&str], key: &str) -> f64 {
+/// The value after `key` in a whitespace-separated line.
+fn word<'a>(words: &[&'a str], key: &str) -> &'a str {
     let k = words
         .iter()
         .position(|w| *w == key)
         .unwrap_or_else(|| panic!("no {key} in {words:?}"));
-    words[k + 1].parse().unwrap()
+    words[k + 1]
+}
+
+/// A number after `key`.
+fn field(words: &[&str], key: &str) -> f64 {
+    word(words, key).parse().unwrap()
+}
+
+/// An f64 after `key`, printed as its bit pattern in hex.
+fn bits(words: &[&str], key: &str) -> f64 {
+    f64::from_bits(u64::from_str_radix(word(words, key), 16).unwrap())
 }
 
 #[test]
@@ -204,9 +227,9 @@ fn micromath_against_libm_on_the_board() {
             "| {} | {} | {:.1e} | {:.1e} | {:.1e} |",
             w[1],
             w[2],
-            field(&w, "libm_rel"),
-            field(&w, "micromath_rel"),
-            field(&w, "micromath_abs")
+            bits(&w, "libm_rel"),
+            bits(&w, "micromath_rel"),
+            bits(&w, "micromath_abs")
         );
     }
     println!("| function | libm instructions/call | micromath instructions/call |");

@@ -3,7 +3,9 @@
 //! largest error of each f32 library against libm's f64 result, and the cost of one call in
 //! SysTick ticks (under QEMU's `-icount shift=0` a tick at 25 MHz is 40 guest instructions).
 //!
-//! Lines: `math FUNC RANGE points N libm_rel E libm_abs E micromath_rel E micromath_abs E` and
+//! Lines: `math FUNC RANGE points N libm_rel E libm_abs E micromath_rel E micromath_abs E` (each
+//! E an f64's bit pattern in hex: core's float formatting has panic paths, and every program of
+//! the firmware links under `prove-no-panic`) and
 //! `cost FUNC calls K ticks_libm T ticks_micromath T ticks_empty T clock_hz F`. The relative
 //! error is |y − y₆₄| / max(|y₆₄|, 1e-3) (the floor keeps zero crossings of atan2, sin, cos, tan
 //! from dividing by nothing).
@@ -222,8 +224,13 @@ fn main() -> ! {
         let (mr, ma) = errors(case, case.micromath);
         let _ = writeln!(
             out,
-            "math {} {} points {POINTS} libm_rel {lr:e} libm_abs {la:e} micromath_rel {mr:e} micromath_abs {ma:e}",
-            case.name, case.range
+            "math {} {} points {POINTS} libm_rel {:016x} libm_abs {:016x} micromath_rel {:016x} micromath_abs {:016x}",
+            case.name,
+            case.range,
+            lr.to_bits(),
+            la.to_bits(),
+            mr.to_bits(),
+            ma.to_bits()
         );
     }
     // The cost: the wrappers themselves (the closures above only forward to them).
