@@ -76,7 +76,7 @@ impl<S: Scalar> Block<S> for RateLimit<S> {
 }
 
 /// A pure delay of `n` samples (n < CAP): a queue that holds the last n inputs.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Delay<S, const CAP: usize> {
     buf: Deque<S, CAP>,
     n: usize,
@@ -94,6 +94,13 @@ impl<S: Scalar, const CAP: usize> Delay<S, CAP> {
         };
         d.reset(S::ZERO);
         Ok(d)
+    }
+}
+
+impl<S: Scalar, const CAP: usize> PartialEq for Delay<S, CAP> {
+    /// The same delay holding the same inputs.
+    fn eq(&self, other: &Self) -> bool {
+        self.n == other.n && self.buf.iter().eq(other.buf.iter())
     }
 }
 

@@ -84,15 +84,16 @@ pub struct Mode<const N: usize> {
 }
 
 /// The modes of a system matrix.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Modes<const N: usize> {
-    modes: heapless::Vec<Mode<N>, N>,
+    modes: [Option<Mode<N>>; N],
+    count: usize,
 }
 
 impl<const N: usize> Modes<N> {
     /// The modes, complex pairs once each.
     pub fn iter(&self) -> impl Iterator<Item = &Mode<N>> {
-        self.modes.iter()
+        self.modes.iter().take(self.count).flatten()
     }
     /// The first mode of a kind.
     pub fn find(&self, kind: ModeKind) -> Option<&Mode<N>> {
@@ -100,11 +101,11 @@ impl<const N: usize> Modes<N> {
     }
     /// Number of modes.
     pub fn len(&self) -> usize {
-        self.modes.len()
+        self.count
     }
     /// True when there are none.
     pub fn is_empty(&self) -> bool {
-        self.modes.is_empty()
+        self.count == 0
     }
 }
 
@@ -235,7 +236,8 @@ pub fn analyse<const N: usize>(a: &[[f64; N]; N]) -> Result<Modes<N>, EigenError
     let n_long = long_keep.iter().filter(|k| **k).count();
     let n_lat = lat_keep.iter().filter(|k| **k).count();
 
-    let mut modes: heapless::Vec<Mode<N>, N> = heapless::Vec::new();
+    let mut modes: [Option<Mode<N>>; N] = [None; N];
+    let mut count = 0;
     let mut taken_long = [false; N];
     let mut taken_lat = [false; N];
     let ln2 = core::f64::consts::LN_2;
@@ -290,33 +292,39 @@ pub fn analyse<const N: usize>(a: &[[f64; N]; N]) -> Result<Modes<N>, EigenError
         };
         let wn = l.abs();
         let neutral = kind == ModeKind::Neutral;
-        // At most N eigenvalues, so there is always room.
-        let _ = modes.push(Mode {
-            kind,
-            eigenvalue: l,
-            oscillatory,
-            natural_frequency: wn,
-            damping: if neutral {
-                0.0
-            } else if oscillatory && wn > 0.0 {
-                -l.re / wn
-            } else if l.re < 0.0 {
-                1.0
-            } else {
-                -1.0
-            },
-            period: oscillatory.then(|| 2.0 * core::f64::consts::PI / l.im),
-            time_constant: (!oscillatory && !neutral).then(|| -1.0 / l.re),
-            time_to_half: (l.re < 0.0 && !neutral).then(|| ln2 / -l.re),
-            time_to_double: (l.re > 0.0 && !neutral).then(|| ln2 / l.re),
-            eigenvector: v,
-        });
+        if let Some(slot) = modes.get_mut(count) {
+            *slot = Some(Mode {
+                kind,
+                eigenvalue: l,
+                oscillatory,
+                natural_frequency: wn,
+                damping: if neutral {
+                    0.0
+                } else if oscillatory && wn > 0.0 {
+                    -l.re / wn
+                } else if l.re < 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                },
+                period: oscillatory.then(|| 2.0 * core::f64::consts::PI / l.im),
+                time_constant: (!oscillatory && !neutral).then(|| -1.0 / l.re),
+                time_to_half: (l.re < 0.0 && !neutral).then(|| ln2 / -l.re),
+                time_to_double: (l.re > 0.0 && !neutral).then(|| ln2 / l.re),
+                eigenvector: v,
+            });
+            count += 1;
+        }
     }
     // Fastest first, neutral modes last.
-    modes.sort_unstable_by(|x, y| {
-        ((y.kind != ModeKind::Neutral), y.natural_frequency)
-            .partial_cmp(&((x.kind != ModeKind::Neutral), x.natural_frequency))
-            .unwrap_or(core::cmp::Ordering::Equal)
-    });
-    Ok(Modes { modes })
+    modes
+        .get_mut(..count)
+        .unwrap_or(&mut [])
+        .sort_unstable_by(|x, y| match (x, y) {
+            (Some(x), Some(y)) => ((y.kind != ModeKind::Neutral), y.natural_frequency)
+                .partial_cmp(&((x.kind != ModeKind::Neutral), x.natural_frequency))
+                .unwrap_or(core::cmp::Ordering::Equal),
+            _ => core::cmp::Ordering::Equal,
+        });
+    Ok(Modes { modes, count })
 }

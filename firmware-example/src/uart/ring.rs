@@ -16,11 +16,11 @@ pub const RING: usize = 1024;
 pub type RxQueue = Queue<u8, { RING + 1 }>;
 
 /// The main loop's end of the ring.
-pub type RxConsumer = Consumer<'static, u8>;
+pub type RxConsumer = Consumer<'static, u8, { RING + 1 }>;
 
 /// The interrupt's end of the ring, installed by [`RxRing::attach`], and the overflow count.
 pub struct RxRing {
-    producer: Mutex<RefCell<Option<Producer<'static, u8>>>>,
+    producer: Mutex<RefCell<Option<Producer<'static, u8, { RING + 1 }>>>>,
     /// Bytes lost because the ring was full (or not attached yet).
     pub overflows: AtomicU32,
 }
