@@ -3,7 +3,6 @@
 use super::{checked_limits, finite, Block, BlockError};
 use crate::aero::Table1;
 use crate::Scalar;
-use heapless::Deque;
 
 /// y = k u.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,11 +74,12 @@ impl<S: Scalar> Block<S> for RateLimit<S> {
     }
 }
 
-/// A pure delay of `n` samples (n < CAP): a queue that holds the last n inputs.
-#[derive(Clone, Debug)]
+/// A pure delay of `n` samples (n < CAP).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Delay<S, const CAP: usize> {
-    buf: Deque<S, CAP>,
+    buf: [S; CAP],
     n: usize,
+    head: usize,
 }
 
 impl<S: Scalar, const CAP: usize> Delay<S, CAP> {
@@ -88,36 +88,29 @@ impl<S: Scalar, const CAP: usize> Delay<S, CAP> {
         if samples >= CAP {
             return Err(BlockError::TooLong);
         }
-        let mut d = Self {
-            buf: Deque::new(),
+        Ok(Self {
+            buf: [S::ZERO; CAP],
             n: samples,
-        };
-        d.reset(S::ZERO);
-        Ok(d)
-    }
-}
-
-impl<S: Scalar, const CAP: usize> PartialEq for Delay<S, CAP> {
-    /// The same delay holding the same inputs.
-    fn eq(&self, other: &Self) -> bool {
-        self.n == other.n && self.buf.iter().eq(other.buf.iter())
+            head: 0,
+        })
     }
 }
 
 impl<S: Scalar, const CAP: usize> Block<S> for Delay<S, CAP> {
     fn step(&mut self, u: S) -> S {
-        if self.n == 0 {
+        if self.n == 0 || CAP == 0 {
             return u;
         }
-        // The queue holds n < CAP inputs: there is room for this one, and the oldest leaves.
-        let _ = self.buf.push_back(u);
-        self.buf.pop_front().unwrap_or(u)
+        // n < CAP (`new`): the bound, stated so that `len` cannot wrap to zero.
+        let len = self.n.min(CAP.saturating_sub(1)) + 1;
+        self.buf[self.head % CAP] = u;
+        let out = self.buf[(self.head + 1) % len % CAP];
+        self.head = (self.head + 1) % len;
+        out
     }
     fn reset(&mut self, u: S) {
-        self.buf.clear();
-        for _ in 0..self.n {
-            let _ = self.buf.push_back(u);
-        }
+        self.buf = [u; CAP];
+        self.head = 0;
     }
 }
 

@@ -1,9 +1,8 @@
 use super::{InputSignal, PiecewiseLinear, Signal, SignalError};
 use crate::Scalar;
-use heapless::Vec;
 
 /// One term of a [`Sum`]: a basic signal or a table of capacity `CAP`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Term<S, const CAP: usize> {
     /// A basic signal.
     Basic(Signal<S>),
@@ -21,14 +20,18 @@ impl<S: Scalar, const CAP: usize> InputSignal<S> for Term<S, CAP> {
 }
 
 /// The sum of up to `K` terms, e.g. a trim value plus a doublet plus a 3211.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sum<S, const K: usize, const CAP: usize> {
-    terms: Vec<Term<S, CAP>, K>,
+    terms: [Option<Term<S, CAP>>; K],
+    len: usize,
 }
 
 impl<S: Scalar, const K: usize, const CAP: usize> Default for Sum<S, K, CAP> {
     fn default() -> Self {
-        Self { terms: Vec::new() }
+        Self {
+            terms: [None; K],
+            len: 0,
+        }
     }
 }
 
@@ -44,20 +47,26 @@ impl<S: Scalar, const K: usize, const CAP: usize> Sum<S, K, CAP> {
     }
     /// Adds a term.
     pub fn push_term(&mut self, term: Term<S, CAP>) -> Result<(), SignalError> {
-        self.terms.push(term).map_err(|_| SignalError::Full)
+        let slot = self.terms.get_mut(self.len).ok_or(SignalError::Full)?;
+        *slot = Some(term);
+        self.len += 1;
+        Ok(())
     }
     /// Number of terms.
     pub fn len(&self) -> usize {
-        self.terms.len()
+        self.len
     }
     /// True when there are no terms.
     pub fn is_empty(&self) -> bool {
-        self.terms.is_empty()
+        self.len == 0
     }
 }
 
 impl<S: Scalar, const K: usize, const CAP: usize> InputSignal<S> for Sum<S, K, CAP> {
     fn value(&self, t: S) -> S {
-        self.terms.iter().fold(S::ZERO, |acc, term| acc + term.value(t))
+        self.terms
+            .iter()
+            .flatten()
+            .fold(S::ZERO, |acc, term| acc + term.value(t))
     }
 }

@@ -1,18 +1,23 @@
 use super::{InputSignal, SignalError};
 use crate::Scalar;
-use heapless::Vec;
 
 /// A piecewise-linear signal through up to `CAP` points (tᵢ, uᵢ), tᵢ strictly increasing.
 /// Before the first point it holds u₀, after the last it holds the last value; an empty table
 /// gives 0.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PiecewiseLinear<S, const CAP: usize> {
-    points: Vec<(S, S), CAP>,
+    t: [S; CAP],
+    u: [S; CAP],
+    len: usize,
 }
 
 impl<S: Scalar, const CAP: usize> Default for PiecewiseLinear<S, CAP> {
     fn default() -> Self {
-        Self { points: Vec::new() }
+        Self {
+            t: [S::ZERO; CAP],
+            u: [S::ZERO; CAP],
+            len: 0,
+        }
     }
 }
 
@@ -34,20 +39,26 @@ impl<S: Scalar, const CAP: usize> PiecewiseLinear<S, CAP> {
         if !(t.is_finite() && u.is_finite()) {
             return Err(SignalError::NotFinite);
         }
-        if let Some(&(last, _)) = self.points.last() {
+        if let Some(&last) = self.len.checked_sub(1).and_then(|k| self.t.get(k)) {
             if !(t > last) {
-                return Err(SignalError::NotIncreasing(self.points.len()));
+                return Err(SignalError::NotIncreasing(self.len));
             }
         }
-        self.points.push((t, u)).map_err(|_| SignalError::Full)
+        let (Some(ts), Some(us)) = (self.t.get_mut(self.len), self.u.get_mut(self.len)) else {
+            return Err(SignalError::Full);
+        };
+        *ts = t;
+        *us = u;
+        self.len += 1;
+        Ok(())
     }
     /// Number of points.
     pub fn len(&self) -> usize {
-        self.points.len()
+        self.len
     }
     /// True when there are no points.
     pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
+        self.len == 0
     }
     /// The capacity.
     pub const fn capacity(&self) -> usize {
@@ -57,11 +68,10 @@ impl<S: Scalar, const CAP: usize> PiecewiseLinear<S, CAP> {
 
 impl<S: Scalar, const CAP: usize> InputSignal<S> for PiecewiseLinear<S, CAP> {
     fn value(&self, tq: S) -> S {
-        let p = self.points.as_slice();
-        let n = p.len();
+        let n = self.len.min(CAP);
         // Indices below are all < n; `get` keeps them free of bounds-check panics.
-        let t = |k: usize| p.get(k).map(|q| q.0).unwrap_or_default();
-        let u = |k: usize| p.get(k).map(|q| q.1).unwrap_or_default();
+        let t = |k: usize| self.t.get(k).copied().unwrap_or_default();
+        let u = |k: usize| self.u.get(k).copied().unwrap_or_default();
         match n {
             0 => return S::ZERO,
             _ if !(tq > t(0)) => return u(0),
