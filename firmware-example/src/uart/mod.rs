@@ -1,7 +1,7 @@
 //! The board's serial port: the same API on both boards (`Uart::uart0`, `write_all`,
 //! `enable_rx_interrupt`, which returns the main loop's end of the receive ring [`RX`], the
-//! interrupt handler `on_rx_interrupt` for interrupt [`IRQ`]). The CMSDK APB UART of the MPS2 AN386 by default; the STM32F405's USART1
-//! with the feature `board-netduinoplus2`.
+//! interrupt handler `on_rx_interrupt` for interrupt [`IRQ`]). The CMSDK APB UART of the MPS2
+//! AN386 by default; the STM32F405's USART1 with the feature `board-netduinoplus2`.
 
 mod ring;
 pub use ring::{RxConsumer, RxQueue, RxRing, RING};
