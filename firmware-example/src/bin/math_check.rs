@@ -79,6 +79,9 @@ fn empty(x: f32, _y: f32) -> f32 {
     x
 }
 
+/// A function of one or two f32 arguments (the second ignored by those of one).
+type F2 = fn(f32, f32) -> f32;
+
 /// The ISA troposphere's pressure exponent g₀/(R·L) (the atmosphere's powf).
 const ISA_EXPONENT: f32 = 5.255_88;
 /// π in f64.
@@ -91,12 +94,12 @@ struct Case {
     range: &'static str,
     point: fn(f64) -> (f64, f64),
     reference: fn(f64, f64) -> f64,
-    libm: fn(f32, f32) -> f32,
-    micromath: fn(f32, f32) -> f32,
+    libm: F2,
+    micromath: F2,
 }
 
 /// Largest (relative, absolute) error of `f` against `reference` over the sweep of `case`.
-fn errors(case: &Case, f: fn(f32, f32) -> f32) -> (f64, f64) {
+fn errors(case: &Case, f: F2) -> (f64, f64) {
     let (mut rel, mut abs) = (0.0f64, 0.0f64);
     for k in 0..POINTS {
         let (a, b) = (case.point)(k as f64 / (POINTS - 1) as f64);
@@ -112,7 +115,7 @@ fn errors(case: &Case, f: fn(f32, f32) -> f32) -> (f64, f64) {
 }
 
 /// SysTick ticks of `CALLS` calls of `f` on the first `CALLS` points of the sweep.
-fn cost(case: &Case, f: fn(f32, f32) -> f32, syst: bool) -> u32 {
+fn cost(case: &Case, f: F2, syst: bool) -> u32 {
     let mut args = [(0.0f32, 0.0f32); CALLS];
     for (k, a) in args.iter_mut().enumerate() {
         let (x, y) = (case.point)(k as f64 / (CALLS - 1) as f64);
@@ -234,7 +237,7 @@ fn main() -> ! {
         );
     }
     // The cost: the wrappers themselves (the closures above only forward to them).
-    let timed: [(&str, fn(f32, f32) -> f32, fn(f32, f32) -> f32); 6] = [
+    let timed: [(&str, F2, F2); 6] = [
         ("sqrt", |a, _| libm_sqrt(a), |a, _| mm_sqrt(a)),
         ("atan2", libm_atan2, mm_atan2),
         ("sin", |a, _| libm_sin(a), |a, _| mm_sin(a)),
