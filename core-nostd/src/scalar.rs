@@ -119,7 +119,7 @@ pub trait Scalar:
 }
 
 macro_rules! impl_scalar {
-    ($t:ty, $m:ident, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $asin:ident, $acos:ident,
+    ($t:ty, $m:ident, $sin:path, $cos:path, $sincos:path, $tan:ident, $asin:ident, $acos:ident,
      $atan:ident, $atan2:ident, $sqrt:ident, $cbrt:ident, $pow:ident, $exp:ident, $log:ident, $log10:ident,
      $fabs:ident, $floor:ident) => {
         impl Scalar for $t {
@@ -138,15 +138,15 @@ macro_rules! impl_scalar {
             }
             #[inline(always)]
             fn sin(self) -> Self {
-                libm::$sin(self)
+                $sin(self)
             }
             #[inline(always)]
             fn cos(self) -> Self {
-                libm::$cos(self)
+                $cos(self)
             }
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
-                libm::$sincos(self)
+                $sincos(self)
             }
             #[inline(always)]
             fn tan(self) -> Self {
@@ -208,9 +208,46 @@ macro_rules! impl_scalar {
     };
 }
 
-impl_scalar!(f64, f64, sin, cos, sincos, tan, asin, acos, atan, atan2, sqrt, cbrt, pow, exp, log, log10, fabs, floor);
 impl_scalar!(
-    f32, f32, sinf, cosf, sincosf, tanf, asinf, acosf, atanf, atan2f, sqrtf, cbrtf, powf, expf, logf, log10f, fabsf,
+    f64,
+    f64,
+    libm::sin,
+    libm::cos,
+    libm::sincos,
+    tan,
+    asin,
+    acos,
+    atan,
+    atan2,
+    sqrt,
+    cbrt,
+    pow,
+    exp,
+    log,
+    log10,
+    fabs,
+    floor
+);
+// f32's sine and cosine in f32 arithmetic (libm's compute in f64, in software on a
+// single-precision FPU): `math::trig_f32`.
+impl_scalar!(
+    f32,
+    f32,
+    crate::math::trig_f32::sin,
+    crate::math::trig_f32::cos,
+    crate::math::trig_f32::sin_cos,
+    tanf,
+    asinf,
+    acosf,
+    atanf,
+    atan2f,
+    sqrtf,
+    cbrtf,
+    powf,
+    expf,
+    logf,
+    log10f,
+    fabsf,
     floorf
 );
 

@@ -5,6 +5,7 @@ mod complex;
 pub mod dense;
 pub mod eigen;
 mod mat3;
+pub mod trig_f32;
 mod vec3;
 
 pub use complex::Complex;
