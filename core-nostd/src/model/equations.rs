@@ -192,9 +192,8 @@ where
         if !(v >= self.min_airspeed && v > S::ZERO) {
             return Err(ModelError::AirspeedTooLow);
         }
-        if x[BETA].cos() < S::c(1e-6) {
-            return Err(ModelError::SideslipSingular);
-        }
+        // No sideslip check: β = ±90° is a singularity of the flat force equations (α̇ has
+        // 1/cos β), not of the loads.
         let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
         let mass = self.mass.properties(u, x_eng).map_err(ModelError::Mass)?;
         let mut engine_rates = [S::ZERO; N];
