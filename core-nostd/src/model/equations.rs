@@ -180,18 +180,7 @@ where
     /// aerodynamics with α̇ or β̇ terms take that full evaluation (level attitude), since their
     /// loads depend on the flat equations' α̇ and β̇.
     pub fn loads_in_air(&self, x: &[S; N], u: &[S; M], air: &AtmosphereState<S>) -> Result<AirLoads<S>, ModelError> {
-        #[allow(clippy::let_unit_value)]
-        let () = Self::STATE_SIZE_OK;
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(ModelError::NonFiniteState(i));
-        }
-        if let Some(i) = u.iter().position(|v| !v.is_finite()) {
-            return Err(ModelError::NonFiniteInput(i));
-        }
-        let v = x[V];
-        if !(v >= self.min_airspeed && v > S::ZERO) {
-            return Err(ModelError::AirspeedTooLow);
-        }
+        self.check_inputs(x, u, &WindInput::CALM)?;
         // No sideslip check: β = ±90° is a singularity of the flat force equations (α̇ has
         // 1/cos β), not of the loads.
         let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
@@ -206,8 +195,7 @@ where
             engine_rates.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []),
             false,
         );
-        let zero = |a: Vec3<S>| a.x == S::ZERO && a.y == S::ZERO && a.z == S::ZERO;
-        if !(zero(p.fad) && zero(p.mad) && zero(p.fbd) && zero(p.mbd)) {
+        if [p.fad, p.mad, p.fbd, p.mbd].iter().any(|a| *a != Vec3::ZERO) {
             let mut level = *x;
             level[PSI] = S::ZERO;
             level[THETA] = S::ZERO;
@@ -226,33 +214,25 @@ where
             propulsion_force: p.propulsion.force,
             propulsion_moment: p.propulsion.moment,
         };
-        let all = [
+        let finite = [
             loads.aero_force,
             loads.aero_moment,
             loads.propulsion_force,
             loads.propulsion_moment,
-        ];
-        if all
-            .iter()
-            .all(|a| a.x.is_finite() && a.y.is_finite() && a.z.is_finite())
-        {
+        ]
+        .iter()
+        .all(|a| a.is_finite());
+        if finite {
             Ok(loads)
         } else {
             Err(ModelError::NonFiniteResult)
         }
     }
 
-    /// [`Aircraft::evaluate`] in the air given (or the atmosphere model's), with the gust
-    /// terms' share computed or (`gust_share` false) left zero.
+    /// The checks every evaluation starts with: finite state, inputs and wind, an airspeed
+    /// at or above the model's least (and positive).
     #[inline(always)]
-    fn evaluate_with(
-        &self,
-        x: &[S; N],
-        u: &[S; M],
-        wind: &WindInput<S>,
-        air: Option<&AtmosphereState<S>>,
-        gust_share: bool,
-    ) -> Result<Evaluation<S, N>, ModelError> {
+    fn check_inputs(&self, x: &[S; N], u: &[S; M], wind: &WindInput<S>) -> Result<(), ModelError> {
         #[allow(clippy::let_unit_value)]
         let () = Self::STATE_SIZE_OK;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -268,6 +248,22 @@ where
         if !(v >= self.min_airspeed && v > S::ZERO) {
             return Err(ModelError::AirspeedTooLow);
         }
+        Ok(())
+    }
+
+    /// [`Aircraft::evaluate`] in the air given (or the atmosphere model's), with the gust
+    /// terms' share computed or (`gust_share` false) left zero.
+    #[inline(always)]
+    fn evaluate_with(
+        &self,
+        x: &[S; N],
+        u: &[S; M],
+        wind: &WindInput<S>,
+        air: Option<&AtmosphereState<S>>,
+        gust_share: bool,
+    ) -> Result<Evaluation<S, N>, ModelError> {
+        self.check_inputs(x, u, wind)?;
+        let v = x[V];
         let (sa, ca) = x[ALPHA].sin_cos();
         let (sb, cb) = x[BETA].sin_cos();
         if cb < S::c(1e-6) {

@@ -8,7 +8,7 @@
 //! (protocol version and schema hash), sends the trim and the scenario's commands, notices a
 //! restart of the flight computer (its session id changes) and resynchronises or stops, counts
 //! everything and measures the round-trip latency; it can record every frame and every applied
-//! command, and `dasmat replay` (`crate::commands::replay`) re-runs a recorded session bit for bit.
+//! command, and `dasmat replay` ([`replay`]) re-runs a recorded session bit for bit.
 
 pub mod driver;
 pub mod internal;
