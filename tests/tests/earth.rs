@@ -3,7 +3,8 @@
 //! inertial positions with its latitude, longitude, altitude and local gravity).
 
 use dasmat_core::earth::{
-    ecef_to_geodetic, geodetic_to_ecef, gravitation_j2, EarthModel, EarthShape, Geodetic, Gravitation, Wgs84,
+    ecef_to_geodetic, ecef_to_geodetic_point_with, geodetic_to_ecef, gravitation_j2, EarthModel, EarthShape, Geodetic,
+    Gravitation, Wgs84,
 };
 use dasmat_core::math::Vec3;
 use dasmat_tests::{reference_dir, Csv};
@@ -15,9 +16,19 @@ fn geodetic_and_ecef_round_trip_to_far_below_a_millimetre_everywhere() {
     let mut worst = 0.0f64;
     for lat in [-90.0, -89.9999, -60.0, -1e-9, 0.0, 30.0, 45.0, 89.95, 89.9999999, 90.0] {
         for lon in [-180.0, -179.95, -75.67, 0.0, 90.0, 179.95, 180.0] {
-            // −6,250 km: about 110–130 km from the centre, where the iteration stands in for
-            // the closed form.
-            for h in [-6_250_000.0, -400.0, 0.0, 3052.0, 30_000.0, 400_000.0] {
+            // −6,250 km: about 110–130 km from the centre, and −1,400 km, 4,957–4,978 km from
+            // it, where the iteration stands in for Bowring's two steps; −1,350 km (5,007–5,028
+            // km) just beyond that border.
+            for h in [
+                -6_250_000.0,
+                -1_400_000.0,
+                -1_350_000.0,
+                -400.0,
+                0.0,
+                3052.0,
+                30_000.0,
+                400_000.0,
+            ] {
                 let g = Geodetic {
                     latitude: f64::to_radians(lat),
                     longitude: f64::to_radians(lon),
@@ -62,6 +73,57 @@ fn geodetic_and_ecef_round_trip_to_far_below_a_millimetre_everywhere() {
     // Nonsense is refused, not answered.
     assert!(ecef_to_geodetic(&Vec3::new(f64::NAN, 0.0, 0.0)).is_none());
     assert!(ecef_to_geodetic(&Vec3::new(10.0, 0.0, 0.0)).is_none());
+}
+
+/// Bowring's two steps against the round trip over 200,000 pseudo-random points, from 1,300 km
+/// below the surface out to 40,000 km above it, every latitude and longitude; the derivatives'
+/// conversion (without the angles) gives the same height, sines and cosines.
+#[test]
+fn the_conversion_closes_within_a_micrometre_over_a_random_sweep() {
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut worst = 0.0f64;
+    for k in 0..200_000 {
+        let height = match k % 3 {
+            0 => -1_300_000.0 + 1_400_000.0 * uniform(),
+            1 => 100_000.0 * uniform(),
+            _ => 40_000_000.0 * uniform(),
+        };
+        let g = Geodetic {
+            latitude: (uniform() - 0.5) * std::f64::consts::PI,
+            longitude: (uniform() - 0.5) * 2.0 * std::f64::consts::PI,
+            height,
+        };
+        let r = geodetic_to_ecef(&g);
+        let back = ecef_to_geodetic(&r).unwrap();
+        let d = (geodetic_to_ecef(&back) - r).norm();
+        worst = worst.max(d);
+        assert!(d < 1e-6, "{g:?}: {d} m");
+        let fast = ecef_to_geodetic_point_with(&r, false).unwrap();
+        let full = ecef_to_geodetic_point_with(&r, true).unwrap();
+        assert!(fast.geodetic.latitude.is_nan() && fast.geodetic.longitude.is_nan());
+        assert_eq!(fast.geodetic.height, full.geodetic.height);
+        assert_eq!(
+            (
+                fast.sin_latitude,
+                fast.cos_latitude,
+                fast.sin_longitude,
+                fast.cos_longitude
+            ),
+            (
+                full.sin_latitude,
+                full.cos_latitude,
+                full.sin_longitude,
+                full.cos_longitude
+            )
+        );
+    }
+    println!("largest round-trip distance over the sweep {worst:.3e} m");
 }
 
 #[test]

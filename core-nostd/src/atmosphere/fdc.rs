@@ -31,7 +31,7 @@ impl<S: Scalar> Atmosphere<S> for FdcAtmosphere {
         let t = S::c(T0) - S::c(LAPSE) * h;
         let r = S::c(FDC_EARTH_RADIUS);
         let g = S::c(G0) * (r / (r + h)).sq();
-        let ps = S::c(P0) * (t / S::c(T0)).powf(g / S::c(1.86584));
+        let ps = S::c(P0) * (t / S::c(T0)).pow_positive(g / S::c(1.86584));
         let rho = ps / (S::c(R_AIR) * t);
         Ok(AtmosphereState {
             temperature: t,

@@ -96,7 +96,7 @@ impl<S: Scalar> Atmosphere<S> for Isa1976 {
         let p = if lb == S::ZERO {
             pb * (-S::c(G0) * dh / (S::c(ISA_R) * tb)).exp()
         } else {
-            pb * (tb / t).powf(S::c(G0) / (S::c(ISA_R) * lb))
+            pb * (tb / t).pow_positive(S::c(G0) / (S::c(ISA_R) * lb))
         };
         let r0 = S::c(ISA_EARTH_RADIUS);
         Ok(AtmosphereState {

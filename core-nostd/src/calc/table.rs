@@ -59,6 +59,12 @@ impl BreakpointSet {
         } else if x >= hi {
             n - 2
         } else {
+            // First guess: where x would lie on evenly spaced breakpoints (most tables' are);
+            // kept when it brackets x, since that interval is the only one that does.
+            let guess = ((x - lo) / (hi - lo) * S::c((n - 1) as f64)).to_index().min(n - 2);
+            if at(guess) <= x && x < at(guess + 1) {
+                return self.finish(bp, guess, x, below, above);
+            }
             let (mut a, mut b) = (0, n - 1);
             while b > a + 1 {
                 let m = a + (b - a) / 2;
@@ -70,6 +76,13 @@ impl BreakpointSet {
             }
             a
         };
+        self.finish(bp, i, x, below, above)
+    }
+
+    /// [`Self::locate`]'s result for interval `i` of the breakpoints `bp` (at least two).
+    #[inline(always)]
+    fn finish<S: Scalar>(&self, bp: &[S], i: usize, x: S, below: bool, above: bool) -> (usize, S, bool) {
+        let at = |k: usize| bp.get(k).copied().unwrap_or(S::ZERO);
         let (x0, x1) = (at(i), at(i + 1));
         let t = (x - x0) / (x1 - x0);
         let t = match self.extrapolate {

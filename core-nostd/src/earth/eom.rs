@@ -120,6 +120,10 @@ pub fn rates_wrt_inertial<S: Scalar>(earth: &EarthModel, c_be: &Mat3<S>, rates_w
 /// The wind (m/s, north-east-down, the velocity of the air relative to the Earth) at a time and
 /// place.
 pub trait WindNed<S: Scalar> {
+    /// Whether [`Self::wind_ned`] reads the latitude or longitude of its position. A wind that
+    /// does not (a function of time and height) says `false`, and the derivatives then skip the
+    /// two `atan2` that find them and hand it NaN in their place.
+    const READS_LATITUDE_LONGITUDE: bool = true;
     /// The wind at time `t` (s) and geodetic position `at`.
     fn wind_ned(&self, t: S, at: &Geodetic<S>) -> Vec3<S>;
 }
@@ -129,6 +133,7 @@ pub trait WindNed<S: Scalar> {
 pub struct StillAir;
 
 impl<S: Scalar> WindNed<S> for StillAir {
+    const READS_LATITUDE_LONGITUDE: bool = false;
     fn wind_ned(&self, _: S, _: &Geodetic<S>) -> Vec3<S> {
         Vec3::ZERO
     }
@@ -162,6 +167,7 @@ impl<S: Scalar> WindProfile<S> {
 }
 
 impl<S: Scalar> WindNed<S> for WindProfile<S> {
+    const READS_LATITUDE_LONGITUDE: bool = false;
     fn wind_ned(&self, _: S, at: &Geodetic<S>) -> Vec3<S> {
         let span = self.high_height - self.low_height;
         if !(span > S::ZERO) {
@@ -177,7 +183,8 @@ impl<S: Scalar> WindNed<S> for WindProfile<S> {
 pub struct FlightCondition<S> {
     /// Time t (s).
     pub time: S,
-    /// Geodetic position.
+    /// Geodetic position (in [`RotatingEarthEom::derivatives`], latitude and longitude NaN
+    /// unless the loads or the wind read them: [`VehicleLoads::READS_LATITUDE_LONGITUDE`]).
     pub position: Geodetic<S>,
     /// The air at the vehicle.
     pub atmosphere: AtmosphereState<S>,
@@ -223,6 +230,11 @@ impl<S: Scalar> Loads<S> {
 /// A vehicle's force and moment model for the rotating-Earth equations (aerodynamics and
 /// propulsion together; gravity is the Earth model's).
 pub trait VehicleLoads<S: Scalar> {
+    /// Whether [`Self::loads`] reads the latitude or longitude of the condition's position.
+    /// Loads that do not (aerodynamics and propulsion, which see the air and the height) say
+    /// `false`, and the derivatives then skip the two `atan2` that find them and give NaN in
+    /// their place; [`RotatingEarthEom::evaluate`] always finds them.
+    const READS_LATITUDE_LONGITUDE: bool = true;
     /// Forces and moments in this flight condition.
     fn loads(&self, condition: &FlightCondition<S>) -> Loads<S>;
 }
@@ -299,7 +311,8 @@ impl<S: Scalar> RotatingEarthEom<S> {
     }
 
     /// [`Self::evaluate`], with the Euler angles (an output only) found or (`outputs` false)
-    /// left zero.
+    /// left zero, and the latitude and longitude found where the outputs, the loads or the wind
+    /// need them (NaN otherwise).
     #[inline(always)]
     fn evaluate_with<A: Atmosphere<S>, W: WindNed<S>, L: VehicleLoads<S>>(
         &self,
@@ -318,7 +331,8 @@ impl<S: Scalar> RotatingEarthEom<S> {
         }
         let s = InertialState::from_array(x);
         let q = normalized(&s.attitude).ok_or(EarthError::ZeroQuaternion)?;
-        let point = self.earth.to_geodetic_point(&s.position)?;
+        let angles = outputs || L::READS_LATITUDE_LONGITUDE || W::READS_LATITUDE_LONGITUDE;
+        let point = self.earth.to_geodetic_point_with(&s.position, angles)?;
         let geo = point.geodetic;
         let c_ne = dcm_ecef_to_ned_of(&point);
         let c_be = q.dcm_earth_to_body();

@@ -19,6 +19,6 @@ pub use attitude::{
 pub use error::EarthError;
 pub use model::{EarthModel, EarthShape, Gravitation, SPHERE_RADIUS};
 pub use wgs84::{
-    ecef_to_geodetic, ecef_to_geodetic_point, geodetic_to_ecef, gravitation_j2, gravitation_point, Geodetic,
-    GeodeticPoint, Wgs84,
+    ecef_to_geodetic, ecef_to_geodetic_point, ecef_to_geodetic_point_with, geodetic_to_ecef, gravitation_j2,
+    gravitation_point, Geodetic, GeodeticPoint, Wgs84,
 };

@@ -2,7 +2,7 @@
 //! one interface ([`EarthModel`]).
 
 use super::wgs84::{
-    ecef_to_geodetic_point, geodetic_to_ecef, gravitation_j2, gravitation_point, longitude_sin_cos, Geodetic,
+    ecef_to_geodetic_point_with, geodetic_to_ecef, gravitation_j2, gravitation_point, longitude_sin_cos, Geodetic,
     GeodeticPoint, Wgs84,
 };
 use super::EarthError;
@@ -170,6 +170,13 @@ impl EarthModel {
     /// [`Self::to_geodetic`] with the sines and cosines of the latitude and longitude (the
     /// local frame's, [`super::dcm_ecef_to_ned_of`]), found without trigonometric calls.
     pub fn to_geodetic_point<S: Scalar>(&self, r: &Vec3<S>) -> Result<GeodeticPoint<S>, EarthError> {
+        self.to_geodetic_point_with(r, true)
+    }
+
+    /// [`Self::to_geodetic_point`], with the latitude and longitude themselves (two `atan2`)
+    /// found only when `angles` is true and NaN otherwise: the equations of motion need only
+    /// their sines and cosines and the height.
+    pub fn to_geodetic_point_with<S: Scalar>(&self, r: &Vec3<S>, angles: bool) -> Result<GeodeticPoint<S>, EarthError> {
         if !r.is_finite() {
             return Err(EarthError::NonFiniteState(0));
         }
@@ -182,10 +189,15 @@ impl EarthModel {
                     return Err(EarthError::BelowCentre);
                 }
                 let (sin_longitude, cos_longitude) = longitude_sin_cos(r.x, r.y, p);
+                let (latitude, longitude) = if angles {
+                    (r.z.atan2(p), r.y.atan2(r.x))
+                } else {
+                    (S::c(f64::NAN), S::c(f64::NAN))
+                };
                 Ok(GeodeticPoint {
                     geodetic: Geodetic {
-                        latitude: r.z.atan2(p),
-                        longitude: r.y.atan2(r.x),
+                        latitude,
+                        longitude,
                         height: d - S::c(SPHERE_RADIUS),
                     },
                     sin_latitude: r.z / d,
@@ -194,7 +206,7 @@ impl EarthModel {
                     cos_longitude,
                 })
             }
-            EarthShape::Wgs84Rotating => ecef_to_geodetic_point(r).ok_or(EarthError::BelowCentre),
+            EarthShape::Wgs84Rotating => ecef_to_geodetic_point_with(r, angles).ok_or(EarthError::BelowCentre),
         }
     }
 

@@ -75,26 +75,41 @@ pub fn ecef_to_geodetic<S: Scalar>(r: &Vec3<S>) -> Option<Geodetic<S>> {
     ecef_to_geodetic_point(r).map(|g| g.geodetic)
 }
 
-/// Distance from the Earth's centre (m) beyond which [`ecef_to_geodetic_point`] uses the
-/// closed form: outside the region around the centre (radius about e² a ≈ 43 km) where its
-/// cube root's argument loses meaning.
-const CLOSED_FORM_BEYOND: f64 = 100_000.0;
+/// Distance from the Earth's centre (m) beyond which [`ecef_to_geodetic_point`] takes two
+/// steps of Bowring's form: everything above about 1,350 km below the surface.
+const TWO_STEPS_BEYOND: f64 = 5_000_000.0;
 
 /// The geodetic position of an ECEF position (m) with the sines and cosines of its latitude and
 /// longitude, or `None` for a non-finite position or one within 1 km of the centre.
 ///
-/// Beyond 100 km from the centre (every vehicle), Vermeille's closed form (J. Geodesy 76, 2002),
-/// one cube root and no iteration: with p = (x² + y²)/a², q = (1 − e²) z²/a², r = (p + q − e⁴)/6,
-/// s = e⁴ p q/(4 r³), t = ∛(1 + s + √(s (2 + s))), u = r (1 + t + 1/t), v = √(u² + e⁴ q),
-/// w = e² (u + v − q)/(2 v), k = √(u + v + w²) − w and D = k √(x² + y²)/(k + e²):
-/// φ = atan2(z, D) (so sin φ = z/√(D² + z²), cos φ = D/√(D² + z²)) and
-/// h = (k + e² − 1)/k · √(D² + z²): exact to far below 1 mm at any latitude, across the poles
-/// and the date line (λ = atan2(y, x); sin λ = y/√(x² + y²), cos λ = x/√(x² + y²), and λ = 0
-/// on the polar axis). Nearer the centre, where nothing flies, the fixed-point iteration
-/// φ ← atan((z + e² N sin φ)/√(x² + y²)) from Bowring's start, at most 64 steps: it converges
-/// by about e² a/|r| per step, so it is exact beyond about 60 km and only approximate within
-/// the 43 km where that factor reaches 1.
+/// Beyond 5,000 km from the centre (every vehicle, down to about 1,350 km below the surface),
+/// two steps of Bowring's form (Survey Review 23, 1976) written in ratios, with no trigonometric
+/// call and no cube root. From the parametric latitude β of tan β = a z/(b ρ),
+/// ρ = √(x² + y²), each step is
+///
+/// ```text
+/// (cos φ, sin φ) ∝ (ρ − e² a cos³β,  z + e'² b sin³β),      e'² = e²/(1 − e²)
+/// (cos β, sin β) ∝ (a cos φ,  b sin φ)                      (tan β = (1 − f) tan φ)
+/// ```
+///
+/// each pair scaled to unit length, and the height is h = ρ cos φ + z sin φ − a √(1 − e² sin²φ)
+/// = (ρ − N cos φ) cos φ + (z − N (1 − e²) sin φ) sin φ, N = a/√(1 − e² sin²φ) (no division by
+/// cos φ, so it holds at the poles, and no cancellation of Earth-sized terms). One step is Bowring's formula (97 m off at
+/// 5,000 km from the centre); the second brings it to the rounding of f64: a round trip through
+/// [`geodetic_to_ecef`] closes within 4·10⁻⁹ m at heights from −1,400 km to 1,000 km and
+/// 3·10⁻⁸ m out to 40,000 km (checked over 600,000 random points), at any latitude, across the
+/// poles and the date line (λ = atan2(y, x); sin λ = y/ρ, cos λ = x/ρ, and λ = 0 on the polar
+/// axis). Nearer the centre, where nothing flies, the fixed-point iteration
+/// φ ← atan((z + e² N sin φ)/ρ) from Bowring's start, at most 64 steps: it converges by about
+/// e² a/|r| per step, so it is exact beyond about 60 km and only approximate within the 43 km
+/// where that factor reaches 1.
 pub fn ecef_to_geodetic_point<S: Scalar>(r: &Vec3<S>) -> Option<GeodeticPoint<S>> {
+    ecef_to_geodetic_point_with(r, true)
+}
+
+/// [`ecef_to_geodetic_point`], with the angles φ and λ themselves (two `atan2`) found only when
+/// `angles` is true; NaN otherwise (their sines and cosines and the height are always found).
+pub fn ecef_to_geodetic_point_with<S: Scalar>(r: &Vec3<S>, angles: bool) -> Option<GeodeticPoint<S>> {
     let (x, y, z) = (r.x, r.y, r.z);
     if !(x.is_finite() && y.is_finite() && z.is_finite()) {
         return None;
@@ -106,11 +121,15 @@ pub fn ecef_to_geodetic_point<S: Scalar>(r: &Vec3<S>) -> Option<GeodeticPoint<S>
         return None;
     }
     let (sin_longitude, cos_longitude) = longitude_sin_cos(x, y, rho);
-    let longitude = y.atan2(x);
-    let (latitude, sin_latitude, cos_latitude, height) = if distance > S::c(CLOSED_FORM_BEYOND) {
-        closed_form(rho2, rho, z)
+    let (sin_latitude, cos_latitude, height) = if distance > S::c(TWO_STEPS_BEYOND) {
+        bowring_two_steps(rho, z)
     } else {
         iterated(rho, z)
+    };
+    let (latitude, longitude) = if angles {
+        (sin_latitude.atan2(cos_latitude), y.atan2(x))
+    } else {
+        (S::c(f64::NAN), S::c(f64::NAN))
     };
     Some(GeodeticPoint {
         geodetic: Geodetic {
@@ -135,29 +154,33 @@ pub(super) fn longitude_sin_cos<S: Scalar>(x: S, y: S, rho: S) -> (S, S) {
     }
 }
 
-/// Vermeille's closed form (see [`ecef_to_geodetic_point`]): (φ, sin φ, cos φ, h) of the
-/// distance from the axis ρ (with ρ²) and z (m).
-fn closed_form<S: Scalar>(rho2: S, rho: S, z: S) -> (S, S, S, S) {
+/// (s, c)/√(s² + c²); the caller's (s, c) is never (0, 0).
+fn unit<S: Scalar>(s: S, c: S) -> (S, S) {
+    let k = S::ONE / (s * s + c * c).sqrt();
+    (s * k, c * k)
+}
+
+/// Two steps of Bowring's form in ratios (see [`ecef_to_geodetic_point`]): (sin φ, cos φ, h) of
+/// the distance from the axis ρ and z (m), for a point beyond 5,000 km from the centre.
+fn bowring_two_steps<S: Scalar>(rho: S, z: S) -> (S, S, S) {
     let a = S::c(Wgs84::A);
+    let b = S::c(Wgs84::B);
     let e2 = S::c(Wgs84::E2);
-    let e4 = e2 * e2;
-    let p = rho2 / (a * a);
-    let q = (S::ONE - e2) * z * z / (a * a);
-    let r = (p + q - e4) / S::c(6.0);
-    let s = e4 * p * q / (S::c(4.0) * r * r * r);
-    let t = (S::ONE + s + (s * (S::c(2.0) + s)).sqrt()).cbrt();
-    let u = r * (S::ONE + t + S::ONE / t);
-    let v = (u * u + e4 * q).sqrt();
-    let w = e2 * (u + v - q) / (S::c(2.0) * v);
-    let k = (u + v + w * w).sqrt() - w;
-    let d = k * rho / (k + e2);
-    let hyp = (d * d + z * z).sqrt();
-    (z.atan2(d), z / hyp, d / hyp, (k + e2 - S::ONE) / k * hyp)
+    let ep2_b = S::c(Wgs84::E2 / (1.0 - Wgs84::E2) * Wgs84::B);
+    let e2_a = S::c(Wgs84::E2 * Wgs84::A);
+    let latitude_of = |(sb, cb): (S, S)| unit(z + ep2_b * sb * sb * sb, rho - e2_a * cb * cb * cb);
+    let (sp, cp) = latitude_of(unit(a * z, b * rho));
+    let (sp, cp) = latitude_of(unit(b * sp, a * cp));
+    // h = ρ cos φ + z sin φ − a √(1 − e² sin²φ), written as the distances from the surface
+    // point (N cos φ, N (1 − e²) sin φ) so that no two Earth-sized terms cancel (in f32 each
+    // rounds by a quarter metre).
+    let n = a / (S::ONE - e2 * sp * sp).sqrt();
+    (sp, cp, (rho - n * cp) * cp + (z - n * (S::ONE - e2) * sp) * sp)
 }
 
 /// The fixed-point iteration on Bowring's form from the parametric latitude (see
-/// [`ecef_to_geodetic_point`]): (φ, sin φ, cos φ, h) of the distance from the axis ρ and z (m).
-fn iterated<S: Scalar>(rho: S, z: S) -> (S, S, S, S) {
+/// [`ecef_to_geodetic_point`]): (sin φ, cos φ, h) of the distance from the axis ρ and z (m).
+fn iterated<S: Scalar>(rho: S, z: S) -> (S, S, S) {
     let a = S::c(Wgs84::A);
     let b = S::c(Wgs84::B);
     let e2 = S::c(Wgs84::E2);
@@ -183,7 +206,7 @@ fn iterated<S: Scalar>(rho: S, z: S) -> (S, S, S, S) {
     } else {
         z / sp - n * (S::ONE - e2)
     };
-    (phi, sp, cp, height)
+    (sp, cp, height)
 }
 
 /// Gravitational acceleration of a point mass at ECEF position `r` (m): −GM r/|r|³ (m/s²).

@@ -7,10 +7,11 @@
 //! the code has them already (computed or loaded before), uses those values (Cranelift keeps
 //! them in machine registers where it can), arithmetic is the same IEEE operations in
 //! the same order (a·b + c stays a multiplication and an addition, never a fused one), and
-//! everything that is not plain arithmetic — the transcendental functions, `pow`, breakpoint
-//! location and the interpolation of tables of three or more dimensions — calls the very
-//! functions the interpreter calls; 1- and 2-dimensional tables are interpolated in line, with
-//! the interpreter's arithmetic and its reading of indexes. What it
+//! everything that is not plain arithmetic — the transcendental functions, `pow`, and the
+//! interpolation of tables of three or more dimensions — calls the very functions the
+//! interpreter calls; breakpoints are located (sets of up to 64 points, the breakpoints
+//! constants of the code) and 1- and 2-dimensional tables interpolated in line, with the
+//! interpreter's arithmetic and its reading of indexes. What it
 //! saves is the interpreter's dispatch: a jump table, masked operand fetches and a store per
 //! operation, and the loop over a `DotK`'s (register, constant) pairs, whose constants become
 //! immediates.
@@ -25,7 +26,7 @@ use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{default_libcall_names, Linkage, Module};
-use dasmat_core::calc::{Native, Op, Program, TableDef, MAX_REGISTER_CLASS};
+use dasmat_core::calc::{Extrapolate, Native, Op, Program, TableDef, MAX_REGISTER_CLASS};
 use dasmat_core::Scalar;
 
 /// True unless `DASMAT_JIT=0`.
@@ -213,6 +214,7 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
             ptr,
             refs,
             known: vec![None; p.registers as usize],
+            index: vec![None; p.registers as usize],
         };
         let mut outside = b.ins().iconst(I32, 0);
         for op in p.ops {
@@ -250,7 +252,13 @@ struct Gen<'a> {
     /// waits on the memory round trip of a store and a load. Every result is still stored
     /// (the helpers and the caller read the register file); a helper's results are loaded.
     known: Vec<Option<Value>>,
+    /// The interval index (an integer) a `Locate` in line left in a register, for the tables
+    /// that read it; cleared when the register is written again.
+    index: Vec<Option<Value>>,
 }
+
+/// The largest breakpoint set whose location is compiled in line (one comparison per point).
+const INLINE_BREAKPOINTS: usize = 64;
 
 impl Gen<'_> {
     fn load(&mut self, b: &mut FunctionBuilder<'_>, r: u16) -> Value {
@@ -268,6 +276,9 @@ impl Gen<'_> {
     fn remember(&mut self, r: u16, v: Option<Value>) {
         if let Some(k) = self.known.get_mut(r as usize) {
             *k = v;
+        }
+        if let Some(k) = self.index.get_mut(r as usize) {
+            *k = None;
         }
     }
     fn call1(&self, b: &mut FunctionBuilder<'_>, f: &str, x: Value) -> Value {
@@ -288,6 +299,73 @@ impl Gen<'_> {
         b.ins().fcmp(FloatCC::NotEqual, x, zero)
     }
 
+    /// A breakpoint location in line, as [`dasmat_core::calc::BreakpointSet::locate`] finds it,
+    /// for a set of 2 to [`INLINE_BREAKPOINTS`] points in the number store (others call the
+    /// helper; `None`). The breakpoints are constants of the code: the interval is the count of
+    /// interior breakpoints x₁ … x_{n−2} that x reaches (x ≥ xₖ), which is the largest
+    /// i ≤ n − 2 with xᵢ ≤ x on strictly increasing points, 0 below them and for NaN; the
+    /// fraction t = (x − xᵢ)/(xᵢ₊₁ − xᵢ) is computed from the store's xᵢ and xᵢ₊₁, then held or
+    /// extrapolated beyond the ends as the set's rule says. Returns the "outside" flag.
+    fn locate_inline(
+        &mut self,
+        b: &mut FunctionBuilder<'_>,
+        p: &Program<'static, f64>,
+        op: (u16, u16, u16),
+    ) -> Option<Value> {
+        let (d, a, set) = op;
+        let s = p.breakpoints.get(set as usize)?;
+        let start = s.offset as usize;
+        let bp = p.numbers.get(start..start + s.len as usize)?;
+        let n = bp.len();
+        if !(2..=INLINE_BREAKPOINTS).contains(&n) {
+            return None;
+        }
+        let x = self.load(b, a);
+        let lo = b.ins().f64const(bp[0]);
+        let hi = b.ins().f64const(bp[n - 1]);
+        let below = b.ins().fcmp(FloatCC::LessThan, x, lo);
+        let above = b.ins().fcmp(FloatCC::GreaterThan, x, hi);
+        let mut i = b.ins().iconst(I64, 0);
+        for &xk in &bp[1..n - 1] {
+            let c = b.ins().f64const(xk);
+            let reached = b.ins().fcmp(FloatCC::GreaterThanOrEqual, x, c);
+            let reached = b.ins().uextend(I64, reached);
+            i = b.ins().iadd(i, reached);
+        }
+        // xᵢ and xᵢ₊₁ from the store: i ≤ n − 2, so both lie in the set.
+        let first = b.ins().iconst(self.ptr, bp.as_ptr() as i64);
+        let offset = b.ins().imul_imm_u(i, 8);
+        let offset = if self.ptr == I64 {
+            offset
+        } else {
+            b.ins().ireduce(self.ptr, offset)
+        };
+        let at = b.ins().iadd(first, offset);
+        let x0 = b.ins().load(F64, MemFlagsData::trusted(), at, 0);
+        let x1 = b.ins().load(F64, MemFlagsData::trusted(), at, 8);
+        let num = b.ins().fsub(x, x0);
+        let den = b.ins().fsub(x1, x0);
+        let t = b.ins().fdiv(num, den);
+        let (zero, one) = (b.ins().f64const(0.0), b.ins().f64const(1.0));
+        let t = match s.extrapolate {
+            Extrapolate::Both => t,
+            Extrapolate::Min => b.ins().select(above, one, t),
+            Extrapolate::Max => b.ins().select(below, zero, t),
+            Extrapolate::Neither => {
+                let t = b.ins().select(below, zero, t);
+                b.ins().select(above, one, t)
+            }
+        };
+        self.store(b, d.wrapping_add(1), t);
+        let index = b.ins().fcvt_from_uint(F64, i);
+        self.store(b, d, index);
+        if let Some(k) = self.index.get_mut(d as usize) {
+            *k = Some(i);
+        }
+        let outside = b.ins().bor(below, above);
+        Some(b.ins().uextend(I32, outside))
+    }
+
     /// A 1- or 2-dimensional table's interpolation in line, as [`TableDef::interpolate`]
     /// computes it: the cell's index from its register as `as usize` converts it (NaN and
     /// negative to 0, saturating), each corner's value read where it lies in the number store
@@ -303,8 +381,13 @@ impl Gen<'_> {
         let len = b.ins().iconst(I64, store_len);
         let cell = |g: &mut Self, b: &mut FunctionBuilder<'_>, k: usize| {
             let at = def.located[k];
-            let i = g.load(b, at);
-            let i = b.ins().fcvt_to_uint_sat(I64, i);
+            let i = match g.index.get(at as usize) {
+                Some(Some(i)) => *i,
+                _ => {
+                    let i = g.load(b, at);
+                    b.ins().fcvt_to_uint_sat(I64, i)
+                }
+            };
             (b.ins().umin(i, len), g.load(b, at + 1))
         };
         let value = |b: &mut FunctionBuilder<'_>, index: Value| {
@@ -489,6 +572,9 @@ impl Gen<'_> {
                 self.store(b, d, v);
             }
             Op::Locate(d, a, set) => {
+                if let Some(outside) = self.locate_inline(b, p, (d, a, set)) {
+                    return Some(outside);
+                }
                 let args = [self.cx, self.regs];
                 let (dv, av, sv) = (
                     b.ins().iconst(I32, i64::from(d)),
@@ -820,6 +906,87 @@ mod tests {
             }
         }
         assert_eq!(n, indexes.len() * indexes.len() * fractions.len() * fractions.len());
+    }
+
+    #[test]
+    fn locations_in_line_give_the_interpreters_bits_for_any_value() {
+        use dasmat_core::calc::{BreakpointSet, TableDef, MAX_DIMS};
+        // Sets: the F-16's α (12 even points), 5 uneven ones, 2 points, 1 point (the helper's
+        // case) and 65 points (beyond the in-line limit). (A set past the store's end is
+        // refused by `validate` before anything is compiled.)
+        let mut numbers: Vec<f64> = (0..12).map(|k| -10.0 + 5.0 * k as f64).collect();
+        numbers.extend([-1.0, -0.999, 0.3, 2.0, 40.0]);
+        numbers.extend([0.1, 0.7]);
+        numbers.push(3.0);
+        numbers.extend((0..65).map(|k| k as f64 * 0.1));
+        let sets = [(0, 12), (12, 5), (17, 2), (19, 1), (20, 65)];
+        let rules = [
+            Extrapolate::Neither,
+            Extrapolate::Min,
+            Extrapolate::Max,
+            Extrapolate::Both,
+        ];
+        let numbers: &'static [f64] = Box::leak(numbers.into_boxed_slice());
+        let mut xs: Vec<f64> = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0, 1e300, -1e300];
+        for &v in numbers {
+            xs.extend([
+                v,
+                v + v.abs().max(1.0) * 1e-15,
+                v - v.abs().max(1.0) * 1e-15,
+                v + 0.37,
+                v - 2.6,
+            ]);
+        }
+        let mut lengths = [0u16; MAX_DIMS];
+        lengths[0] = 12;
+        let table = TableDef {
+            dims: 1,
+            located: [1, 0, 0, 0, 0, 0],
+            lengths,
+            values: 20,
+        };
+        let mut checked = 0;
+        for rule in rules {
+            let breakpoints: Vec<BreakpointSet> = sets
+                .iter()
+                .map(|&(offset, len)| BreakpointSet {
+                    offset,
+                    len,
+                    extrapolate: rule,
+                })
+                .collect();
+            let breakpoints: &'static [BreakpointSet] = Box::leak(breakpoints.into_boxed_slice());
+            // Input in register 0; set k located into registers 1 + 2k, 2 + 2k; the first
+            // location read by a table (the in-line index handed on) into register 11.
+            let mut ops: Vec<Op> = (0..sets.len() as u16).map(|k| Op::Locate(1 + 2 * k, 0, k)).collect();
+            ops.push(Op::Table(11, 0));
+            let ops: &'static [Op] = Box::leak(ops.into_boxed_slice());
+            let tables: &'static [TableDef] = Box::leak(vec![table].into_boxed_slice());
+            let mut p = Program::<f64>::empty(1);
+            p.numbers = numbers;
+            p.breakpoints = breakpoints;
+            p.tables = tables;
+            p.ops = ops;
+            p.registers = 12;
+            let native = compile(&p).unwrap();
+            let mut q = p;
+            q.native = Some(native);
+            for &x in &xs {
+                let run = |prog: &Program<'static, f64>| {
+                    prog.with_registers::<64, _>(|r| r[0] = x, |r, out| (r[..12].to_vec(), out))
+                };
+                let (a, b) = (run(&p), run(&q));
+                for (k, (u, v)) in a.0.iter().zip(&b.0).enumerate() {
+                    assert!(
+                        u.to_bits() == v.to_bits() || (u.is_nan() && v.is_nan()),
+                        "{rule:?}, x = {x}: register {k}: interpreter {u} vs machine code {v}"
+                    );
+                }
+                assert_eq!(a.1, b.1, "{rule:?}, x = {x}: outside flag");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 4 * xs.len());
     }
 
     /// The operation with its destination moved to register 8.

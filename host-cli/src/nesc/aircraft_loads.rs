@@ -28,6 +28,7 @@ pub struct FlatModelLoads<'a> {
 }
 
 impl VehicleLoads<f64> for FlatModelLoads<'_> {
+    const READS_LATITUDE_LONGITUDE: bool = false;
     fn loads(&self, c: &FlightCondition<f64>) -> Loads<f64> {
         let (v, alpha, beta) = airspeed_angles(c.air_velocity);
         let mut x = [0.0; 12];

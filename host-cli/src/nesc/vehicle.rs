@@ -183,6 +183,7 @@ impl NescVehicle {
 }
 
 impl VehicleLoads<f64> for NescVehicle {
+    const READS_LATITUDE_LONGITUDE: bool = false;
     fn loads(&self, c: &FlightCondition<f64>) -> Loads<f64> {
         let [cd, cl, cy, cl_roll, cm, cn] = self.coefficients(c.airspeed, c.rates_wrt_inertial);
         let qs = c.dynamic_pressure * self.area;
