@@ -59,11 +59,12 @@ pub fn normalized<S: Scalar>(q: &Quaternion<S>) -> Option<Quaternion<S>> {
     if !(n.is_finite() && n > S::c(1e-6)) {
         return None;
     }
+    let k = S::ONE / n;
     Some(Quaternion {
-        w: q.w / n,
-        x: q.x / n,
-        y: q.y / n,
-        z: q.z / n,
+        w: q.w * k,
+        x: q.x * k,
+        y: q.y * k,
+        z: q.z * k,
     })
 }
 

@@ -341,7 +341,14 @@ impl<S: Scalar> RotatingEarthEom<S> {
         let air = atmosphere.at(geo.height)?;
         let velocity_ned = c_ne.mul_vec(s.velocity);
         let wind_ned = wind.wind_ned(t, &geo);
-        let air_velocity = c_be.mul_vec(c_ne.tmul_vec(velocity_ned - wind_ned));
+        // v − C_neᵀ W in ECEF axes; in still air v itself, so the air velocity (and with it
+        // the aerodynamics) need not wait for the geodetic position.
+        let air_velocity_ecef = if wind_ned == Vec3::ZERO {
+            s.velocity
+        } else {
+            s.velocity - c_ne.tmul_vec(wind_ned)
+        };
+        let air_velocity = c_be.mul_vec(air_velocity_ecef);
         let airspeed = air_velocity.norm();
         let condition = FlightCondition {
             time: t,

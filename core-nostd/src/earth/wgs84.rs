@@ -148,7 +148,8 @@ pub fn ecef_to_geodetic_point_with<S: Scalar>(r: &Vec3<S>, angles: bool) -> Opti
 /// ρ = √(x² + y²) (m); (0, 1) on the axis, where λ = atan2(0, 0) = 0.
 pub(super) fn longitude_sin_cos<S: Scalar>(x: S, y: S, rho: S) -> (S, S) {
     if rho > S::ZERO {
-        (y / rho, x / rho)
+        let k = S::ONE / rho;
+        (y * k, x * k)
     } else {
         (S::ZERO, S::ONE)
     }
@@ -221,11 +222,11 @@ pub fn gravitation_point<S: Scalar>(r: &Vec3<S>) -> Vec3<S> {
 /// k = (3/2) J2 (a/|r|)².
 pub fn gravitation_j2<S: Scalar>(r: &Vec3<S>) -> Vec3<S> {
     let d2 = r.dot(*r);
-    let d = d2.sqrt();
-    let a = S::c(Wgs84::A);
-    let k = S::c(1.5 * Wgs84::J2) * a * a / d2;
-    let zz = S::c(5.0) * r.z * r.z / d2;
-    let m = -S::c(Wgs84::GM) / (d2 * d);
+    let inv_d2 = S::ONE / d2;
+    let inv_d = inv_d2.sqrt();
+    let k = S::c(1.5 * Wgs84::J2 * Wgs84::A * Wgs84::A) * inv_d2;
+    let zz = S::c(5.0) * r.z * r.z * inv_d2;
+    let m = -S::c(Wgs84::GM) * inv_d2 * inv_d;
     Vec3::new(
         m * r.x * (S::ONE - k * (zz - S::ONE)),
         m * r.y * (S::ONE - k * (zz - S::ONE)),
