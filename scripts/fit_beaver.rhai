@@ -15,8 +15,9 @@
 //
 // Prints every estimate as `param NAME VALUE SE TRUE` and every prediction as `theil OUT VALUE`;
 // writes fit_beaver_ee.*, fit_beaver_lon.*, fit_beaver.* (reports: .json, .txt, prediction
-// plots), the held-out manoeuvre's measurements fit_beaver_m3.csv and the identified aircraft
-// fitted_beaver.toml (aircraft("fitted_beaver.toml"), dasmat ... --aircraft fitted_beaver.toml).
+// plots), the held-out manoeuvre's measurements fit_beaver_m3.csv, the longitudinal fit's
+// model fitted_beaver_lon.toml and the identified aircraft fitted_beaver.toml
+// (aircraft("fitted_beaver.toml"), dasmat ... --aircraft fitted_beaver.toml).
 
 let seconds = if ARGS.len() > 0 { parse_float(ARGS[0]) } else { 30.0 };
 let sigma = if ARGS.len() > 1 { parse_float(ARGS[1]) } else { 0.3 };
@@ -92,16 +93,21 @@ for p in ee.params() { print(`ee ${p.name} ${p.value} ${p.se} ${p.template}`); }
 // higher-order terms and the unexcited flap terms stay at the file's values, and so do the
 // zero-angle terms CX0, CZ0, Cm0, which a constant vane bias cannot be told apart from. The
 // airspeed is compared (its bias found): left out, the bias stays in the initial airspeed and
-// the dynamic pressure, and the coefficients come out 1–3 % small. The lateral fit compares
-// the longitudinal outputs too, so that the filter keeps V, α, q, θ on the turbulent flight
-// instead of flying them open loop (docs/fitting.md has the figures).
+// the dynamic pressure, and the coefficients come out 1–3 % small. Each fit compares the
+// other axis's outputs too, so that the filter keeps every state on the turbulent flight:
+// the lateral fit V, α, q, θ, and the longitudinal fit β, p, r, φ, Ay (flown open loop
+// through the lateral gusts, the lateral states put their drift into the longitudinal
+// innovations, and the longitudinal bounds came out 1.3–1.7 × too small; docs/fitting.md has
+// the figures). The lateral fit flies the fitted longitudinal model (its template is the
+// longitudinal fit's model file: with `free`, the terms not fitted are the template's).
 let lon = fit_filter_error(rough, #{
     aircraft: "beaver-file", sensors: places, start: ee, max_iter: 20,
     free: ["CX:alpha^2", "CZ:alpha", "CZ:q_hat", "CZ:deltae", "Cm:alpha", "Cm:q_hat", "Cm:deltae"],
-    outputs: ["V", "alpha", "q", "theta", "Ax", "Az"],
+    outputs: ["V", "alpha", "q", "theta", "Ax", "Az", "beta", "p", "r", "phi", "Ay"],
 });
+lon.write_model("fitted_beaver_lon.toml");
 let oe = fit_filter_error(rough, #{
-    aircraft: "beaver-file", sensors: places, start: lon, max_iter: 20,
+    aircraft: "fitted_beaver_lon.toml", sensors: places, start: lon, max_iter: 20,
     free: ["CY:beta", "CY:r_hat", "CY:deltar", "Cl:beta", "Cl:p_hat", "Cl:r_hat", "Cl:deltaa",
            "Cn:beta", "Cn:p_hat", "Cn:r_hat", "Cn:deltar"],
     outputs: ["V", "alpha", "q", "theta", "beta", "p", "r", "phi", "Ay"],
