@@ -97,6 +97,16 @@ impl Plan {
         Self { filtered, noises }
     }
 
+    /// The states of one axis the outputs leave open loop (flown without the filter's
+    /// corrections), with the outputs that would filter them; None when both axes are filtered.
+    fn open_loop(&self) -> Option<(&'static str, &'static str)> {
+        match (self.filtered.contains(&0), self.filtered.contains(&2)) {
+            (true, false) => Some(("lateral-directional (β, p, r, φ)", "beta, p, r, phi")),
+            (false, true) => Some(("longitudinal (V, α, q, θ)", "V, alpha, q, theta")),
+            _ => None,
+        }
+    }
+
     /// The process-noise parameters: ln f of each noise, then κ of each coupled gust.
     fn parameters(&self) -> usize {
         self.noises.len() + self.couplings()
@@ -579,6 +589,13 @@ pub fn fit(data: &[FlightData], t: &Template, start: &Polynomial, opt: &OeOption
     let mut costs = Vec::new();
     let mut converged = false;
     let mut warnings = Vec::new();
+    if let Some((axis, outputs)) = pb.plan.open_loop() {
+        // Measured on the Beaver script's 15 s manoeuvres (docs/fitting.md): a longitudinal
+        // fit that left the lateral states open loop had Cm_δe's bound 1.7 × too small.
+        warnings.push(format!(
+            "filter error: the outputs leave the {axis} states open loop (flown from the controls without the filter's corrections): in turbulence their drift enters the compared outputs through the couplings and the Cramér–Rao bounds come out too small; compare {outputs} too"
+        ));
+    }
     let mut iterations = 0;
     for it in 0..opt.max_iter.max(1) {
         iterations = it + 1;
