@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 
 /// The script's run (15 s manoeuvres, light turbulence σ = 0.3 m/s, seed 2), shared by the
 /// tests: its folder and stdout. Seeds 2, 3 and 4 put every coefficient within 3 bounds; seed 1
-/// leaves Cm_α 3.25 bounds off (docs/fitting.md has the figures over 20 seeds).
+/// leaves Cm_α 3.52 bounds off (docs/fitting.md has the figures over 20 and 40 seeds).
 fn beaver_run() -> &'static (PathBuf, String) {
     static RUN: OnceLock<(PathBuf, String)> = OnceLock::new();
     RUN.get_or_init(|| {
