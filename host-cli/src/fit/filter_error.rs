@@ -716,6 +716,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn outputs_of_one_axis_are_told_they_leave_the_other_open_loop() {
+        let plan = |o: &[&str]| Plan::for_outputs(&o.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+        let lon = plan(&["V", "alpha", "q", "theta", "Ax", "Az"]).open_loop();
+        assert_eq!(lon.map(|(axis, _)| axis), Some("lateral-directional (β, p, r, φ)"));
+        let lat = plan(&["beta", "p", "r", "phi", "Ay"]).open_loop();
+        assert_eq!(lat.map(|(_, o)| o), Some("V, alpha, q, theta"));
+        assert_eq!(
+            plan(&["V", "alpha", "q", "theta", "beta", "p", "r", "phi"]).open_loop(),
+            None
+        );
+    }
+
+    #[test]
     fn doubling_solves_the_riccati_equation() {
         // A lightly damped oscillator sampled at 0.05 s, position measured.
         let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -4.0, -0.4]);
