@@ -877,9 +877,7 @@ mod tests {
         p.tables = tables;
         p.ops = ops;
         p.registers = 6;
-        let native = compile(&p).unwrap();
-        let mut q = p;
-        q.native = Some(native);
+        let q = with_code(p);
         let indexes = [0.0, 1.0, 2.0, 3.0, 7.0, 39.0, 1e300, -1.0, f64::NAN, 2.5, f64::INFINITY];
         let fractions = [0.25, 0.0, 1.0, -0.5, 1.5, f64::NAN, -0.0];
         let mut n = 0;
@@ -968,9 +966,7 @@ mod tests {
             p.tables = tables;
             p.ops = ops;
             p.registers = 12;
-            let native = compile(&p).unwrap();
-            let mut q = p;
-            q.native = Some(native);
+            let q = with_code(p);
             for &x in &xs {
                 let run = |prog: &Program<'static, f64>| {
                     prog.with_registers::<64, _>(|r| r[0] = x, |r, out| (r[..12].to_vec(), out))
@@ -987,6 +983,13 @@ mod tests {
             }
         }
         assert_eq!(checked, 4 * xs.len());
+    }
+
+    /// A copy of `p` that runs its machine code.
+    fn with_code(p: Program<'static, f64>) -> Program<'static, f64> {
+        let mut q = p;
+        q.native = Some(compile(&p).unwrap());
+        q
     }
 
     /// The operation with its destination moved to register 8.
