@@ -2,8 +2,8 @@
 //! one interface ([`EarthModel`]).
 
 use super::wgs84::{
-    ecef_to_geodetic_point_with, geodetic_to_ecef, gravitation_j2, gravitation_point, longitude_sin_cos, Geodetic,
-    GeodeticPoint, Wgs84,
+    angles_or_nan, ecef_to_geodetic_point_with, geodetic_to_ecef, gravitation_j2, gravitation_point, longitude_sin_cos,
+    Geodetic, GeodeticPoint, Wgs84,
 };
 use super::EarthError;
 use crate::math::Vec3;
@@ -189,11 +189,7 @@ impl EarthModel {
                     return Err(EarthError::BelowCentre);
                 }
                 let (sin_longitude, cos_longitude) = longitude_sin_cos(r.x, r.y, p);
-                let (latitude, longitude) = if angles {
-                    (r.z.atan2(p), r.y.atan2(r.x))
-                } else {
-                    (S::c(f64::NAN), S::c(f64::NAN))
-                };
+                let (latitude, longitude) = angles_or_nan(angles, (r.z, p), (r.y, r.x));
                 Ok(GeodeticPoint {
                     geodetic: Geodetic {
                         latitude,

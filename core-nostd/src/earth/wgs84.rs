@@ -94,8 +94,9 @@ const TWO_STEPS_BEYOND: f64 = 5_000_000.0;
 ///
 /// each pair scaled to unit length, and the height is h = ρ cos φ + z sin φ − a √(1 − e² sin²φ)
 /// = (ρ − N cos φ) cos φ + (z − N (1 − e²) sin φ) sin φ, N = a/√(1 − e² sin²φ) (no division by
-/// cos φ, so it holds at the poles, and no cancellation of Earth-sized terms). One step is Bowring's formula (97 m off at
-/// 5,000 km from the centre); the second brings it to the rounding of f64: a round trip through
+/// cos φ, so it holds at the poles, and no cancellation of Earth-sized terms). One step is
+/// Bowring's formula (97 m off at 5,000 km from the centre); the second brings it to the
+/// rounding of f64: a round trip through
 /// [`geodetic_to_ecef`] closes within 4·10⁻⁹ m at heights from −1,400 km to 1,000 km and
 /// 3·10⁻⁸ m out to 40,000 km (checked over 600,000 random points), at any latitude, across the
 /// poles and the date line (λ = atan2(y, x); sin λ = y/ρ, cos λ = x/ρ, and λ = 0 on the polar
@@ -126,11 +127,7 @@ pub fn ecef_to_geodetic_point_with<S: Scalar>(r: &Vec3<S>, angles: bool) -> Opti
     } else {
         iterated(rho, z)
     };
-    let (latitude, longitude) = if angles {
-        (sin_latitude.atan2(cos_latitude), y.atan2(x))
-    } else {
-        (S::c(f64::NAN), S::c(f64::NAN))
-    };
+    let (latitude, longitude) = angles_or_nan(angles, (sin_latitude, cos_latitude), (y, x));
     Some(GeodeticPoint {
         geodetic: Geodetic {
             latitude,
@@ -142,6 +139,16 @@ pub fn ecef_to_geodetic_point_with<S: Scalar>(r: &Vec3<S>, angles: bool) -> Opti
         sin_longitude,
         cos_longitude,
     })
+}
+
+/// (φ, λ) = (atan2 of `latitude`'s pair, atan2 of `longitude`'s pair) when `angles` is true,
+/// (NaN, NaN) otherwise (see [`ecef_to_geodetic_point_with`]).
+pub(super) fn angles_or_nan<S: Scalar>(angles: bool, latitude: (S, S), longitude: (S, S)) -> (S, S) {
+    if angles {
+        (latitude.0.atan2(latitude.1), longitude.0.atan2(longitude.1))
+    } else {
+        (S::c(f64::NAN), S::c(f64::NAN))
+    }
 }
 
 /// sin λ = y/ρ and cos λ = x/ρ of an ECEF position's x, y and its distance from the axis

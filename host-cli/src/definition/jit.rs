@@ -240,6 +240,17 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
     Ok(unsafe { Native::new(entry, ctx_data as *const Context as usize, p) })
 }
 
+/// The address of the f64 at `index` (an I64) from `base` (a pointer of type `ptr`).
+fn element_address(b: &mut FunctionBuilder<'_>, ptr: cranelift_codegen::ir::Type, base: Value, index: Value) -> Value {
+    let offset = b.ins().imul_imm_u(index, 8);
+    let offset = if ptr == I64 {
+        offset
+    } else {
+        b.ins().ireduce(ptr, offset)
+    };
+    b.ins().iadd(base, offset)
+}
+
 /// The code generator's state for one program.
 struct Gen<'a> {
     regs: Value,
@@ -334,13 +345,7 @@ impl Gen<'_> {
         }
         // xᵢ and xᵢ₊₁ from the store: i ≤ n − 2, so both lie in the set.
         let first = b.ins().iconst(self.ptr, bp.as_ptr() as i64);
-        let offset = b.ins().imul_imm_u(i, 8);
-        let offset = if self.ptr == I64 {
-            offset
-        } else {
-            b.ins().ireduce(self.ptr, offset)
-        };
-        let at = b.ins().iadd(first, offset);
+        let at = element_address(b, self.ptr, first, i);
         let x0 = b.ins().load(F64, MemFlagsData::trusted(), at, 0);
         let x1 = b.ins().load(F64, MemFlagsData::trusted(), at, 8);
         let num = b.ins().fsub(x, x0);
@@ -396,13 +401,7 @@ impl Gen<'_> {
                 .icmp(cranelift_codegen::ir::condcodes::IntCC::UnsignedLessThan, index, len);
             let last = b.ins().iconst(I64, (store_len - 1).max(0));
             let safe = b.ins().umin(index, last);
-            let offset = b.ins().imul_imm_u(safe, 8);
-            let offset = if ptr == I64 {
-                offset
-            } else {
-                b.ins().ireduce(ptr, offset)
-            };
-            let at = b.ins().iadd(numbers, offset);
+            let at = element_address(b, ptr, numbers, safe);
             let v = b.ins().load(F64, MemFlagsData::trusted(), at, 0);
             let zero = b.ins().f64const(0.0);
             b.ins().select(inside, v, zero)
