@@ -8,9 +8,11 @@ use dasmat_tests::{run_dasmat, scratch_dir, workspace_root};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// The script's run (15 s manoeuvres, light turbulence σ = 0.3 m/s, seed 2), shared by the
-/// tests: its folder and stdout. Seeds 2, 3 and 4 put every coefficient within 3 bounds; seed 1
-/// leaves Cm_α 3.52 bounds off (docs/fitting.md has the figures over 20 and 40 seeds).
+/// The script's run at its own defaults (30 s manoeuvres, light turbulence σ = 0.3 m/s) on
+/// seed 2, shared by the tests: its folder and stdout. Over seeds 1–40, 39 put every
+/// coefficient within 3 bounds (seed 21 leaves Cm_α 3.53 bounds off), which is what exact
+/// bounds would give (0.9973¹⁸ = 95 %); docs/fitting.md has the figures, and those of 15 s
+/// records, whose α-group bounds are too small.
 fn beaver_run() -> &'static (PathBuf, String) {
     static RUN: OnceLock<(PathBuf, String)> = OnceLock::new();
     RUN.get_or_init(|| {
@@ -25,7 +27,7 @@ fn beaver_run() -> &'static (PathBuf, String) {
                 "--out",
                 out.to_str().unwrap(),
                 "--",
-                "15",
+                "30",
                 "0.3",
                 "2",
             ],

@@ -10,6 +10,8 @@
 //!
 //! u̇ = r v − q w − g sin θ + aₓ,  v̇ = p w − r u + g cos θ sin φ + aᵧ,
 //! ẇ = q u − p v + g cos θ cos φ + a𝓏,  Euler-angle rates from p, q, r,
+//! with gravity of the altitude g = g₀ (R / (R + h))² (g₀ = 9.80665 m/s², R = 6,371,020 m: at
+//! 1,829 m it is 0.0056 m/s² below g₀, which a constant g₀ would put into the Az bias),
 //! ḣ = u sin θ − v sin φ cos θ − w cos φ cos θ,  (ẋ_N, ẏ_E) = the first two rows of C_eb (u, v, w),
 //! biases, scale factors and wind constant;
 //!
@@ -24,11 +26,18 @@
 //! standard deviations.
 
 use super::data::FlightData;
+use dasmat_core::atmosphere::FDC_EARTH_RADIUS;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 const NX: usize = 22;
-const G: f64 = 9.80665;
+const G0: f64 = 9.80665;
+
+/// Gravity at altitude `h` (m): g₀ (R / (R + h))² (m/s²), FDC's inverse-square model.
+fn gravity(h: f64) -> f64 {
+    let k = FDC_EARTH_RADIUS / (FDC_EARTH_RADIUS + h);
+    G0 * k * k
+}
 
 /// Noise standard deviations of the instruments (SI, rad).
 #[derive(Clone, Copy, Debug)]
@@ -90,10 +99,11 @@ fn f(x: &[f64], a: [f64; 3], w: [f64; 3]) -> [f64; NX] {
     let (ax, ay, az) = (a[0] - x[7], a[1] - x[8], a[2] - x[9]);
     let (p, q, r) = (w[0] - x[10], w[1] - x[11], w[2] - x[12]);
     let (sp, cp, st, ct) = (phi.sin(), phi.cos(), th.sin(), th.cos());
+    let g = gravity(x[6]);
     let mut d = [0.0; NX];
-    d[0] = r * v - q * ww - G * st + ax;
-    d[1] = p * ww - r * u + G * ct * sp + ay;
-    d[2] = q * u - p * v + G * ct * cp + az;
+    d[0] = r * v - q * ww - g * st + ax;
+    d[1] = p * ww - r * u + g * ct * sp + ay;
+    d[2] = q * u - p * v + g * ct * cp + az;
     d[3] = p + st / ct * (q * sp + r * cp);
     d[4] = q * cp - r * sp;
     d[5] = (q * sp + r * cp) / ct;
