@@ -249,8 +249,27 @@ impl<S> Native<S> {
 
     /// True when this code was made for `program` as it is now.
     pub fn is_for(&self, program: &Program<'_, S>) -> bool {
-        self.made_for == Self::fingerprint(program)
+        // Word by word, the new fingerprint in registers: compared as arrays, it was stored to
+        // the stack and loaded back 16 bytes at a time, which no store forwards (a stall on
+        // every run, measured as the hottest instruction of `with_registers`).
+        let (m, f) = (&self.made_for, Self::fingerprint(program));
+        (m[0] ^ f[0]) | (m[1] ^ f[1]) | (m[2] ^ f[2]) | (m[3] ^ f[3]) == 0
     }
+}
+
+/// Runs `$p` with the first of the register classes `$c` (each at most `$r`) that holds its `$n`
+/// registers, returning `$read`'s result from the enclosing function.
+macro_rules! register_classes {
+    ($p:ident, $n:ident, $r:ident, $load:ident, $read:ident, $($c:literal),*) => {
+        $(
+            if $n <= $c && $c <= $r {
+                let mut regs = [S::ZERO; $c];
+                $load(&mut regs);
+                let outside = $p.run_in(&mut regs);
+                return $read(&regs, outside);
+            }
+        )*
+    };
 }
 
 impl<S: Scalar> Program<'_, S> {
@@ -408,6 +427,10 @@ impl<S: Scalar> Program<'_, S> {
     /// needs the mask) and no access needs a bounds check. Give `R` ≥
     /// `register_class(registers)`. A program larger than `R` computes nothing (all zeros, and
     /// `outside` true).
+    ///
+    /// The classes of 64 and 128 registers (at most 1 KB in f64) are run here, in the caller's
+    /// frame; the larger ones in a function of their own, so that a caller's frame never
+    /// holds the 32 KB of the largest class and need not probe its stack pages on every run.
     #[inline]
     pub fn with_registers<const R: usize, T>(
         &self,
@@ -415,19 +438,19 @@ impl<S: Scalar> Program<'_, S> {
         read: impl FnOnce(&[S], bool) -> T,
     ) -> T {
         let n = self.registers as usize;
-        macro_rules! classes {
-            ($($c:literal),*) => {
-                $(
-                    if n <= $c && $c <= R {
-                        let mut regs = [S::ZERO; $c];
-                        load(&mut regs);
-                        let outside = self.run_in(&mut regs);
-                        return read(&regs, outside);
-                    }
-                )*
-            };
-        }
-        classes!(64, 128, 256, 512, 1024, 2048, 4096);
+        register_classes!(self, n, R, load, read, 64, 128);
+        self.with_large_registers::<R, T>(load, read)
+    }
+
+    /// [`Program::with_registers`] for the classes of 256 registers and more.
+    #[inline(never)]
+    fn with_large_registers<const R: usize, T>(
+        &self,
+        load: impl FnOnce(&mut [S]),
+        read: impl FnOnce(&[S], bool) -> T,
+    ) -> T {
+        let n = self.registers as usize;
+        register_classes!(self, n, R, load, read, 256, 512, 1024, 2048, 4096);
         // Too large for `R`: nothing is computed.
         let _ = load;
         read(&[S::ZERO; 64], true)

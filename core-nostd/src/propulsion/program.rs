@@ -102,55 +102,66 @@ impl<S: Scalar, const K: usize, const R: usize, const M: usize> Propulsion<S, M>
                 *dst = v;
             }
         };
+        // The result is built from values, not as a default filled in: the engines' table by
+        // constant indexes and the sums in scalars, so that the compiler keeps it in registers
+        // and writes it once (a default filled in through a loop's index lived on the stack
+        // and was copied, 16 bytes at a time over 8-byte stores, on every call).
         let read = |r: &[S], outside: bool| {
             let g = |reg: u16| Program::read(r, reg);
-            let mut out = PropulsionOutput {
-                outside_data: outside,
-                ..Default::default()
-            };
-            out.engine_count = self.engines.len();
-            for (i, e) in self.engines.iter().enumerate() {
+            let running = |e: &ProgramEngine<S>| e.running == NONE || g(e.running) != S::ZERO;
+            let engines = core::array::from_fn(|k| match self.engines.get(k) {
+                Some(e) => PerEngine {
+                    thrust: g(e.thrust),
+                    power: g(e.power),
+                    fuel_flow: g(e.fuel_flow),
+                    running: running(e),
+                },
+                None => PerEngine::default(),
+            });
+            let (mut force, mut moment) = (Vec3::default(), Vec3::default());
+            let (mut thrust, mut power, mut fuel_flow) = (S::ZERO, S::ZERO, S::ZERO);
+            for e in self.engines {
                 let t = g(e.thrust);
-                let (p, ff) = (g(e.power), g(e.fuel_flow));
-                if let Some(slot) = out.engines.get_mut(i) {
-                    *slot = PerEngine {
-                        thrust: t,
-                        power: p,
-                        fuel_flow: ff,
-                        running: e.running == NONE || g(e.running) != S::ZERO,
-                    };
-                }
-                out.fuel_flow += ff;
+                fuel_flow += g(e.fuel_flow);
                 let f = e.mount.direction().scale(t);
                 let arm = datum_to_body_offset(e.mount.position, input.cg);
-                out.force += f;
-                out.moment += arm.cross(f);
-                out.thrust += t;
-                out.power += p;
+                force += f;
+                moment += arm.cross(f);
+                thrust += t;
+                power += g(e.power);
             }
             let f = Vec3::new(g(self.force[0]), g(self.force[1]), g(self.force[2]));
             let m = Vec3::new(g(self.moment[0]), g(self.moment[1]), g(self.moment[2]));
             let arm = datum_to_body_offset(self.reference_point, input.cg);
-            out.force += f;
-            out.moment += m + arm.cross(f);
+            force += f;
+            moment += m + arm.cross(f);
             if self.engines.is_empty() {
-                out.thrust = f.x;
+                thrust = f.x;
             }
-            let c = self.coefficients;
-            out.coefficients = Coeffs6 {
-                cx: g(c[0]),
-                cy: g(c[1]),
-                cz: g(c[2]),
-                cl: g(c[3]),
-                cm: g(c[4]),
-                cn: g(c[5]),
-            };
-            out.thrust_coefficient = g(self.thrust_coefficient);
-            out.power += g(self.power);
+            power += g(self.power);
             for (d, &reg) in dx.iter_mut().zip(&self.state_derivatives) {
                 *d = g(reg);
             }
-            out
+            let c = self.coefficients;
+            PropulsionOutput {
+                force,
+                moment,
+                coefficients: Coeffs6 {
+                    cx: g(c[0]),
+                    cy: g(c[1]),
+                    cz: g(c[2]),
+                    cl: g(c[3]),
+                    cm: g(c[4]),
+                    cn: g(c[5]),
+                },
+                power,
+                thrust,
+                thrust_coefficient: g(self.thrust_coefficient),
+                outside_data: outside,
+                fuel_flow,
+                engines,
+                engine_count: self.engines.len(),
+            }
         };
         self.program.with_registers::<R, _>(load, read)
     }
