@@ -15,6 +15,14 @@ pub struct FdcAtmosphere;
 
 /// Earth radius used by FDC's gravity model (m).
 pub const FDC_EARTH_RADIUS: f64 = 6_371_020.0;
+/// FDC's gravity at altitude `h` (m): g = g₀ (R / (R + h))² (m/s²), g₀ = 9.80665 m/s²,
+/// R = [`FDC_EARTH_RADIUS`].
+#[inline]
+pub fn fdc_gravity<S: Scalar>(h: S) -> S {
+    let r = S::c(FDC_EARTH_RADIUS);
+    S::c(G0) * (r / (r + h)).sq()
+}
+
 /// Tropospheric lapse rate λ = 0.0065 K/m.
 const LAPSE: f64 = 0.0065;
 
@@ -29,8 +37,7 @@ impl<S: Scalar> Atmosphere<S> for FdcAtmosphere {
             return Err(AtmosphereError::OutOfRange);
         }
         let t = S::c(T0) - S::c(LAPSE) * h;
-        let r = S::c(FDC_EARTH_RADIUS);
-        let g = S::c(G0) * (r / (r + h)).sq();
+        let g = fdc_gravity(h);
         let ps = S::c(P0) * (t / S::c(T0)).pow_positive(g / S::c(1.86584));
         let rho = ps / (S::c(R_AIR) * t);
         Ok(AtmosphereState {

@@ -12,7 +12,7 @@
 mod fdc;
 mod isa1976;
 
-pub use fdc::{FdcAtmosphere, FDC_EARTH_RADIUS};
+pub use fdc::{fdc_gravity, FdcAtmosphere, FDC_EARTH_RADIUS};
 pub use isa1976::{Isa1976, ISA_EARTH_RADIUS, ISA_R};
 
 use crate::Scalar;

@@ -96,10 +96,9 @@ const TWO_STEPS_BEYOND: f64 = 5_000_000.0;
 /// = (ρ − N cos φ) cos φ + (z − N (1 − e²) sin φ) sin φ, N = a/√(1 − e² sin²φ) (no division by
 /// cos φ, so it holds at the poles, and no cancellation of Earth-sized terms). One step is
 /// Bowring's formula (97 m off at 5,000 km from the centre); the second brings it to the
-/// rounding of f64: a round trip through
-/// [`geodetic_to_ecef`] closes within 4·10⁻⁹ m at heights from −1,400 km to 1,000 km and
-/// 3·10⁻⁸ m out to 40,000 km (checked over 600,000 random points), at any latitude, across the
-/// poles and the date line (λ = atan2(y, x); sin λ = y/ρ, cos λ = x/ρ, and λ = 0 on the polar
+/// rounding of f64: a round trip through [`geodetic_to_ecef`] closes within 4·10⁻⁹ m at
+/// heights from −1,400 km to 1,000 km and 3·10⁻⁸ m out to 40,000 km (checked over 600,000
+/// random points), at any latitude, across the poles and the date line (λ = atan2(y, x); sin λ = y/ρ, cos λ = x/ρ, and λ = 0 on the polar
 /// axis). Nearer the centre, where nothing flies, the fixed-point iteration
 /// φ ← atan((z + e² N sin φ)/ρ) from Bowring's start, at most 64 steps: it converges by about
 /// e² a/|r| per step, so it is exact beyond about 60 km and only approximate within the 43 km

@@ -105,7 +105,9 @@ impl<S: Scalar, const K: usize, const R: usize, const M: usize> Propulsion<S, M>
         // The result is built from values, not as a default filled in: the engines' table by
         // constant indexes and the sums in scalars, so that the compiler keeps it in registers
         // and writes it once (a default filled in through a loop's index lived on the stack
-        // and was copied, 16 bytes at a time over 8-byte stores, on every call).
+        // and was copied, 16 bytes at a time over 8-byte stores, on every call). An engine's
+        // registers are read for the table and again for the sums: two loads each, cheaper
+        // than the copy.
         let read = |r: &[S], outside: bool| {
             let g = |reg: u16| Program::read(r, reg);
             let running = |e: &ProgramEngine<S>| e.running == NONE || g(e.running) != S::ZERO;

@@ -26,18 +26,11 @@
 //! standard deviations.
 
 use super::data::FlightData;
-use dasmat_core::atmosphere::FDC_EARTH_RADIUS;
+use dasmat_core::atmosphere::fdc_gravity;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 const NX: usize = 22;
-const G0: f64 = 9.80665;
-
-/// Gravity at altitude `h` (m): g₀ (R / (R + h))² (m/s²), FDC's inverse-square model.
-fn gravity(h: f64) -> f64 {
-    let k = FDC_EARTH_RADIUS / (FDC_EARTH_RADIUS + h);
-    G0 * k * k
-}
 
 /// Noise standard deviations of the instruments (SI, rad).
 #[derive(Clone, Copy, Debug)]
@@ -99,7 +92,7 @@ fn f(x: &[f64], a: [f64; 3], w: [f64; 3]) -> [f64; NX] {
     let (ax, ay, az) = (a[0] - x[7], a[1] - x[8], a[2] - x[9]);
     let (p, q, r) = (w[0] - x[10], w[1] - x[11], w[2] - x[12]);
     let (sp, cp, st, ct) = (phi.sin(), phi.cos(), th.sin(), th.cos());
-    let g = gravity(x[6]);
+    let g = fdc_gravity(x[6]);
     let mut d = [0.0; NX];
     d[0] = r * v - q * ww - g * st + ax;
     d[1] = p * ww - r * u + g * ct * sp + ay;
