@@ -180,6 +180,11 @@ pub struct AeroCoefficients<S> {
 
 /// An aerodynamic model for an aircraft with `M` control inputs.
 pub trait Aerodynamics<S: Scalar, const M: usize> {
+    /// False when the model has no α̇ terms: [`AeroCoefficients::alpha_dot`] is then always
+    /// zero, and the equations of motion leave out the force and moment per unit α̇.
+    const ALPHA_DOT_TERMS: bool = true;
+    /// False when the model has no β̇ terms (as [`Aerodynamics::ALPHA_DOT_TERMS`] for β̇).
+    const BETA_DOT_TERMS: bool = true;
     /// The axes the coefficients are given in.
     fn axes(&self) -> CoefficientAxes;
     /// The moment reference point, in the datum frame (m).

@@ -263,6 +263,14 @@ where
         gust_share: bool,
     ) -> Result<Evaluation<S, N>, ModelError> {
         self.check_inputs(x, u, wind)?;
+        // The air first: its chain (height → temperature → pressure through a logarithm and an
+        // exponential → density → dynamic pressure) is the longest of the evaluation, and the
+        // processor can run it while the sines and cosines below are computed. Its error is
+        // reported after theirs, as before.
+        let air = match air {
+            Some(air) => Ok(*air),
+            None => self.atmosphere.at(x[H]),
+        };
         let v = x[V];
         let (sa, ca) = x[ALPHA].sin_cos();
         let (sb, cb) = x[BETA].sin_cos();
@@ -273,10 +281,7 @@ where
         if euler.cth.abs() < S::c(1e-6) {
             return Err(ModelError::PitchSingular);
         }
-        let atmosphere = match air {
-            Some(air) => *air,
-            None => self.atmosphere.at(x[H])?,
-        };
+        let atmosphere = air?;
         let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
         let mass = self.mass.properties(u, x_eng).map_err(ModelError::Mass)?;
         let m = mass.mass;
@@ -320,10 +325,17 @@ where
         let tb = sb / cb;
         let alpha_dot0 = e_alpha.dot(f0) + x[Q] - tb * (x[P] * ca + x[R] * sa);
         let beta_dot0 = e_beta.dot(f0) + x[P] * sa - x[R] * ca;
-        let a11 = S::ONE - e_alpha.dot(fad);
-        let a12 = -e_alpha.dot(fbd);
-        let a21 = -e_beta.dot(fad);
-        let a22 = S::ONE - e_beta.dot(fbd);
+        // A model without α̇ (β̇) terms has Fα̇ = 0 (Fβ̇ = 0): its column is the identity's.
+        let (a11, a21) = if Aero::ALPHA_DOT_TERMS {
+            (S::ONE - e_alpha.dot(fad), -e_beta.dot(fad))
+        } else {
+            (S::ONE, S::ZERO)
+        };
+        let (a12, a22) = if Aero::BETA_DOT_TERMS {
+            (-e_alpha.dot(fbd), S::ONE - e_beta.dot(fbd))
+        } else {
+            (S::ZERO, S::ONE)
+        };
         let det = a11 * a22 - a12 * a21;
         if !(det.abs() > S::c(1e-6)) {
             return Err(ModelError::ImplicitAeroSingular);
@@ -336,8 +348,15 @@ where
                 (a11 * beta_dot0 - a21 * alpha_dot0) / det,
             )
         };
-        let aero_force = fa0 + fad.scale(alpha_dot) + fbd.scale(beta_dot);
-        let aero_moment = ma0 + mad.scale(alpha_dot) + mbd.scale(beta_dot);
+        let (mut aero_force, mut aero_moment) = (fa0, ma0);
+        if Aero::ALPHA_DOT_TERMS {
+            aero_force += fad.scale(alpha_dot);
+            aero_moment += mad.scale(alpha_dot);
+        }
+        if Aero::BETA_DOT_TERMS {
+            aero_force += fbd.scale(beta_dot);
+            aero_moment += mbd.scale(beta_dot);
+        }
         let f = match self.rate_term_coupling {
             RateTermCoupling::Exact => aero_force + propulsion.force + gravity_force + wind_force,
             RateTermCoupling::FdcVdot => f0,
@@ -537,8 +556,16 @@ where
             (Vec3::ZERO, Vec3::ZERO)
         };
         // Per unit α̇ and β̇ (rad/s): the coefficients multiply α̇ c̄/V and β̇ b/(2V).
-        let (fad, mad) = dimensional(&alpha_dot, qs * c_v, geo.span, geo.chord, &to_body, arm);
-        let (fbd, mbd) = dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm);
+        let (fad, mad) = if Aero::ALPHA_DOT_TERMS {
+            dimensional(&alpha_dot, qs * c_v, geo.span, geo.chord, &to_body, arm)
+        } else {
+            (Vec3::ZERO, Vec3::ZERO)
+        };
+        let (fbd, mbd) = if Aero::BETA_DOT_TERMS {
+            dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm)
+        } else {
+            (Vec3::ZERO, Vec3::ZERO)
+        };
 
         LoadParts {
             propulsion,

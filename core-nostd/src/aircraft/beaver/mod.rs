@@ -12,9 +12,9 @@
 pub mod aero;
 mod powerplant;
 
+pub use aero::BeaverAero;
 pub use powerplant::{BeaverLaggedPowerplant, BeaverPowerplant};
 
-use crate::aero::PolynomialAero;
 use crate::atmosphere::SelectableAtmosphere;
 use crate::mass::{ConstantMass, MassProperties};
 use crate::math::Vec3;
@@ -46,19 +46,11 @@ pub const NX: usize = 12;
 pub const NU: usize = 6;
 
 /// The Beaver as a generic aircraft.
-pub type Beaver<S> =
-    Aircraft<S, SelectableAtmosphere, PolynomialAero<S, { aero::TERMS }>, BeaverPowerplant, ConstantMass<S>, NX, NU>;
+pub type Beaver<S> = Aircraft<S, SelectableAtmosphere, BeaverAero, BeaverPowerplant, ConstantMass<S>, NX, NU>;
 
 /// The Beaver with the manifold-pressure lag (13 states: the 12 and the engine's pz).
-pub type BeaverLagged<S> = Aircraft<
-    S,
-    SelectableAtmosphere,
-    PolynomialAero<S, { aero::TERMS }>,
-    BeaverLaggedPowerplant<S>,
-    ConstantMass<S>,
-    13,
-    NU,
->;
+pub type BeaverLagged<S> =
+    Aircraft<S, SelectableAtmosphere, BeaverAero, BeaverLaggedPowerplant<S>, ConstantMass<S>, 13, NU>;
 
 /// The Beaver with a manifold-pressure lag of time constant `tau` (s) (see
 /// [`BeaverLaggedPowerplant`]); everything else as [`beaver`]. The engine state is named
@@ -152,7 +144,7 @@ pub fn beaver<S: Scalar>() -> Beaver<S> {
             area: S::c(AREA),
         },
         atmosphere: SelectableAtmosphere::fdc(),
-        aerodynamics: aero::model(),
+        aerodynamics: BeaverAero,
         propulsion: BeaverPowerplant,
         mass: ConstantMass(mass),
         controls: [
