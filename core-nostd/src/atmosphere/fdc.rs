@@ -17,7 +17,7 @@ pub struct FdcAtmosphere;
 pub const FDC_EARTH_RADIUS: f64 = 6_371_020.0;
 /// FDC's gravity at altitude `h` (m): g = g₀ (R / (R + h))² (m/s²), g₀ = 9.80665 m/s²,
 /// R = [`FDC_EARTH_RADIUS`].
-#[inline]
+#[inline(always)]
 pub fn fdc_gravity<S: Scalar>(h: S) -> S {
     let r = S::c(FDC_EARTH_RADIUS);
     S::c(G0) * (r / (r + h)).sq()
@@ -27,7 +27,7 @@ pub fn fdc_gravity<S: Scalar>(h: S) -> S {
 const LAPSE: f64 = 0.0065;
 
 impl<S: Scalar> Atmosphere<S> for FdcAtmosphere {
-    #[inline]
+    #[inline(always)]
     fn at(&self, h: S) -> Result<AtmosphereState<S>, AtmosphereError> {
         if !h.is_finite() {
             return Err(AtmosphereError::NotFinite);

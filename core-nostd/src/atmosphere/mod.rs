@@ -103,7 +103,9 @@ impl SelectableAtmosphere {
 }
 
 impl<S: Scalar> Atmosphere<S> for SelectableAtmosphere {
-    #[inline]
+    // In line, so that an evaluation computes only what it reads of the state (the
+    // derivatives neither the viscosity nor the speed of sound).
+    #[inline(always)]
     fn at(&self, h: S) -> Result<AtmosphereState<S>, AtmosphereError> {
         match self {
             Self::Isa(a) => a.at(h),

@@ -19,7 +19,7 @@ pub struct BeaverPowerplant;
 
 impl BeaverPowerplant {
     /// Engine power P (kW) at engine speed `n` (RPM), manifold pressure `pz` ("Hg), density `rho`.
-    #[inline]
+    #[inline(always)]
     pub fn power_kw<S: Scalar>(n: S, pz: S, rho: S) -> S {
         S::c(0.7355)
             * (S::c(-326.5)
@@ -27,12 +27,12 @@ impl BeaverPowerplant {
                 + (S::c(408.0) - S::c(0.0965) * n) * (S::ONE - rho / S::c(1.225)))
     }
     /// Pressure jump across the propeller dpt = 0.08696 + 191.18 P / (½ ρ V³) (P in kW).
-    #[inline]
+    #[inline(always)]
     pub fn dpt<S: Scalar>(power_kw: S, rho: S, v: S) -> S {
         S::c(0.08696) + S::c(191.18) * power_kw / (S::c(0.5) * rho * v * v * v)
     }
     /// The output at engine speed `n` (RPM) and manifold pressure `pz` ("Hg).
-    #[inline]
+    #[inline(always)]
     pub fn output<S: Scalar>(input: &PropulsionInput<S>, n: S, pz: S) -> PropulsionOutput<S> {
         let rho = input.atmosphere.density;
         let p = Self::power_kw(n, pz, rho);
@@ -57,7 +57,7 @@ impl BeaverPowerplant {
 
 impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverPowerplant {
     const STATES: usize = 0;
-    #[inline]
+    #[inline(always)]
     fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], _: &[S], _: &mut [S]) -> PropulsionOutput<S> {
         let n = u.get(N).copied().unwrap_or(S::ZERO);
         let pz = u.get(PZ).copied().unwrap_or(S::ZERO);
@@ -77,7 +77,7 @@ pub struct BeaverLaggedPowerplant<S> {
 
 impl<S: Scalar, const M: usize> Propulsion<S, M> for BeaverLaggedPowerplant<S> {
     const STATES: usize = 1;
-    #[inline]
+    #[inline(always)]
     fn evaluate(&self, input: &PropulsionInput<S>, u: &[S; M], x: &[S], dx: &mut [S]) -> PropulsionOutput<S> {
         let n = u.get(N).copied().unwrap_or(S::ZERO);
         let cmd = u.get(PZ).copied().unwrap_or(S::ZERO);
