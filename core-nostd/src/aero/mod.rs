@@ -185,6 +185,12 @@ pub trait Aerodynamics<S: Scalar, const M: usize> {
     const ALPHA_DOT_TERMS: bool = true;
     /// False when the model has no β̇ terms (as [`Aerodynamics::ALPHA_DOT_TERMS`] for β̇).
     const BETA_DOT_TERMS: bool = true;
+    /// Whether this model's α̇ and β̇ terms can be non-zero: by default the two constants
+    /// above; a model whose terms are data ([`ProgramAero`]) knows it once it is built.
+    #[inline(always)]
+    fn rate_terms(&self) -> (bool, bool) {
+        (Self::ALPHA_DOT_TERMS, Self::BETA_DOT_TERMS)
+    }
     /// The axes the coefficients are given in.
     fn axes(&self) -> CoefficientAxes;
     /// The moment reference point, in the datum frame (m).
@@ -198,6 +204,8 @@ pub trait Aerodynamics<S: Scalar, const M: usize> {
 pub struct NoAerodynamics;
 
 impl<S: Scalar, const M: usize> Aerodynamics<S, M> for NoAerodynamics {
+    const ALPHA_DOT_TERMS: bool = false;
+    const BETA_DOT_TERMS: bool = false;
     fn axes(&self) -> CoefficientAxes {
         CoefficientAxes::Body
     }
@@ -234,6 +242,10 @@ impl<S: Scalar, const M: usize, A: Aerodynamics<S, M>, B: Aerodynamics<S, M>> Ae
     }
     fn reference_point(&self) -> Vec3<S> {
         self.a.reference_point()
+    }
+    fn rate_terms(&self) -> (bool, bool) {
+        let (a, b) = (self.a.rate_terms(), self.b.rate_terms());
+        (a.0 || b.0, a.1 || b.1)
     }
     fn coefficients(&self, input: &AeroInput<S>, u: &[S; M]) -> AeroCoefficients<S> {
         let (x, y) = (self.a.coefficients(input, u), self.b.coefficients(input, u));

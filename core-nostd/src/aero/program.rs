@@ -101,6 +101,12 @@ impl<S: Scalar, const R: usize, const M: usize> Aerodynamics<S, M> for ProgramAe
     fn reference_point(&self) -> Vec3<S> {
         self.reference_point
     }
+    /// A rate term is there when one of its six outputs is defined.
+    #[inline]
+    fn rate_terms(&self) -> (bool, bool) {
+        let defined = |o: &[u16]| o.iter().any(|&r| r != crate::calc::NONE);
+        (defined(&self.outputs[6..12]), defined(&self.outputs[12..18]))
+    }
     #[inline]
     fn coefficients(&self, x: &AeroInput<S>, u: &[S; M]) -> AeroCoefficients<S> {
         self.program.with_registers::<R, _>(

@@ -326,12 +326,13 @@ where
         let alpha_dot0 = e_alpha.dot(f0) + x[Q] - tb * (x[P] * ca + x[R] * sa);
         let beta_dot0 = e_beta.dot(f0) + x[P] * sa - x[R] * ca;
         // A model without α̇ (β̇) terms has Fα̇ = 0 (Fβ̇ = 0): its column is the identity's.
-        let (a11, a21) = if Aero::ALPHA_DOT_TERMS {
+        let (alpha_dot_terms, beta_dot_terms) = self.aerodynamics.rate_terms();
+        let (a11, a21) = if alpha_dot_terms {
             (S::ONE - e_alpha.dot(fad), -e_beta.dot(fad))
         } else {
             (S::ONE, S::ZERO)
         };
-        let (a12, a22) = if Aero::BETA_DOT_TERMS {
+        let (a12, a22) = if beta_dot_terms {
             (-e_alpha.dot(fbd), S::ONE - e_beta.dot(fbd))
         } else {
             (S::ZERO, S::ONE)
@@ -349,11 +350,11 @@ where
             )
         };
         let (mut aero_force, mut aero_moment) = (fa0, ma0);
-        if Aero::ALPHA_DOT_TERMS {
+        if alpha_dot_terms {
             aero_force += fad.scale(alpha_dot);
             aero_moment += mad.scale(alpha_dot);
         }
-        if Aero::BETA_DOT_TERMS {
+        if beta_dot_terms {
             aero_force += fbd.scale(beta_dot);
             aero_moment += mbd.scale(beta_dot);
         }
@@ -556,12 +557,13 @@ where
             (Vec3::ZERO, Vec3::ZERO)
         };
         // Per unit α̇ and β̇ (rad/s): the coefficients multiply α̇ c̄/V and β̇ b/(2V).
-        let (fad, mad) = if Aero::ALPHA_DOT_TERMS {
+        let (alpha_dot_terms, beta_dot_terms) = self.aerodynamics.rate_terms();
+        let (fad, mad) = if alpha_dot_terms {
             dimensional(&alpha_dot, qs * c_v, geo.span, geo.chord, &to_body, arm)
         } else {
             (Vec3::ZERO, Vec3::ZERO)
         };
-        let (fbd, mbd) = if Aero::BETA_DOT_TERMS {
+        let (fbd, mbd) = if beta_dot_terms {
             dimensional(&beta_dot, qs * half_b_v, geo.span, geo.chord, &to_body, arm)
         } else {
             (Vec3::ZERO, Vec3::ZERO)
