@@ -8,7 +8,7 @@ use dasmat_core::aero::{AeroInput, AeroVar, Aerodynamics, CoefficientAxes, Coeff
 use dasmat_core::aircraft::beaver::inputs::{DELTA_A, DELTA_E, DELTA_F, DELTA_R};
 use dasmat_core::aircraft::beaver::{beaver, BeaverAero, NU, NX};
 use dasmat_core::math::Vec3;
-use dasmat_core::model::{Aircraft, Evaluation};
+use dasmat_core::model::Evaluation;
 use dasmat_core::random::Rng;
 use dasmat_core::wind::WindInput;
 use dasmat_core::Scalar;
@@ -126,28 +126,13 @@ fn check<S: Scalar + core::fmt::Debug>(bits: impl Fn(S) -> u64) {
 fn check_derivatives<S: Scalar + core::fmt::Debug>(bits: impl Fn(S) -> u64) {
     let (rows, beta_dot) = reference_table();
     let b = beaver::<S>();
-    let generic = Aircraft {
-        name: "beaver-table",
-        geometry: b.geometry,
-        atmosphere: b.atmosphere,
-        aerodynamics: PolynomialAero::<S, TERMS>::from_table(
-            CoefficientAxes::Body,
-            Vec3::ZERO,
-            &rows,
-            [0.0; 6],
-            beta_dot,
-        ),
-        propulsion: b.propulsion,
-        mass: b.mass,
-        controls: b.controls,
-        engine_states: b.engine_states,
-        envelope: b.envelope,
-        rate_term_coupling: b.rate_term_coupling,
-        min_airspeed: b.min_airspeed,
-        trim_controls: b.trim_controls,
-        sensors: b.sensors,
-        nav: b.nav,
-    };
+    let generic = b.with_aerodynamics(PolynomialAero::<S, TERMS>::from_table(
+        CoefficientAxes::Body,
+        Vec3::ZERO,
+        &rows,
+        [0.0; 6],
+        beta_dot,
+    ));
     let mut rng = Rng::new(11);
     let mut r = |lo: f64, hi: f64| S::c(rng.uniform_in(lo, hi));
     for _ in 0..5_000 {

@@ -283,6 +283,27 @@ where
         }
     }
 
+    /// This aircraft with the aerodynamic model `aerodynamics` in place of its own, all else
+    /// kept (a fitted model on a template aircraft, a model against its reference).
+    pub fn with_aerodynamics<A: Aerodynamics<S, M>>(self, aerodynamics: A) -> Aircraft<S, Atm, A, Prop, Mass, N, M> {
+        Aircraft {
+            name: self.name,
+            geometry: self.geometry,
+            atmosphere: self.atmosphere,
+            aerodynamics,
+            propulsion: self.propulsion,
+            mass: self.mass,
+            controls: self.controls,
+            engine_states: self.engine_states,
+            envelope: self.envelope,
+            rate_term_coupling: self.rate_term_coupling,
+            min_airspeed: self.min_airspeed,
+            trim_controls: self.trim_controls,
+            sensors: self.sensors,
+            nav: self.nav,
+        }
+    }
+
     /// Compile-time check that the state size is 12 plus the propulsion system's states.
     pub const STATE_SIZE_OK: () = assert!(
         N == state::RIGID_BODY_STATES + Prop::STATES,

@@ -292,7 +292,7 @@ impl Template {
             crate::model::AnyAircraft::Data0(b) => *b,
             _ => return fail("aircraft with engine states are not supported by the fit yet"),
         };
-        let aircraft = with_aero(&base, FitAero(poly.clone()));
+        let aircraft = base.with_aerodynamics(FitAero(poly.clone()));
         Ok(Self {
             path: path.to_path_buf(),
             text,
@@ -328,24 +328,5 @@ impl Template {
         let mut a = self.aircraft.clone();
         a.aerodynamics = FitAero(poly.clone());
         a
-    }
-}
-
-fn with_aero(b: &DataAircraft<0, 12>, aero: FitAero) -> FitAircraft {
-    Aircraft {
-        name: b.name,
-        geometry: b.geometry,
-        atmosphere: b.atmosphere,
-        aerodynamics: aero,
-        propulsion: b.propulsion,
-        mass: b.mass,
-        controls: b.controls,
-        engine_states: b.engine_states,
-        envelope: b.envelope,
-        rate_term_coupling: b.rate_term_coupling,
-        min_airspeed: b.min_airspeed,
-        trim_controls: b.trim_controls,
-        sensors: b.sensors,
-        nav: b.nav,
     }
 }
