@@ -6,8 +6,9 @@
 
 use dasmat_core::aero::{AeroInput, AeroVar, Aerodynamics, CoefficientAxes, Coeffs6, Monomial, PolynomialAero};
 use dasmat_core::aircraft::beaver::inputs::{DELTA_A, DELTA_E, DELTA_F, DELTA_R};
-use dasmat_core::aircraft::beaver::{beaver, BeaverAero, NU, NX};
+use dasmat_core::aircraft::beaver::{beaver, fdc_cruise_trim, BeaverAero, NU, NX};
 use dasmat_core::math::Vec3;
+use dasmat_core::model::state::{ALPHA, BETA};
 use dasmat_core::model::Evaluation;
 use dasmat_core::random::Rng;
 use dasmat_core::wind::WindInput;
@@ -77,25 +78,47 @@ fn reference_table() -> ([(Monomial, [f64; 6]); TERMS], [f64; 6]) {
     (rows, beta_dot.expect("the β̇ row"))
 }
 
-/// Random flight conditions over the data's range and beyond: |α| to 0.5 rad, |β| to 0.4,
-/// the dimensionless rates to ±0.2, the deflections to ±0.6 rad.
+/// Flight conditions: every variable at +0, at −0, and each alone at ±0 with the rest at FDC's
+/// cruise trim (where a sum of zero products decides the sign of a zero), then random ones over
+/// the data's range and beyond: |α| to 0.5 rad, |β| to 0.4, the dimensionless rates to ±0.2,
+/// the deflections to ±0.6 rad.
 fn conditions<S: Scalar>(n: usize) -> Vec<(AeroInput<S>, [S; NU])> {
+    let (x, u) = fdc_cruise_trim::<S>();
+    let trim = [x[ALPHA], x[BETA], S::ZERO, S::ZERO, S::ZERO, u[0], u[1], u[2], u[3]];
+    let at = |v: [S; 9]| {
+        let x = AeroInput {
+            alpha: v[0],
+            beta: v[1],
+            p_hat: v[2],
+            q_hat: v[3],
+            r_hat: v[4],
+            ..AeroInput::default()
+        };
+        (x, [v[5], v[6], v[7], v[8], S::c(1800.0), S::c(20.0)])
+    };
+    let mut fixed = vec![at([S::ZERO; 9]), at([-S::ZERO; 9]), at(trim)];
+    for k in 0..9 {
+        for z in [S::ZERO, -S::ZERO] {
+            let mut v = trim;
+            v[k] = z;
+            fixed.push(at(v));
+        }
+    }
     let mut rng = Rng::new(7);
     let mut r = |a: f64| S::c(rng.uniform_in(-a, a));
-    (0..n)
-        .map(|_| {
-            let x = AeroInput {
-                alpha: r(0.5),
-                beta: r(0.4),
-                p_hat: r(0.2),
-                q_hat: r(0.2),
-                r_hat: r(0.2),
-                ..AeroInput::default()
-            };
-            let u = [r(0.6), r(0.6), r(0.6), r(0.6), S::c(1800.0), S::c(20.0)];
-            (x, u)
-        })
-        .collect()
+    fixed.extend((0..n).map(|_| {
+        let x = AeroInput {
+            alpha: r(0.5),
+            beta: r(0.4),
+            p_hat: r(0.2),
+            q_hat: r(0.2),
+            r_hat: r(0.2),
+            ..AeroInput::default()
+        };
+        let u = [r(0.6), r(0.6), r(0.6), r(0.6), S::c(1800.0), S::c(20.0)];
+        (x, u)
+    }));
+    fixed
 }
 
 fn check<S: Scalar + core::fmt::Debug>(bits: impl Fn(S) -> u64) {
@@ -133,9 +156,20 @@ fn check_derivatives<S: Scalar + core::fmt::Debug>(bits: impl Fn(S) -> u64) {
         [0.0; 6],
         beta_dot,
     ));
+    // FDC's trim, then the same with no sideslip and the lateral controls at +0 and −0 (the
+    // lateral loads' sums then start at zero), then random states.
+    let (x_trim, u_trim) = fdc_cruise_trim::<S>();
+    let mut states = vec![(x_trim, u_trim)];
+    for z in [S::ZERO, -S::ZERO] {
+        let (mut x, mut u) = (x_trim, u_trim);
+        x[BETA] = z;
+        u[1] = z;
+        u[2] = z;
+        states.push((x, u));
+    }
     let mut rng = Rng::new(11);
     let mut r = |lo: f64, hi: f64| S::c(rng.uniform_in(lo, hi));
-    for _ in 0..5_000 {
+    states.extend((0..5_000).map(|_| {
         let x: [S; NX] = [
             r(35.0, 55.0),
             r(-0.2, 0.3),
@@ -158,6 +192,9 @@ fn check_derivatives<S: Scalar + core::fmt::Debug>(bits: impl Fn(S) -> u64) {
             r(1600.0, 2300.0),
             r(10.0, 30.0),
         ];
+        (x, u)
+    }));
+    for (x, u) in states {
         let wind = WindInput::CALM;
         let (want, got) = (generic.derivatives(&x, &u, &wind), b.derivatives(&x, &u, &wind));
         let (want, got) = (want.expect("the table's Beaver"), got.expect("the Beaver"));

@@ -181,12 +181,15 @@ pub struct AeroCoefficients<S> {
 /// An aerodynamic model for an aircraft with `M` control inputs.
 pub trait Aerodynamics<S: Scalar, const M: usize> {
     /// False when the model has no α̇ terms: [`AeroCoefficients::alpha_dot`] is then always
-    /// zero, and the equations of motion leave out the force and moment per unit α̇.
+    /// zero, and (through the default [`Aerodynamics::rate_terms`]) the equations of motion
+    /// leave out the force and moment per unit α̇ at compile time.
     const ALPHA_DOT_TERMS: bool = true;
     /// False when the model has no β̇ terms (as [`Aerodynamics::ALPHA_DOT_TERMS`] for β̇).
     const BETA_DOT_TERMS: bool = true;
-    /// Whether this model's α̇ and β̇ terms can be non-zero: by default the two constants
-    /// above; a model whose terms are data ([`ProgramAero`]) knows it once it is built.
+    /// Whether this model's α̇ and β̇ terms can be non-zero, what the equations of motion ask:
+    /// by default the two constants above; a model whose terms are data ([`ProgramAero`],
+    /// [`SumAero`]) knows it once it is built. A model that says false must return zero terms:
+    /// what it returns is not read.
     #[inline(always)]
     fn rate_terms(&self) -> (bool, bool) {
         (Self::ALPHA_DOT_TERMS, Self::BETA_DOT_TERMS)

@@ -112,6 +112,9 @@ struct LoadParts<S> {
     gust_moment: Vec3<S>,
     /// A table was looked up outside its breakpoints.
     aero_outside: bool,
+    /// Whether the model has α̇ and β̇ terms ([`Aerodynamics::rate_terms`]); without them the
+    /// per-unit loads above are zero and not computed.
+    rate_terms: (bool, bool),
 }
 
 impl<S, Atm, Aero, Prop, Mass, const N: usize, const M: usize> Aircraft<S, Atm, Aero, Prop, Mass, N, M>
@@ -303,6 +306,7 @@ where
             gust_force,
             gust_moment,
             aero_outside,
+            rate_terms: (alpha_dot_terms, beta_dot_terms),
         } = self.load_parts(
             x,
             u,
@@ -326,7 +330,8 @@ where
         let alpha_dot0 = e_alpha.dot(f0) + x[Q] - tb * (x[P] * ca + x[R] * sa);
         let beta_dot0 = e_beta.dot(f0) + x[P] * sa - x[R] * ca;
         // A model without α̇ (β̇) terms has Fα̇ = 0 (Fβ̇ = 0): its column is the identity's.
-        let (alpha_dot_terms, beta_dot_terms) = self.aerodynamics.rate_terms();
+        // (Leaving the zero products out can turn a −0 of a load or of α̇, β̇ into +0; nothing
+        // else changes.)
         let (a11, a21) = if alpha_dot_terms {
             (S::ONE - e_alpha.dot(fad), -e_beta.dot(fad))
         } else {
@@ -580,6 +585,7 @@ where
             gust_force,
             gust_moment,
             aero_outside,
+            rate_terms: (alpha_dot_terms, beta_dot_terms),
         }
     }
 }
