@@ -219,6 +219,55 @@ fn random_and_corrupted_streams() {
 }
 
 #[test]
+fn feeding_runs_decodes_what_pushing_bytes_decodes() {
+    // `feed` takes the bytes between delimiters as runs; `push` one by one. On a stream of valid
+    // frames, garbage, stray delimiters and runs longer than any frame, fed in chunks of random
+    // length (a delimiter, a run or an oversize run cut anywhere), both must give the same
+    // frames, errors and counters.
+    let mut rng = Rng::new(17);
+    let msgs = samples(&mut rng);
+    let mut stream = vec![];
+    for k in 0..20_000u32 {
+        match (rng.uniform() * 4.0) as usize {
+            0 | 1 => {
+                let mut buf = [0u8; MAX_WIRE];
+                let n = encode(&header(&mut rng, k), &msgs[k as usize % msgs.len()], &mut buf).unwrap();
+                stream.extend_from_slice(&buf[..n]);
+            }
+            2 => stream.extend((0..(rng.uniform() * 40.0) as usize).map(|_| (rng.next_u64() >> 56) as u8)),
+            _ => stream.extend(std::iter::repeat_n(
+                0x5Au8,
+                MAX_WIRE - 3 + (rng.uniform() * 6.0) as usize,
+            )),
+        }
+    }
+    let mut by_byte = Decoder::new();
+    let mut want = vec![];
+    for &b in &stream {
+        if let Some(r) = by_byte.push(b) {
+            want.push(r);
+        }
+    }
+    let mut by_run = Decoder::new();
+    let (mut got, mut ended, mut rest) = (vec![], 0, &stream[..]);
+    while !rest.is_empty() {
+        let n = ((rng.uniform() * 3000.0) as usize).clamp(1, rest.len());
+        ended += by_run.feed(&rest[..n], |h, m| got.push(Ok((h, m))));
+        rest = &rest[n..];
+    }
+    let good: Vec<_> = want.iter().filter(|r| r.is_ok()).cloned().collect();
+    assert!(
+        good.len() > 5_000 && want.len() > good.len() + 5_000,
+        "{} of {}",
+        good.len(),
+        want.len()
+    );
+    assert_eq!(got, good, "the same frames");
+    assert_eq!(ended, want.len(), "the same frame ends");
+    assert_eq!(by_run.counters, by_byte.counters, "the same counts");
+}
+
+#[test]
 fn oversized_input_is_counted_and_the_decoder_recovers() {
     let mut dec = Decoder::new();
     let long = vec![0x55u8; 5000];

@@ -187,12 +187,27 @@ impl Decoder {
     /// Takes one byte; at a frame's end returns the frame or the error (already counted).
     pub fn push(&mut self, byte: u8) -> Option<Result<(Header, Message), FrameError>> {
         if byte != 0 {
-            if self.buf.push(byte).is_err() {
-                self.overflow = true;
-            }
+            self.take_run(&[byte]);
             return None;
         }
-        // A delimiter: the end of a frame (or an empty one between delimiters).
+        self.end_frame()
+    }
+
+    /// Takes bytes of a frame, none of them a delimiter: as many as the frame buffer holds,
+    /// the frame marked oversize if there are more.
+    #[inline]
+    fn take_run(&mut self, run: &[u8]) {
+        let room = self.buf.capacity().saturating_sub(self.buf.len());
+        let fits = run.get(..room).unwrap_or(run);
+        // Cannot fail: `fits` is at most the room left.
+        let _ = self.buf.extend_from_slice(fits);
+        if fits.len() < run.len() {
+            self.overflow = true;
+        }
+    }
+
+    /// A delimiter: the end of a frame (or of an empty one between delimiters).
+    fn end_frame(&mut self) -> Option<Result<(Header, Message), FrameError>> {
         let overflow = self.overflow;
         self.overflow = false;
         if self.buf.is_empty() && !overflow {
@@ -257,9 +272,16 @@ impl Decoder {
     /// Takes a slice of bytes, calling `on_frame` for each complete good frame; returns how many
     /// frames (good or bad) ended in it.
     pub fn feed(&mut self, bytes: &[u8], mut on_frame: impl FnMut(Header, Message)) -> usize {
+        // Run by run between delimiters, as `push` byte by byte would (one copy per run, not a
+        // call per byte).
         let mut ended = 0;
-        for &b in bytes {
-            if let Some(r) = self.push(b) {
+        let mut rest = bytes;
+        while !rest.is_empty() {
+            let end = rest.iter().position(|&b| b == 0);
+            self.take_run(rest.get(..end.unwrap_or(rest.len())).unwrap_or(&[]));
+            let Some(end) = end else { break };
+            rest = rest.get(end + 1..).unwrap_or(&[]);
+            if let Some(r) = self.end_frame() {
                 ended += 1;
                 if let Ok((h, m)) = r {
                     on_frame(h, m);
