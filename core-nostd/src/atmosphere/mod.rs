@@ -103,8 +103,8 @@ impl SelectableAtmosphere {
 }
 
 impl<S: Scalar> Atmosphere<S> for SelectableAtmosphere {
-    // In line, so that an evaluation computes only what it reads of the state (the
-    // derivatives neither the viscosity nor the speed of sound).
+    // In line, so that an evaluation computes only what it reads of the state (the Beaver's
+    // derivatives read neither the viscosity nor the speed of sound).
     #[inline(always)]
     fn at(&self, h: S) -> Result<AtmosphereState<S>, AtmosphereError> {
         match self {
