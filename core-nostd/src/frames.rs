@@ -91,7 +91,7 @@ impl<S: Scalar> EulerAngles<S> {
 
 impl<S: Scalar> EulerTrig<S> {
     /// C_be from precomputed sines and cosines (see [`EulerAngles::dcm_earth_to_body`]).
-    #[inline]
+    #[inline(always)]
     pub fn dcm_earth_to_body(&self) -> Mat3<S> {
         let EulerTrig {
             spsi,
@@ -122,6 +122,12 @@ impl<S: Scalar> EulerTrig<S> {
 #[inline]
 pub fn dcm_body_to_stability<S: Scalar>(alpha: S) -> Mat3<S> {
     let (sa, ca) = alpha.sin_cos();
+    dcm_body_to_stability_of(sa, ca)
+}
+
+/// [`dcm_body_to_stability`] from sin α and cos α already computed.
+#[inline(always)]
+pub fn dcm_body_to_stability_of<S: Scalar>(sa: S, ca: S) -> Mat3<S> {
     let (o, z) = (S::ONE, S::ZERO);
     Mat3::from_rows([[ca, z, sa], [z, o, z], [-sa, z, ca]])
 }
@@ -137,6 +143,12 @@ pub fn dcm_body_to_stability<S: Scalar>(alpha: S) -> Mat3<S> {
 pub fn dcm_body_to_airpath<S: Scalar>(alpha: S, beta: S) -> Mat3<S> {
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();
+    dcm_body_to_airpath_of(sa, ca, sb, cb)
+}
+
+/// [`dcm_body_to_airpath`] from sin α, cos α, sin β and cos β already computed.
+#[inline(always)]
+pub fn dcm_body_to_airpath_of<S: Scalar>(sa: S, ca: S, sb: S, cb: S) -> Mat3<S> {
     Mat3::from_rows([[ca * cb, sb, sa * cb], [-ca * sb, cb, -sa * sb], [-sa, S::ZERO, ca]])
 }
 

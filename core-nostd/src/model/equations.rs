@@ -4,7 +4,7 @@ use super::state::{ALPHA, BETA, H, P, PHI, PSI, Q, R, RIGID_BODY_STATES, THETA, 
 use super::{envelope_flags as ef, Aircraft, ModelError, RateTermCoupling};
 use crate::aero::{AeroCoefficients, AeroInput, Aerodynamics, CoefficientAxes, Coeffs6};
 use crate::atmosphere::{Atmosphere, AtmosphereState};
-use crate::frames::{datum_to_body_offset, dcm_body_to_airpath, dcm_body_to_stability, EulerAngles, EulerTrig};
+use crate::frames::{datum_to_body_offset, dcm_body_to_airpath_of, dcm_body_to_stability_of, EulerAngles, EulerTrig};
 use crate::mass::{MassModel, MassProperties};
 use crate::math::{Mat3, Vec3};
 use crate::propulsion::{Propulsion, PropulsionInput, PropulsionOutput};
@@ -189,12 +189,15 @@ where
         let x_eng = x.get(RIGID_BODY_STATES..).unwrap_or(&[]);
         let mass = self.mass.properties(u, x_eng).map_err(ModelError::Mass)?;
         let mut engine_rates = [S::ZERO; N];
+        let (sa, ca) = x[ALPHA].sin_cos();
+        let (sb, cb) = x[BETA].sin_cos();
         let p = self.load_parts(
             x,
             u,
             &WindInput::CALM,
             air,
             &mass,
+            [sa, ca, sb, cb],
             engine_rates.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []),
             false,
         );
@@ -313,6 +316,7 @@ where
             wind,
             &atmosphere,
             &mass,
+            [sa, ca, sb, cb],
             xdot.get_mut(RIGID_BODY_STATES..).unwrap_or(&mut []),
             gust_share,
         );
@@ -455,6 +459,7 @@ where
     /// F = q̄ S C_F, M = q̄ S (b C_l, c̄ C_m, b C_n), with the rates made non-dimensional by the
     /// air-relative rates p̂ = (p − p_w) b/(2V), q̂ = (q − q_w) c̄/V, r̂ = (r − r_w) b/(2V), and
     /// per unit α̇ and β̇ (rad/s) the force and moment of the α̇ c̄/V and β̇ b/(2V) terms.
+    /// `trig` is (sin α, cos α, sin β, cos β) of the state.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn load_parts(
@@ -464,10 +469,12 @@ where
         wind: &WindInput<S>,
         atmosphere: &AtmosphereState<S>,
         mass: &MassProperties<S>,
+        trig: [S; 4],
         engine_rates: &mut [S],
         gust_share: bool,
     ) -> LoadParts<S> {
         let atmosphere = *atmosphere;
+        let [sa, ca, sb, cb] = trig;
         let v = x[V];
         let geo = &self.geometry;
         let omega = Vec3::new(x[P], x[Q], x[R]);
@@ -523,8 +530,8 @@ where
         } = self.aerodynamics.coefficients(&aero_in, u);
         let to_body = match self.aerodynamics.axes() {
             CoefficientAxes::Body => None,
-            CoefficientAxes::Stability => Some(dcm_body_to_stability(x[ALPHA]).transpose()),
-            CoefficientAxes::AirPath => Some(dcm_body_to_airpath(x[ALPHA], x[BETA]).transpose()),
+            CoefficientAxes::Stability => Some(dcm_body_to_stability_of(sa, ca).transpose()),
+            CoefficientAxes::AirPath => Some(dcm_body_to_airpath_of(sa, ca, sb, cb).transpose()),
         };
         let arm = datum_to_body_offset(self.aerodynamics.reference_point(), mass.cg);
         let (fa0, ma0) = dimensional(&base, qs, geo.span, geo.chord, &to_body, arm);

@@ -282,7 +282,9 @@ mod profile {
     use std::path::Path;
 
     /// A loop for profilers (`cargo test --release -p dasmat profile_loop -- --ignored`):
-    /// `DASMAT_PROFILE` = `rust` (the hand-written Beaver) or a built-in file's name,
+    /// `DASMAT_PROFILE` = `rust` (the hand-written Beaver), `rust-opaque` (the same behind a
+    /// reference the compiler cannot see through), `rust-rk4` (its RK4 steps) or a built-in
+    /// file's name,
     /// `DASMAT_PROFILE_N` evaluations (default 20 million).
     #[test]
     #[ignore]
@@ -295,8 +297,15 @@ mod profile {
         let (x, u6) = fdc_cruise_trim::<f64>();
         let mut u = [0.0; MAX_CONTROLS];
         u[..6].copy_from_slice(&u6);
-        let rust = beaver::<f64>();
-        let file = (which != "rust").then(|| {
+        // `rust-opaque`: the hand-written Beaver behind an opaque reference, as a simulation
+        // holds it (its parameters not known to the compiler).
+        let rust_owned = beaver::<f64>();
+        let rust = if which == "rust-opaque" {
+            std::hint::black_box(&rust_owned)
+        } else {
+            &rust_owned
+        };
+        let file = (!which.starts_with("rust")).then(|| {
             let path = Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("../aircraft")
                 .join(format!("{which}.toml"));
@@ -305,6 +314,24 @@ mod profile {
                 _ => panic!("{which}: expected no engine states"),
             }
         });
+        if which == "rust-rk4" {
+            // RK4 steps of 0.01 s, restarted every 10,000, as `dasmat bench` steps them.
+            let t = std::time::Instant::now();
+            let mut xk = std::hint::black_box(x);
+            for k in 0..n {
+                if k % 10_000 == 0 {
+                    xk = std::hint::black_box(x);
+                }
+                let mut f = |_t: f64, s: &[f64; 12]| rust.derivatives(s, &u6, &WindInput::CALM);
+                xk = dasmat_core::integrators::rk4_step(&mut f, 0.0, &xk, 0.01).unwrap_or(x);
+            }
+            println!(
+                "{which}: {:.1} ns per RK4 step ({})",
+                t.elapsed().as_secs_f64() / n as f64 * 1e9,
+                xk[0]
+            );
+            return;
+        }
         let mut acc = 0.0;
         let t = std::time::Instant::now();
         for i in 0..n {
