@@ -70,7 +70,8 @@ pub trait Scalar:
     /// xʸ for x > 0 as e^(y ln x): libm's exp and ln cost about half its pow (139 against
     /// 289 instructions in f64), and differ from it by at most 2 ulp where the atmosphere uses
     /// it (x a temperature ratio in 0.7 … 1.3, y ≈ 5.26). NaN for x < 0, where pow would give
-    /// a value for whole y.
+    /// a value for whole y. f64 computes it with a logarithm and an exponential of shorter
+    /// latency ([`crate::math::power`]), f32 with libm's.
     #[inline(always)]
     fn pow_positive(self, y: Self) -> Self {
         (y * self.ln()).exp()
@@ -132,7 +133,7 @@ pub trait Scalar:
 macro_rules! impl_scalar {
     ($t:ty, $m:ident, $sin:path, $cos:path, $sincos:path, $tan:ident, $asin:ident, $acos:ident,
      $atan:ident, $atan2:ident, $sqrt:ident, $cbrt:ident, $pow:ident, $exp:ident, $log:ident, $log10:ident,
-     $fabs:ident, $floor:ident) => {
+     $fabs:ident, $floor:ident, $pow_positive:path) => {
         impl Scalar for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -192,6 +193,10 @@ macro_rules! impl_scalar {
                 libm::$pow(self, y)
             }
             #[inline(always)]
+            fn pow_positive(self, y: Self) -> Self {
+                $pow_positive(self, y)
+            }
+            #[inline(always)]
             fn exp(self) -> Self {
                 libm::$exp(self)
             }
@@ -241,7 +246,8 @@ impl_scalar!(
     log,
     log10,
     fabs,
-    floor
+    floor,
+    crate::math::power::pow_positive
 );
 // f32's sine and cosine in f32 arithmetic (libm's compute in f64, in software on a
 // single-precision FPU): `math::trig_f32`.
@@ -263,8 +269,16 @@ impl_scalar!(
     logf,
     log10f,
     fabsf,
-    floorf
+    floorf,
+    pow_positive_f32
 );
+
+/// f32's xʸ for x > 0: libm's e^(y ln x) (the trait's definition), the same on the host and on
+/// the flight computer.
+#[inline(always)]
+fn pow_positive_f32(x: f32, y: f32) -> f32 {
+    libm::expf(y * libm::logf(x))
+}
 
 /// True when every element of the slice is finite.
 #[inline]

@@ -5,6 +5,8 @@ mod complex;
 pub mod dense;
 pub mod eigen;
 mod mat3;
+pub mod power;
+mod power_tables;
 pub mod trig_f32;
 mod vec3;
 
