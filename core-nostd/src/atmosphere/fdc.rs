@@ -39,7 +39,7 @@ impl<S: Scalar> Atmosphere<S> for FdcAtmosphere {
         let t = S::c(T0) - S::c(LAPSE) * h;
         let g = fdc_gravity(h);
         let ps = S::c(P0) * (t / S::c(T0)).pow_positive(g / S::c(1.86584));
-        let rho = ps / (S::c(R_AIR) * t);
+        let rho = ps * (S::ONE / (S::c(R_AIR) * t));
         Ok(AtmosphereState {
             temperature: t,
             pressure: ps,

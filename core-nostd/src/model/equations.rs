@@ -351,7 +351,7 @@ where
             return Err(ModelError::ImplicitAeroSingular);
         }
         let (alpha_dot, beta_dot) = if a12 == S::ZERO && a21 == S::ZERO {
-            (alpha_dot0 / a11, beta_dot0 / a22)
+            (alpha_dot0 * (S::ONE / a11), beta_dot0 * (S::ONE / a22))
         } else {
             (
                 (a22 * alpha_dot0 - a12 * beta_dot0) / det,
@@ -371,7 +371,7 @@ where
             RateTermCoupling::Exact => aero_force + propulsion.force + gravity_force + wind_force,
             RateTermCoupling::FdcVdot => f0,
         };
-        let v_dot = (f.x * ca * cb + f.y * sb + f.z * sa * cb) / m;
+        let v_dot = (f.x * ca * cb + f.y * sb + f.z * sa * cb) * (S::ONE / m);
 
         // Moment equations in body axes.
         let moment = aero_moment + propulsion.moment;

@@ -24,12 +24,12 @@ impl BeaverPowerplant {
         S::c(0.7355)
             * (S::c(-326.5)
                 + S::c(0.00412) * (pz + S::c(7.4)) * (n + S::c(2010.0))
-                + (S::c(408.0) - S::c(0.0965) * n) * (S::ONE - rho / S::c(1.225)))
+                + (S::c(408.0) - S::c(0.0965) * n) * (S::ONE - rho * S::c(1.0 / 1.225)))
     }
     /// Pressure jump across the propeller dpt = 0.08696 + 191.18 P / (½ ρ V³) (P in kW).
     #[inline(always)]
     pub fn dpt<S: Scalar>(power_kw: S, rho: S, v: S) -> S {
-        S::c(0.08696) + S::c(191.18) * power_kw / (S::c(0.5) * rho * v * v * v)
+        S::c(0.08696) + power_kw * (S::c(191.18) / (S::c(0.5) * rho * v * v * v))
     }
     /// The output at engine speed `n` (RPM) and manifold pressure `pz` ("Hg).
     #[inline(always)]

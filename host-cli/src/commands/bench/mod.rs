@@ -562,7 +562,8 @@ pub fn run(a: &Args) -> Result<(), String> {
                 "Beaver derivative evaluations, f64",
                 rust_beaver,
                 "1/s",
-                Some(Target::AtLeast(2e6)),
+                // Issue 15's goal (the first issue's was 2 M/s).
+                Some(Target::AtLeast(8e6)),
             ),
             fig(
                 "derivatives_per_s_f32",
@@ -576,7 +577,8 @@ pub fn run(a: &Args) -> Result<(), String> {
                 "Beaver RK4 steps, f64",
                 rk4_64,
                 "1/s",
-                Some(Target::AtLeast(5e5)),
+                // Issue 15's goal (the first issue's was 0.5 M/s).
+                Some(Target::AtLeast(2e6)),
             ),
             fig(
                 "rk4_steps_per_s_f32",
