@@ -68,10 +68,10 @@ pub trait Scalar:
     /// xʸ.
     fn powf(self, y: Self) -> Self;
     /// xʸ for x > 0 as e^(y ln x): libm's exp and ln cost about half its pow (139 against
-    /// 289 instructions in f64), and differ from it by at most 2 ulp where the atmosphere uses
-    /// it (x a temperature ratio in 0.7 … 1.3, y ≈ 5.26). NaN for x < 0, where pow would give
-    /// a value for whole y. f64 computes it with a logarithm and an exponential of shorter
-    /// latency ([`crate::math::power`]), f32 with libm's.
+    /// 289 instructions in f64), and are up to 3 or 4 ulp from the exact value where the
+    /// atmospheres use it (x a temperature ratio in 0.7 … 1.3, |y| ≤ 34). NaN for x < 0, where
+    /// pow would give a value for whole y. f64 computes it with a logarithm and an exponential
+    /// of shorter latency ([`crate::math::power`]), f32 with libm's.
     #[inline(always)]
     fn pow_positive(self, y: Self) -> Self {
         (y * self.ln()).exp()

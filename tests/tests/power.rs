@@ -2,11 +2,13 @@
 //! atmospheres' pressure) against the exact xʸ of `tests/data/power/reference.txt` (Python's
 //! decimal at 50 digits): within 3 + 3 |y ln x| ulp everywhere (the rounding of ln x and of
 //! y ln x to doubles alone can cost up to 3 |y ln x| ulp: a relative error of xʸ of
-//! |δ(y ln x)| ≤ |y| |ln x| 2⁻⁵² + |y ln x| 2⁻⁵³), and on the atmospheres' ranges and near x = 1 at most
-//! half an ulp worse than libm's e^(y ln x), what it replaced; libm's result, bit for bit, where
+//! |δ(y ln x)| ≤ |y| |ln x| 2⁻⁵² + |y ln x| 2⁻⁵³); on the atmospheres' ranges and near x = 1,
+//! the largest error of the set at most half an ulp above that of libm's e^(y ln x), what it
+//! replaced; its logarithm within 1 ulp of the exact ln x, its exponential within 0.75 of eʷ;
+//! libm's result, bit for bit, where
 //! it falls back (x not positive and normal, |y ln x| > 700, NaN).
 
-use dasmat_core::math::power::pow_positive;
+use dasmat_core::math::power::{exp, ln, pow_positive};
 use dasmat_tests::reference_dir;
 
 /// What it replaced: libm's e^(y ln x).
@@ -14,9 +16,9 @@ fn libm_exp_ln(x: f64, y: f64) -> f64 {
     libm::exp(y * libm::log(x))
 }
 
-/// (got − exact)/ulp(exact), the exact value as hi + lo (hi the nearest double, positive).
+/// (got − exact)/ulp(exact), the exact value as hi + lo (hi the nearest double).
 fn ulps(got: f64, hi: f64, lo: f64) -> f64 {
-    let ulp = f64::from_bits(hi.to_bits() + 1) - hi;
+    let ulp = f64::from_bits(hi.abs().to_bits() + 1) - hi.abs();
     ((got - hi) - lo) / ulp
 }
 
@@ -42,9 +44,15 @@ fn reference() -> Vec<(String, f64, f64, f64, f64)> {
 #[test]
 fn as_accurate_as_libms_exp_of_y_ln_x() {
     let points = reference();
-    for (label, near_libm) in [("fdc", true), ("isa", true), ("near1", true), ("wide", false)] {
+    for (label, near_libm) in [
+        ("fdc", true),
+        ("isa", true),
+        ("near1", true),
+        ("near1-wide", false),
+        ("wide", false),
+    ] {
         let set: Vec<_> = points.iter().filter(|p| p.0 == label).collect();
-        assert!(set.len() >= 1000, "{label}: {} points", set.len());
+        assert!(set.len() >= 500, "{label}: {} points", set.len());
         let (mut ours, mut theirs, mut sum) = (0.0f64, 0.0f64, 0.0f64);
         for &&(_, x, y, hi, lo) in &set {
             let e = ulps(pow_positive(x, y), hi, lo).abs();
@@ -63,6 +71,42 @@ fn as_accurate_as_libms_exp_of_y_ln_x() {
             assert!(ours <= theirs + 0.5, "{label}: {ours} ulp, libm's e^(y ln x) {theirs}");
         }
     }
+}
+
+#[test]
+fn its_logarithm_is_within_an_ulp() {
+    let set: Vec<_> = reference().into_iter().filter(|p| p.0 == "ln").collect();
+    assert!(set.len() >= 2000, "{} points", set.len());
+    let (mut ours, mut theirs) = (0.0f64, 0.0f64);
+    for &(_, x, _, hi, lo) in &set {
+        let e = ulps(ln(x), hi, lo).abs();
+        assert!(e <= 1.0, "ln {x:e} (bits {:016x}): {e} ulp", x.to_bits());
+        ours = ours.max(e);
+        theirs = theirs.max(ulps(libm::log(x), hi, lo).abs());
+    }
+    println!(
+        "ln: {} points, largest error {ours:.3} ulp; libm's log {theirs:.3} ulp",
+        set.len()
+    );
+}
+
+#[test]
+fn its_exponential_is_within_three_quarters_of_an_ulp() {
+    let set: Vec<_> = reference().into_iter().filter(|p| p.0 == "exp").collect();
+    assert!(set.len() >= 2000, "{} points", set.len());
+    let (mut ours, mut theirs) = (0.0f64, 0.0f64);
+    for &(_, w, _, hi, lo) in &set {
+        // The method's error is about half an ulp (the table's tail alone is worth up to half
+        // an ulp more).
+        let e = ulps(exp(w), hi, lo).abs();
+        assert!(e <= 0.75, "exp {w:e} (bits {:016x}): {e} ulp", w.to_bits());
+        ours = ours.max(e);
+        theirs = theirs.max(ulps(libm::exp(w), hi, lo).abs());
+    }
+    println!(
+        "exp: {} points, largest error {ours:.3} ulp; libm's exp {theirs:.3} ulp",
+        set.len()
+    );
 }
 
 #[test]
