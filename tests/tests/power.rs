@@ -73,40 +73,35 @@ fn as_accurate_as_libms_exp_of_y_ln_x() {
     }
 }
 
-#[test]
-fn its_logarithm_is_within_an_ulp() {
-    let set: Vec<_> = reference().into_iter().filter(|p| p.0 == "ln").collect();
-    assert!(set.len() >= 2000, "{} points", set.len());
+/// Checks one of the power's two functions alone against the reference's set `label` (the
+/// exact value of f at each point's x): every point within `bound` ulp; prints the largest
+/// error beside libm's.
+fn alone(label: &str, f: fn(f64) -> f64, libm_f: fn(f64) -> f64, bound: f64) {
+    let set: Vec<_> = reference().into_iter().filter(|p| p.0 == label).collect();
+    assert!(set.len() >= 2000, "{label}: {} points", set.len());
     let (mut ours, mut theirs) = (0.0f64, 0.0f64);
     for &(_, x, _, hi, lo) in &set {
-        let e = ulps(ln(x), hi, lo).abs();
-        assert!(e <= 1.0, "ln {x:e} (bits {:016x}): {e} ulp", x.to_bits());
+        let e = ulps(f(x), hi, lo).abs();
+        assert!(e <= bound, "{label} {x:e} (bits {:016x}): {e} ulp", x.to_bits());
         ours = ours.max(e);
-        theirs = theirs.max(ulps(libm::log(x), hi, lo).abs());
+        theirs = theirs.max(ulps(libm_f(x), hi, lo).abs());
     }
     println!(
-        "ln: {} points, largest error {ours:.3} ulp; libm's log {theirs:.3} ulp",
+        "{label}: {} points, largest error {ours:.3} ulp; libm's {theirs:.3} ulp",
         set.len()
     );
 }
 
 #[test]
+fn its_logarithm_is_within_an_ulp() {
+    alone("ln", ln, libm::log, 1.0);
+}
+
+#[test]
 fn its_exponential_is_within_three_quarters_of_an_ulp() {
-    let set: Vec<_> = reference().into_iter().filter(|p| p.0 == "exp").collect();
-    assert!(set.len() >= 2000, "{} points", set.len());
-    let (mut ours, mut theirs) = (0.0f64, 0.0f64);
-    for &(_, w, _, hi, lo) in &set {
-        // The method's error is about half an ulp (the table's tail alone is worth up to half
-        // an ulp more).
-        let e = ulps(exp(w), hi, lo).abs();
-        assert!(e <= 0.75, "exp {w:e} (bits {:016x}): {e} ulp", w.to_bits());
-        ours = ours.max(e);
-        theirs = theirs.max(ulps(libm::exp(w), hi, lo).abs());
-    }
-    println!(
-        "exp: {} points, largest error {ours:.3} ulp; libm's exp {theirs:.3} ulp",
-        set.len()
-    );
+    // The method's error is about half an ulp (the table's tail alone is worth up to half an
+    // ulp more).
+    alone("exp", exp, libm::exp, 0.75);
 }
 
 #[test]
