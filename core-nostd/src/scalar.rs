@@ -72,10 +72,7 @@ pub trait Scalar:
     /// atmospheres use it (x a temperature ratio in 0.7 … 1.3, |y| ≤ 34). NaN for x < 0, where
     /// pow would give a value for whole y. f64 computes it with a logarithm and an exponential
     /// of shorter latency ([`crate::math::power`]), f32 with libm's.
-    #[inline(always)]
-    fn pow_positive(self, y: Self) -> Self {
-        (y * self.ln()).exp()
-    }
+    fn pow_positive(self, y: Self) -> Self;
     /// eˣ.
     fn exp(self) -> Self;
     /// ln x.

@@ -65,15 +65,15 @@ const R_MAX: f64 = 0.0028;
 #[inline(always)]
 pub fn pow_positive(x: f64, y: f64) -> f64 {
     let ix = x.to_bits();
-    if !positive_normal(ix) {
-        return libm::exp(y * libm::log(x));
+    if positive_normal(ix) {
+        let (early, ln_x) = ln_normal(ix);
+        let w = y * ln_x;
+        if w.abs() <= W_MAX {
+            return exp_small(w, y * early);
+        }
     }
-    let (early, ln_x) = ln_normal(ix);
-    let w = y * ln_x;
-    if !(w.abs() <= W_MAX) {
-        return libm::exp(y * libm::log(x));
-    }
-    exp_small(w, y * early)
+    // Zero, subnormal, negative, infinite or NaN x, or |y ln x| > 700 or NaN: libm's.
+    libm::exp(y * libm::log(x))
 }
 
 /// ln x for x > 0: the power's logarithm (libm's `log` where x is not positive and normal).
@@ -89,10 +89,11 @@ pub fn ln(x: f64) -> f64 {
 /// eʷ: the power's exponential (libm's `exp` where |w| > 700 or w is NaN). Exposed for its
 /// accuracy test; within 0.51 ulp of the exact eʷ on the 2,100 tested points.
 pub fn exp(w: f64) -> f64 {
-    if !(w.abs() <= W_MAX) {
-        return libm::exp(w);
+    if w.abs() <= W_MAX {
+        exp_small(w, w)
+    } else {
+        libm::exp(w)
     }
-    exp_small(w, w)
 }
 
 /// Whether the bit pattern `ix` is a positive normal number: from the smallest normal (bits
