@@ -140,7 +140,7 @@ fn bad_scheduler_environments_are_clear_errors() {
                 ("SLURM_ARRAY_TASK_COUNT", "4"),
                 ("SLURM_ARRAY_TASK_MIN", "0"),
             ],
-            "SLURM_ARRAY_TASK_ID=4 is outside its array 0-? of 4 task(s)",
+            "SLURM_ARRAY_TASK_ID=4 is outside its array 0-3 of 4 task(s)",
         ),
         (
             "kubernetes/4",

@@ -111,9 +111,10 @@ fn slurm(env: &dyn Fn(&str) -> Option<String>) -> Result<Shard, String> {
     if step == 0 {
         return Err("--shard slurm: SLURM_ARRAY_TASK_STEP is 0; Slurm's array steps are 1 or more".into());
     }
+    // Without MAX (a hand-set environment; Slurm sets it), the range COUNT tasks from MIN span.
     let range = format!(
         "{min}-{}{}",
-        max.map(|m| m.to_string()).unwrap_or_else(|| "?".into()),
+        max.unwrap_or_else(|| min.saturating_add((n - 1).saturating_mul(step))),
         if step > 1 { format!(":{step}") } else { String::new() }
     );
     // A range with a step gives COUNT = (MAX − MIN)/STEP + 1 tasks; a list (--array=1,3,7) does
@@ -202,7 +203,13 @@ mod tests {
         let e = err(&[("SLURM_ARRAY_TASK_ID", "2"), ("SLURM_ARRAY_TASK_COUNT", "-4")]);
         assert!(e.contains("SLURM_ARRAY_TASK_COUNT=`-4`"), "{e}");
         let e = err(&[("SLURM_ARRAY_TASK_ID", "8"), ("SLURM_ARRAY_TASK_COUNT", "8")]);
-        assert!(e.contains("outside its array 0-? of 8"), "{e}");
+        assert!(e.contains("outside its array 0-7 of 8"), "{e}");
+        let e = err(&[
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ("SLURM_ARRAY_TASK_STEP", "4"),
+        ]);
+        assert!(e.contains("outside its array 0-8:4 of 3"), "{e}");
         let e = err(&[
             ("SLURM_ARRAY_TASK_ID", "0"),
             ("SLURM_ARRAY_TASK_COUNT", "4"),
