@@ -270,8 +270,7 @@ impl_scalar!(
     pow_positive_f32
 );
 
-/// f32's xʸ for x > 0: libm's e^(y ln x) (the trait's definition), the same on the host and on
-/// the flight computer.
+/// f32's xʸ for x > 0: libm's e^(y ln x), the same on the host and on the flight computer.
 #[inline(always)]
 fn pow_positive_f32(x: f32, y: f32) -> f32 {
     libm::expf(y * libm::logf(x))
