@@ -36,6 +36,11 @@ pub trait Scalar:
     const EPSILON: Self;
     /// π.
     const PI: Self;
+    /// True for `f64`. Generic code may take a path of its own there, through
+    /// [`Scalar::to_f64`] and [`Scalar::c`] (both free for f64): f64 tables that f32, on a
+    /// flight computer without a double-precision unit, must not convert at run time (FDC's
+    /// atmosphere's pressure, [`crate::atmosphere::FdcAtmosphere`]).
+    const DOUBLE: bool;
 
     /// Converts an `f64` constant to this type (rounding to nearest for `f32`).
     fn c(v: f64) -> Self;
@@ -136,6 +141,7 @@ macro_rules! impl_scalar {
             const ONE: Self = 1.0;
             const EPSILON: Self = <$t>::EPSILON;
             const PI: Self = core::$m::consts::PI;
+            const DOUBLE: bool = <$t>::MANTISSA_DIGITS == f64::MANTISSA_DIGITS;
 
             #[inline(always)]
             fn c(v: f64) -> Self {

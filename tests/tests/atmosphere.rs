@@ -122,3 +122,57 @@ fn f32_atmosphere_agrees_with_f64() {
         assert!((b.temperature as f64 - a.temperature).abs() < 1e-4);
     }
 }
+
+/// (h, exact ps as hi + lo) of `tests/data/atmosphere/fdc_pressure.txt` (FDC's formula in
+/// Python's decimal at 50 digits, `tools/fdc_pressure_reference.py`).
+fn fdc_pressure_reference() -> Vec<(f64, f64, f64)> {
+    let path = dasmat_tests::reference_dir().join("atmosphere/fdc_pressure.txt");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .enumerate()
+        .map(|(n, line)| {
+            let f: Vec<f64> = line
+                .split_whitespace()
+                .map(|s| {
+                    f64::from_bits(
+                        u64::from_str_radix(s, 16).unwrap_or_else(|e| panic!("{}:{}: {e}", path.display(), n + 1)),
+                    )
+                })
+                .collect();
+            assert_eq!(f.len(), 3, "{}:{}: expected 3 fields", path.display(), n + 1);
+            (f[0], f[1], f[2])
+        })
+        .collect()
+}
+
+/// FDC's pressure in f64 (tabulated polynomials of h, `atmosphere/fdc.rs`) within 0.6 ulp of
+/// the exact ps(h) at every reference altitude: the range's ends, the rows' centres and the
+/// altitudes half-way between rows and next to them, 3,000 random ones; more accurate than
+/// the power p₀ e^(y ln(T/T₀)) it replaced. f32 keeps that power: within 8 f32 ulp.
+#[test]
+fn fdc_pressure_within_an_ulp_of_its_formula() {
+    let points = fdc_pressure_reference();
+    assert!(points.len() >= 3000, "{} points", points.len());
+    let ulp = |x: f64| f64::from_bits(x.abs().to_bits() + 1) - x.abs();
+    let (mut worst, mut worst_power, mut worst_f32) = (0.0f64, 0.0f64, 0.0f64);
+    for &(h, hi, lo) in &points {
+        let ps = Atmosphere::<f64>::at(&FdcAtmosphere, h).unwrap().pressure;
+        let e = ((ps - hi) - lo).abs() / ulp(hi);
+        assert!(e <= 0.6, "h = {h:e} m: ps = {ps:e}, exact {hi:e} + {lo:e}: {e} ulp");
+        worst = worst.max(e);
+        let t = 288.15 - 0.0065 * h;
+        let g = 9.80665 * (6371020.0f64 / (6371020.0 + h)).powi(2);
+        let power = 101325.0 * dasmat_core::math::power::pow_positive(t / 288.15, g / 1.86584);
+        worst_power = worst_power.max(((power - hi) - lo).abs() / ulp(hi));
+        let p32 = Atmosphere::<f32>::at(&FdcAtmosphere, h as f32).unwrap().pressure;
+        let exact32 = 101325.0 * ((288.15 - 0.0065 * (h as f32) as f64) / 288.15).powf(g / 1.86584);
+        let e32 = (p32 as f64 - exact32).abs() / (f32::EPSILON as f64 * exact32);
+        assert!(e32 <= 8.0, "f32, h = {h:e} m: ps = {p32:e}, {e32} ulp");
+        worst_f32 = worst_f32.max(e32);
+    }
+    println!(
+        "{} altitudes: largest error {worst:.3} ulp (the power it replaced {worst_power:.3}); f32 {worst_f32:.2} ulp",
+        points.len()
+    );
+    assert!(worst <= worst_power, "{worst} ulp, the power {worst_power}");
+}

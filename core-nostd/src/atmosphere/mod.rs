@@ -10,6 +10,7 @@
 //! An aircraft definition picks its model; engine-only and aerodynamics-only runs use the same one.
 
 mod fdc;
+mod fdc_pressure_table;
 mod isa1976;
 
 pub use fdc::{fdc_gravity, FdcAtmosphere, FDC_EARTH_RADIUS};
