@@ -30,6 +30,8 @@ def bits(x):
 
 
 def ps(h: D) -> D:
+    # Written out again, not imported from tools/fdc_pressure_table.py: the table and its test
+    # must not share a mistake.
     t = D("288.15") - D("0.0065") * h
     r = D(6371020)
     g = D("9.80665") * (r / (r + h)) ** 2
