@@ -2,7 +2,7 @@
 """Writes tests/data/atmosphere/fdc_pressure.txt: altitudes h and FDC's exact static pressure
 ps(h) (Python's decimal at 50 digits) as a pair of doubles hi + lo (hi the nearest double, lo
 the rounded rest), for the accuracy test of `atmosphere::FdcAtmosphere`'s f64 pressure
-(tests/tests/atmosphere_fdc.rs). Fixed seed: the file is reproducible.
+(tests/tests/atmosphere.rs). Fixed seed: the file is reproducible.
 
     python3 tools/fdc_pressure_reference.py > tests/data/atmosphere/fdc_pressure.txt
 
@@ -13,7 +13,9 @@ ps = 101325 (T / 288.15)^(g / 1.86584).
 Each line: h, hi, lo as the hexadecimal bit patterns of doubles. The altitudes: 3,000 uniform
 over -1000 ... 11000 m; the ends of the range; the centres of the tabulated rows
 (-812.5 + 375 k) and the half-way altitudes between them with their neighbours 1, 2 and 1000
-ulp away; and 200 altitudes within 1e-3 m of 0.
+ulp away; 200 altitudes within 1e-3 m of 0, and tiny and subnormal ones; 60 within 180 ... 187.5
+m of the centres of rows 25-29 on either side, where the evaluation's error is largest; and the
+three worst altitudes an independent review found (0.60 ulp: the last rounding a tie).
 """
 import decimal
 import math
@@ -56,6 +58,13 @@ for k in range(32):
         heights += [x + n * math.ulp(x), x - n * math.ulp(x)]
     heights.append(half)
 heights += [rng.uniform(-1e-3, 1e-3) for _ in range(200)]
+heights += [1e-300, -1e-300, 5e-324, -5e-324, 2.2250738585072014e-308, 1e-20, -1e-20]
+for k in range(25, 30):
+    centre = -812.5 + 375.0 * k
+    for _ in range(30):
+        heights += [centre + rng.uniform(180.0, 187.5), centre - rng.uniform(180.0, 187.5)]
+heights += [struct.unpack("<d", struct.pack("<Q", b))[0]
+            for b in (0x40C11899F2B848BD, 0x40C11A55C3C3B213, 0x40C11899F2B8A2C7)]
 for h in heights:
     if -1000.0 <= h <= 11000.0:
         line(h)

@@ -14,9 +14,11 @@ ps(Hk + d) ~ c0 + c1 d + ... + c6 d^6 for |d| <= 190 m, c0 as two doubles (high 
 187.5 m, so that an altitude rounded to either neighbour is covered). Each row interpolates ps
 at seven Chebyshev points of [-190, 190], in decimal arithmetic at 60 digits; the coefficients
 are then rounded to the nearest double. The script checks every row over 401 points: the
-interpolant must be within 2^-60 (relative) of ps, and the evaluation of `fdc.rs` in doubles
-(simulated here with Python's floats, the same IEEE operations in the same order) within
-0.6 ulp of ps.
+interpolant must be within 2^-60 (relative) of ps (the rounded coefficients are within about
+2.4e-18), and the evaluation of `fdc.rs` in doubles (simulated here with Python's floats, the
+same IEEE operations in the same order) within 0.61 ulp of ps: 0.5 of the last rounding and
+at most 0.11 from the rest (largest at |d| near 185 m in rows 25-29, where ps is just under
+2^15 Pa).
 """
 import decimal
 import math
@@ -103,7 +105,7 @@ for k in range(ROWS):
         worst_ulp = max(worst_ulp, float(abs(D(got) - exact)) / ulp(float(exact)))
     rows.append(row)
 
-if worst_fit > D(2) ** -60 or worst_ulp > 0.6:
+if worst_fit > D(2) ** -60 or worst_ulp > 0.61:
     sys.exit(f"fit {float(worst_fit):.3e} (relative), evaluation {worst_ulp:.3f} ulp: too far")
 print(f"# largest fit error {float(worst_fit):.2e} (relative), evaluation {worst_ulp:.3f} ulp", file=sys.stderr)
 

@@ -145,12 +145,14 @@ fn fdc_pressure_reference() -> Vec<(f64, f64, f64)> {
         .collect()
 }
 
-/// FDC's pressure in f64 (tabulated polynomials of h, `atmosphere/fdc.rs`) within 0.6 ulp of
-/// the exact ps(h) at every reference altitude: the range's ends, the rows' centres and the
-/// altitudes half-way between rows and next to them, 3,000 random ones; more accurate than
-/// the power p₀ e^(y ln(T/T₀)) it replaced. f32 keeps that power: within 8 f32 ulp.
+/// FDC's pressure in f64 (tabulated polynomials of h, `atmosphere/fdc.rs`) within its bound,
+/// 0.61 ulp, of the exact ps(h) at every reference altitude: the range's ends, the rows'
+/// centres and the altitudes half-way between rows and next to them, tiny and subnormal ones,
+/// the rows' edges where the error is largest, an independent review's worst three (0.60) and
+/// 3,000 random ones; more accurate than the power p₀ e^(y ln(T/T₀)) it replaced. f32 keeps
+/// that power: within 8 f32 ulp.
 #[test]
-fn fdc_pressure_within_an_ulp_of_its_formula() {
+fn fdc_pressure_within_0_61_ulp_of_its_formula() {
     let points = fdc_pressure_reference();
     assert!(points.len() >= 3000, "{} points", points.len());
     let ulp = |x: f64| f64::from_bits(x.abs().to_bits() + 1) - x.abs();
@@ -158,14 +160,16 @@ fn fdc_pressure_within_an_ulp_of_its_formula() {
     for &(h, hi, lo) in &points {
         let ps = Atmosphere::<f64>::at(&FdcAtmosphere, h).unwrap().pressure;
         let e = ((ps - hi) - lo).abs() / ulp(hi);
-        assert!(e <= 0.6, "h = {h:e} m: ps = {ps:e}, exact {hi:e} + {lo:e}: {e} ulp");
+        assert!(e <= 0.61, "h = {h:e} m: ps = {ps:e}, exact {hi:e} + {lo:e}: {e} ulp");
         worst = worst.max(e);
         let t = 288.15 - 0.0065 * h;
         let g = 9.80665 * (6371020.0f64 / (6371020.0 + h)).powi(2);
         let power = 101325.0 * dasmat_core::math::power::pow_positive(t / 288.15, g / 1.86584);
         worst_power = worst_power.max(((power - hi) - lo).abs() / ulp(hi));
-        let p32 = Atmosphere::<f32>::at(&FdcAtmosphere, h as f32).unwrap().pressure;
-        let exact32 = 101325.0 * ((288.15 - 0.0065 * (h as f32) as f64) / 288.15).powf(g / 1.86584);
+        let h32 = (h as f32) as f64;
+        let p32 = Atmosphere::<f32>::at(&FdcAtmosphere, h32 as f32).unwrap().pressure;
+        let g32 = 9.80665 * (6371020.0f64 / (6371020.0 + h32)).powi(2);
+        let exact32 = 101325.0 * ((288.15 - 0.0065 * h32) / 288.15).powf(g32 / 1.86584);
         let e32 = (p32 as f64 - exact32).abs() / (f32::EPSILON as f64 * exact32);
         assert!(e32 <= 8.0, "f32, h = {h:e} m: ps = {p32:e}, {e32} ulp");
         worst_f32 = worst_f32.max(e32);

@@ -35,17 +35,21 @@ const LAPSE: f64 = 0.0065;
 /// logarithm and an exponential ([`crate::math::power`]) it took about 110 cycles from h; here
 /// about 40: ps is a polynomial of degree 6 in d = h − Hₖ about the nearest of 33 centres
 /// Hₖ = −812.5 + 375 k (m), computed by `tools/fdc_pressure_table.py` from FDC's equations
-/// above in decimal arithmetic (the interpolants within 10⁻¹⁹ of ps, relative, over
+/// above in decimal arithmetic (the interpolants within 6.5 · 10⁻²⁰ of ps, relative, over
 /// |d| ≤ 190 m).
 ///
 /// - k = round((h + 812.5)/375) by adding 1.5 · 2⁵² and reading the bits (only which row is
-///   taken; both neighbours cover a rounding near the half-way altitude);
+///   taken; both neighbours cover a rounding near the half-way altitude), the low byte read as
+///   signed and held to the rows (beyond the model's range, never reached, the end rows);
 /// - d = h − (375 k − 812.5), exact but for the last bit of d (|d| ≤ 190 m: under 5 · 10⁻¹⁸
 ///   of ps);
 /// - ps = c₀ + d (c₁ + c₂ d + … + c₆ d⁵), the inner part in Estrin's order, c₀ in two
-///   doubles and added last, so that ps is within 0.54 ulp of the exact pressure (the
-///   script's check over 13,233 points; `tests/tests/atmosphere_fdc.rs`), where
-///   p₀ e^(y ln(T/T₀)) in doubles was up to 5 ulp off (T/T₀'s rounding, times y ≈ 5.26).
+///   doubles and added last, so that ps is within 0.61 ulp of the exact pressure: 0.5 of the
+///   last rounding, and under 0.11 from the coefficients' rounding (2.4 · 10⁻¹⁸ of ps at
+///   most) and the inner part's, largest at |d| near 185 m in rows 25–29, where ps is just
+///   under 2¹⁵ Pa (an independent review's search of 1.2 million altitudes found 0.604;
+///   `tests/tests/atmosphere.rs` checks 3,767). p₀ e^(y ln(T/T₀)) in doubles was up to 9.2
+///   ulp off on the same altitudes (T/T₀'s rounding, times y ≈ 5.26, and the power's own).
 #[inline(always)]
 fn pressure_f64(h: f64) -> f64 {
     use super::fdc_pressure_table::{Row, FIRST_CENTRE, ROWS, WIDTH};
@@ -54,7 +58,7 @@ fn pressure_f64(h: f64) -> f64 {
     let kd = (h - FIRST_CENTRE) * (1.0 / WIDTH) + SHIFT;
     let k = kd - SHIFT;
     let d = h - (k * WIDTH + FIRST_CENTRE);
-    let Row(c) = &ROWS[((kd.to_bits() & 0xff) as usize).min(ROWS.len() - 1)];
+    let Row(c) = &ROWS[(kd.to_bits() as i8).clamp(0, ROWS.len() as i8 - 1) as usize];
     let d2 = d * d;
     let q = ((c[2] + c[3] * d) + d2 * (c[4] + c[5] * d)) + (d2 * d2) * (c[6] + c[7] * d);
     c[0] + (c[1] + d * q)
