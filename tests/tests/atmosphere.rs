@@ -107,6 +107,16 @@ fn out_of_range_and_nan_are_errors() {
         Atmosphere::<f64>::at(&FdcAtmosphere, 12_000.0),
         Err(AtmosphereError::OutOfRange)
     );
+    // Just outside the range that FDC's f64 pressure table covers, at either end.
+    for h in [-1000.0f64, 11_000.0] {
+        let outside = f64::from_bits(h.abs().to_bits() + 1).copysign(h);
+        assert_eq!(
+            Atmosphere::<f64>::at(&FdcAtmosphere, outside),
+            Err(AtmosphereError::OutOfRange),
+            "{outside:e}"
+        );
+        assert!(Atmosphere::<f64>::at(&FdcAtmosphere, h).is_ok());
+    }
     assert_eq!(
         Atmosphere::<f32>::at(&FdcAtmosphere, f32::INFINITY),
         Err(AtmosphereError::NotFinite)
