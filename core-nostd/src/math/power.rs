@@ -4,7 +4,8 @@
 //! heads the longest chain of dependent operations in an evaluation of the aircraft (height →
 //! temperature → pressure → density → dynamic pressure → loads → state derivatives), and in an
 //! RK4 step each stage waits for the last. (FDC's atmosphere, the Beaver's, went further: its
-//! f64 pressure is a tabulated polynomial of the height, `atmosphere/fdc.rs`.) libm's `log` (fdlibm's) divides, s = f/(2 + f), before its polynomial;
+//! f64 pressure is a tabulated polynomial of the height, `atmosphere/fdc.rs`.) libm's `log`
+//! (fdlibm's) divides, s = f/(2 + f), before its polynomial;
 //! its `exp` and `log` together take about 150 cycles (47 ns) from x to xʸ on the development
 //! machine (a Zen 3 at 3.2 GHz, measured as a dependent chain), and leaving them out of an
 //! evaluation (an experiment) saved 44 of its 133 ns. Here both are table-driven, without a
