@@ -95,6 +95,14 @@ pub struct ProgramMass<'a, S, const R: usize> {
     pub first_state: u16,
 }
 
+impl<S, const R: usize> ProgramMass<'_, S, R> {
+    /// Calls `f` with each register [`MassModel::properties`] reads after a run (a compiled
+    /// form may leave only these: [`crate::calc::Native::for_outputs`]).
+    pub fn registers_read(&self, mut f: impl FnMut(u16)) {
+        self.outputs.iter().for_each(|&r| f(r));
+    }
+}
+
 impl<S: Scalar, const R: usize> MassModel<S> for ProgramMass<'_, S, R> {
     #[inline]
     fn properties(&self, u: &[S], x: &[S]) -> Result<MassProperties<S>, MassError> {

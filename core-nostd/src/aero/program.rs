@@ -2,7 +2,7 @@
 //! loaded from a definition file takes, polynomial, tabulated or both.
 
 use super::{AeroCoefficients, AeroInput, Aerodynamics, CoefficientAxes, Coeffs6};
-use crate::calc::{ModelInput as I, Program, CONDITION_INPUTS};
+use crate::calc::{ModelInput as I, Program};
 use crate::math::Vec3;
 use crate::Scalar;
 
@@ -72,13 +72,14 @@ pub(crate) fn load_aero_inputs<S: Scalar, const M: usize>(
         (I::UGustAsym, x.u_gust_asym),
         (I::AlphaGustAsym, x.alpha_gust_asym),
     ];
-    for (k, v) in vals {
-        if let Some(s) = r.get_mut(k as usize) {
-            *s = v;
-        }
-    }
-    for (dst, &v) in r.iter_mut().skip(CONDITION_INPUTS).zip(u) {
-        *dst = v;
+    crate::calc::write_conditions(r, &vals, u);
+}
+
+impl<S, const R: usize> ProgramAero<'_, S, R> {
+    /// Calls `f` with each register [`Aerodynamics::coefficients`] reads after a run (a
+    /// compiled form may leave only these: [`crate::calc::Native::for_outputs`]).
+    pub fn registers_read(&self, mut f: impl FnMut(u16)) {
+        self.outputs.iter().for_each(|&r| f(r));
     }
 }
 

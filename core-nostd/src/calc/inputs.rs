@@ -81,5 +81,24 @@ pub const MODEL_INPUTS: [(ModelInput, &str, &str); CONDITION_INPUTS] = [
     (ModelInput::AlphaGustAsym, "alpha_gust_asym", "rad"),
 ];
 
+/// Writes the flight-condition registers of a program's register file `r` (the inputs not
+/// given are 0) and the controls `u` after them, in one fixed-size copy each: the file is at
+/// least 64 registers (its smallest class), which holds the 22 conditions and up to 42 controls.
+#[inline(always)]
+pub fn write_conditions<S: crate::Scalar>(r: &mut [S], given: &[(ModelInput, S)], u: &[S]) {
+    let mut head = [S::ZERO; CONDITION_INPUTS];
+    for &(k, v) in given {
+        if let Some(h) = head.get_mut(k as usize) {
+            *h = v;
+        }
+    }
+    if let Some(h) = r.first_chunk_mut::<CONDITION_INPUTS>() {
+        *h = head;
+    }
+    if let Some(c) = r.get_mut(CONDITION_INPUTS..CONDITION_INPUTS + u.len()) {
+        c.copy_from_slice(u);
+    }
+}
+
 /// A register index meaning "none" (an output that is not defined reads as 0).
 pub const NONE: u16 = u16::MAX;

@@ -15,7 +15,7 @@
 mod inputs;
 mod table;
 
-pub use inputs::{ModelInput, CONDITION_INPUTS, MODEL_INPUTS, NONE};
+pub use inputs::{write_conditions, ModelInput, CONDITION_INPUTS, MODEL_INPUTS, NONE};
 pub use table::{BreakpointSet, Extrapolate, TableDef, MAX_DIMS};
 
 use crate::Scalar;
@@ -197,15 +197,19 @@ pub struct Program<'a, S> {
 /// Machine code made from a program's operations by a host (a just-in-time compiler), run by
 /// [`Program::with_registers`] in place of the interpreter.
 ///
-/// It is made only through the `unsafe` [`Native::new`], whose caller vouches for the code, and
-/// it remembers the program it was made for (its register count and the addresses of its
-/// operations, terms and numbers): a program whose copy was changed afterwards — another
-/// register count, other operations or data — is interpreted, never run by stale code.
+/// It is made only through the `unsafe` [`Native::new`] or [`Native::for_outputs`], whose
+/// caller vouches for the code, and it remembers the program it was made for (its register
+/// count and the addresses of its operations, terms, numbers and constants): a program whose
+/// copy was changed afterwards — another register count, other operations or data — is
+/// interpreted, never run by stale code.
 #[derive(Clone, Copy, Debug)]
 pub struct Native<S> {
     entry: unsafe extern "C" fn(*mut S, usize) -> u32,
     context: usize,
-    made_for: [usize; 4],
+    made_for: [usize; 5],
+    /// Made by [`Native::for_outputs`]: the code holds the constants itself and leaves only
+    /// the registers its caller reads.
+    outputs_only: bool,
 }
 
 /// Two are equal when made from the same compilation (the same data) for the same program.
@@ -235,15 +239,45 @@ impl<S> Native<S> {
             entry,
             context,
             made_for: Self::fingerprint(program),
+            outputs_only: false,
         }
     }
 
-    fn fingerprint(p: &Program<'_, S>) -> [usize; 4] {
+    /// Machine code `entry` with its data `context`, made for `program` and for callers that
+    /// read only some of its registers (those the code was told of, which its caller must
+    /// read alone): [`Program::with_registers`] then neither copies the constants into the
+    /// register file nor expects any other register to be left in it, and [`Program::run`],
+    /// which leaves every register, interprets.
+    ///
+    /// # Safety
+    ///
+    /// As for [`Native::new`], except that the register file holds the inputs only (the
+    /// constants are not copied; every other register is zero), and that the code must leave
+    /// in it, exactly as the interpreter computes them, the registers its caller reads.
+    pub unsafe fn for_outputs(
+        entry: unsafe extern "C" fn(*mut S, usize) -> u32,
+        context: usize,
+        program: &Program<'_, S>,
+    ) -> Self {
+        Native {
+            outputs_only: true,
+            // SAFETY: the caller's promise covers `new`'s.
+            ..unsafe { Self::new(entry, context, program) }
+        }
+    }
+
+    /// True when the code was made by [`Native::for_outputs`].
+    pub fn outputs_only(&self) -> bool {
+        self.outputs_only
+    }
+
+    fn fingerprint(p: &Program<'_, S>) -> [usize; 5] {
         [
-            p.registers as usize,
+            p.registers as usize ^ (p.first_constant as usize).rotate_left(32),
             p.ops.as_ptr() as usize ^ p.ops.len().rotate_left(48),
             p.terms.as_ptr() as usize ^ p.terms.len().rotate_left(48),
             p.numbers.as_ptr() as usize ^ p.numbers.len().rotate_left(48),
+            p.constants.as_ptr() as usize ^ p.constants.len().rotate_left(48),
         ]
     }
 
@@ -253,7 +287,7 @@ impl<S> Native<S> {
         // the stack and loaded back 16 bytes at a time, which no store forwards (a stall on
         // every run, measured as the hottest instruction of `with_registers`).
         let (m, f) = (&self.made_for, Self::fingerprint(program));
-        (m[0] ^ f[0]) | (m[1] ^ f[1]) | (m[2] ^ f[2]) | (m[3] ^ f[3]) == 0
+        (m[0] ^ f[0]) | (m[1] ^ f[1]) | (m[2] ^ f[2]) | (m[3] ^ f[3]) | (m[4] ^ f[4]) == 0
     }
 }
 
@@ -393,10 +427,15 @@ impl<S: Scalar> Program<'_, S> {
     /// when a table was looked up outside its breakpoints (extrapolated or held, as the table
     /// says).
     pub fn run(&self, regs: &mut [S]) -> bool {
+        // Code that leaves only its caller's registers does not serve here: interpreted.
+        let program = match self.native {
+            Some(n) if n.outputs_only => Program { native: None, ..*self },
+            _ => *self,
+        };
         // Both closures reach `regs` through a `Cell` (taken and put back): no borrow flag, so no
         // `RefCell` panic path.
         let regs = core::cell::Cell::new(Some(regs));
-        self.with_registers::<{ MAX_REGISTER_CLASS }, bool>(
+        program.with_registers::<{ MAX_REGISTER_CLASS }, bool>(
             |r| {
                 let caller = regs.take();
                 if let Some(c) = &caller {
@@ -458,18 +497,21 @@ impl<S: Scalar> Program<'_, S> {
 
     #[inline(always)]
     fn run_in<const C: usize>(&self, regs: &mut [S; C]) -> bool {
+        let native = self.native.filter(|n| n.is_for(self) && (self.registers as usize) <= C);
         let first = self.first_constant as usize;
-        if let Some(dst) = regs.get_mut(first..first + self.constants.len()) {
-            // One copy of the contiguous constant block (the lengths are equal by construction).
-            dst.copy_from_slice(self.constants);
-        }
-        if let Some(n) = self.native {
-            if n.is_for(self) && (self.registers as usize) <= C {
-                // SAFETY: `Native::new`'s caller vouched that the code is safe to call with a
-                // register file of the program's size, which `regs` (C ≥ registers) is; the
-                // fingerprint says the program is the one the code was made for.
-                return unsafe { (n.entry)(regs.as_mut_ptr(), n.context) } != 0;
+        if !native.is_some_and(|n| n.outputs_only) {
+            if let Some(dst) = regs.get_mut(first..first + self.constants.len()) {
+                // One copy of the contiguous constant block (the lengths are equal by
+                // construction).
+                dst.copy_from_slice(self.constants);
             }
+        }
+        if let Some(n) = native {
+            // SAFETY: `Native::new`'s (or `for_outputs`') caller vouched that the code is safe
+            // to call with a register file of the program's size, which `regs` (C ≥ registers)
+            // is, holding the inputs and (unless the code holds them) the constants; the
+            // fingerprint says the program is the one the code was made for.
+            return unsafe { (n.entry)(regs.as_mut_ptr(), n.context) } != 0;
         }
         let mut outside = false;
         for op in self.ops {

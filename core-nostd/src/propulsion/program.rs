@@ -3,7 +3,7 @@
 
 use super::{EngineMount, FuelTank, PerEngine, Propulsion, PropulsionInput, PropulsionOutput};
 use crate::aero::Coeffs6;
-use crate::calc::{ModelInput as I, Program, CONDITION_INPUTS, NONE};
+use crate::calc::{ModelInput as I, Program, NONE};
 use crate::frames::datum_to_body_offset;
 use crate::math::Vec3;
 use crate::Scalar;
@@ -64,6 +64,23 @@ pub struct ProgramPropulsion<'a, S, const K: usize, const R: usize> {
     pub fuel: Option<FuelTank<S>>,
 }
 
+impl<S, const K: usize, const R: usize> ProgramPropulsion<'_, S, K, R> {
+    /// Calls `f` with each register [`Propulsion::evaluate`] reads after a run (a compiled
+    /// form may leave only these: [`crate::calc::Native::for_outputs`]).
+    pub fn registers_read(&self, mut f: impl FnMut(u16)) {
+        for e in self.engines {
+            [e.thrust, e.power, e.fuel_flow, e.running].into_iter().for_each(&mut f);
+        }
+        self.force
+            .iter()
+            .chain(&self.moment)
+            .chain(&self.coefficients)
+            .for_each(|&r| f(r));
+        [self.thrust_coefficient, self.power].into_iter().for_each(&mut f);
+        self.state_derivatives.iter().for_each(|&r| f(r));
+    }
+}
+
 impl<S: Scalar, const K: usize, const R: usize, const M: usize> Propulsion<S, M> for ProgramPropulsion<'_, S, K, R> {
     const STATES: usize = K;
     fn fuel(&self) -> Option<FuelTank<S>> {
@@ -90,14 +107,7 @@ impl<S: Scalar, const K: usize, const R: usize, const M: usize> Propulsion<S, M>
                 (I::Temperature, a.temperature),
                 (I::SpeedOfSound, a.speed_of_sound),
             ];
-            for (k, v) in vals {
-                if let Some(s) = r.get_mut(k as usize) {
-                    *s = v;
-                }
-            }
-            for (dst, &v) in r.iter_mut().skip(CONDITION_INPUTS).zip(u) {
-                *dst = v;
-            }
+            crate::calc::write_conditions(r, &vals, u);
             for (dst, &v) in r.iter_mut().skip(self.first_state as usize).zip(x.iter().take(K)) {
                 *dst = v;
             }

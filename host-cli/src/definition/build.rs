@@ -51,9 +51,9 @@ pub fn build_f64<const K: usize, const N: usize>(d: &Definition) -> Result<DataA
     if super::jit::enabled() {
         // Machine code for the three programs; a program the code generator cannot take keeps
         // the interpreter (the same results, more slowly).
-        for p in super::jit::programs_mut(&mut a) {
+        for (p, outputs) in super::jit::programs_with_outputs(&mut a) {
             // A panic in the code generator (it has its own assertions) is a failed compilation.
-            let made = std::panic::catch_unwind(|| super::jit::compile(p))
+            let made = std::panic::catch_unwind(|| super::jit::compile_for_outputs(p, &outputs))
                 .unwrap_or_else(|_| Err("the code generator panicked".into()));
             match made {
                 Ok(n) => p.native = Some(n),

@@ -45,6 +45,22 @@ pub fn programs_mut<const K: usize, const N: usize>(
     ]
 }
 
+/// The three programs of a loaded aircraft, each with the registers the core reads from it
+/// after a run (for [`compile_for_outputs`]).
+pub fn programs_with_outputs<const K: usize, const N: usize>(
+    a: &mut crate::definition::data_aircraft::DataAircraft<K, N>,
+) -> [(&mut Program<'static, f64>, Vec<u16>); 3] {
+    let (mut aero, mut propulsion, mut mass) = (Vec::new(), Vec::new(), Vec::new());
+    a.aerodynamics.registers_read(|r| aero.push(r));
+    a.propulsion.registers_read(|r| propulsion.push(r));
+    a.mass.registers_read(|r| mass.push(r));
+    [
+        (&mut a.aerodynamics.program, aero),
+        (&mut a.propulsion.program, propulsion),
+        (&mut a.mass.program, mass),
+    ]
+}
+
 /// The aircraft `a` with its programs interpreted (as `DASMAT_JIT=0` and the flight computer
 /// run them): for comparisons.
 pub fn interpreted<const K: usize, const N: usize>(
@@ -138,9 +154,37 @@ fn helpers() -> Vec<(&'static str, *const u8)> {
     ]
 }
 
-/// Compiles `p` to machine code. Errors (a program the core refuses, a machine Cranelift does
-/// not support) leave the caller with the interpreter.
+/// Compiles `p` to machine code that leaves every register as the interpreter does. Errors (a
+/// program the core refuses, a machine Cranelift does not support) leave the caller with the
+/// interpreter.
 pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
+    compile_with(p, None)
+}
+
+/// Compiles `p` for a caller that reads only the registers `outputs` after a run
+/// ([`Native::for_outputs`]): the constants are immediates of the code, not copied into the
+/// register file, and no other result is stored. A program that calls a helper reading the
+/// register file (a breakpoint set of more than [`INLINE_BREAKPOINTS`] points, a table of three
+/// or more dimensions) is compiled as [`compile`] does.
+pub fn compile_for_outputs(p: &Program<'static, f64>, outputs: &[u16]) -> Result<Native<f64>, String> {
+    compile_with(p, Some(outputs))
+}
+
+/// True when an operation of `p` is a helper call that reads its operands from the register
+/// file (not compiled in line).
+fn reads_register_file(p: &Program<'static, f64>) -> bool {
+    p.ops.iter().any(|op| match *op {
+        Op::Locate(_, _, set) => !p
+            .breakpoints
+            .get(set as usize)
+            .is_some_and(|s| (2..=INLINE_BREAKPOINTS).contains(&(s.len as usize))),
+        Op::Table(_, t) => p.tables.get(t as usize).is_none_or(|def| def.dims > 2),
+        _ => false,
+    })
+}
+
+fn compile_with(p: &Program<'static, f64>, outputs: Option<&[u16]>) -> Result<Native<f64>, String> {
+    let outputs = outputs.filter(|_| !reads_register_file(p));
     p.validate::<MAX_REGISTER_CLASS>()
         .map_err(|e| format!("program refused: {e:?}"))?;
     let mut flags = settings::builder();
@@ -215,11 +259,30 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
             refs,
             known: vec![None; p.registers as usize],
             index: vec![None; p.registers as usize],
+            constants: (p.first_constant, p.constants),
+            store_all: outputs.is_none(),
         };
         let mut outside = b.ins().iconst(I32, 0);
         for op in p.ops {
             if let Some(o) = g.op(&mut b, p, op) {
                 outside = b.ins().bor(outside, o);
+            }
+        }
+        // The caller's registers, at the end: each as the code has it (computed, loaded or a
+        // constant); a register the code never touched is an input the caller wrote, or one
+        // no operation writes (zero, as the interpreter leaves it).
+        let mut written = std::collections::HashSet::new();
+        for &r in outputs.unwrap_or(&[]) {
+            if written.insert(r) {
+                if let Some(v) = g
+                    .known
+                    .get(r as usize)
+                    .copied()
+                    .flatten()
+                    .or_else(|| g.constant(&mut b, r))
+                {
+                    b.ins().store(MemFlagsData::trusted(), v, regs, i32::from(r) * 8);
+                }
             }
         }
         b.ins().return_(&[outside]);
@@ -234,10 +297,18 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
     // SAFETY: `code` is the function just defined with the signature (pointer, pointer) → i32,
     // the C calling convention of the host (`make_signature`).
     let entry: unsafe extern "C" fn(*mut f64, usize) -> u32 = unsafe { std::mem::transmute(code) };
+    let context = ctx_data as *const Context as usize;
     // SAFETY: the code reads and writes only registers below `p.registers` (the program passed
     // `validate` above), computes them as the interpreter does (this module's tests check it
-    // bit for bit), and its context (leaked above) lives for the process.
-    Ok(unsafe { Native::new(entry, ctx_data as *const Context as usize, p) })
+    // bit for bit), and its context (leaked above) lives for the process. Compiled for
+    // `outputs`, it reads no constant from the register file (they are immediates), and stores
+    // each of `outputs` as computed.
+    Ok(unsafe {
+        match outputs {
+            Some(_) => Native::for_outputs(entry, context, p),
+            None => Native::new(entry, context, p),
+        }
+    })
 }
 
 /// The address of the f64 at `index` (an I64) from `base` (a pointer of type `ptr`).
@@ -266,6 +337,11 @@ struct Gen<'a> {
     /// The interval index (an integer) a `Locate` in line left in a register, for the tables
     /// that read it; cleared when the register is written again.
     index: Vec<Option<Value>>,
+    /// The program's first constant register and its constants: a read of one is an immediate.
+    constants: (u16, &'static [f64]),
+    /// Every result stored in the register file (for the helpers and a caller that reads any
+    /// register); otherwise only the caller's registers, at the end.
+    store_all: bool,
 }
 
 /// The largest breakpoint set whose location is compiled in line (one comparison per point).
@@ -276,12 +352,26 @@ impl Gen<'_> {
         if let Some(Some(v)) = self.known.get(r as usize) {
             return *v;
         }
-        let v = b.ins().load(F64, MemFlagsData::trusted(), self.regs, i32::from(r) * 8);
+        let v = match self.constant(b, r) {
+            Some(c) => c,
+            None => b.ins().load(F64, MemFlagsData::trusted(), self.regs, i32::from(r) * 8),
+        };
         self.remember(r, Some(v));
         v
     }
+    /// Register `r`'s constant as an immediate, when `r` is a constant register. The value is
+    /// the one the register file would hold: no operation writes a constant register
+    /// (`Program::validate`), and the code serves only the program it was made for (its
+    /// constants' address is part of the fingerprint).
+    fn constant(&self, b: &mut FunctionBuilder<'_>, r: u16) -> Option<Value> {
+        let (first, values) = self.constants;
+        let c = *values.get(usize::from(r.checked_sub(first)?))?;
+        Some(b.ins().f64const(c))
+    }
     fn store(&mut self, b: &mut FunctionBuilder<'_>, r: u16, v: Value) {
-        b.ins().store(MemFlagsData::trusted(), v, self.regs, i32::from(r) * 8);
+        if self.store_all {
+            b.ins().store(MemFlagsData::trusted(), v, self.regs, i32::from(r) * 8);
+        }
         self.remember(r, Some(v));
     }
     fn remember(&mut self, r: u16, v: Option<Value>) {
@@ -656,11 +746,21 @@ mod tests {
         (*seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     }
 
-    fn same_bits<const K: usize, const N: usize>(name: &str, loaded: &DataAircraft<K, N>) -> usize {
-        // Compiled here, whatever DASMAT_JIT says; every program of a built-in aircraft compiles.
+    /// The aircraft's evaluations with machine code against the interpreter's, bit for bit:
+    /// ẋ, the envelope flags and (as their exact decimal forms) every other result. The code
+    /// is compiled here, whatever DASMAT_JIT says, leaving every register or (`for_outputs`)
+    /// only those the core reads, as a loaded aircraft is compiled.
+    fn same_bits<const K: usize, const N: usize>(name: &str, loaded: &DataAircraft<K, N>, for_outputs: bool) -> usize {
         let mut a = *loaded;
-        for p in programs_mut(&mut a) {
-            p.native = Some(compile(p).unwrap_or_else(|e| panic!("{name}: {e}")));
+        for (p, outputs) in programs_with_outputs(&mut a) {
+            let made = if for_outputs {
+                compile_for_outputs(p, &outputs)
+            } else {
+                compile(p)
+            };
+            let native = made.unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(native.outputs_only(), for_outputs, "{name}: a program fell back");
+            p.native = Some(native);
         }
         let a = &a;
         let interp = interpreted(a);
@@ -694,6 +794,7 @@ mod tests {
                         );
                     }
                     assert_eq!(p.envelope, q.envelope, "{name}: envelope flags");
+                    assert_eq!(format!("{p:?}"), format!("{q:?}"), "{name}: results at {x:?} {u:?}");
                     n += 1;
                 }
                 (Err(p), Err(q)) => assert_eq!(format!("{p}"), format!("{q}")),
@@ -707,14 +808,16 @@ mod tests {
     fn machine_code_gives_the_interpreters_bits_for_every_built_in_aircraft() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../aircraft");
         for name in ["beaver-file", "f16", "twin", "glider"] {
-            let n = match load(&dir.join(format!("{name}.toml"))).unwrap().1 {
-                AnyAircraft::Data0(a) => same_bits(name, &a),
-                AnyAircraft::Data1(a) => same_bits(name, &a),
-                AnyAircraft::Data2(a) => same_bits(name, &a),
-                AnyAircraft::Data3(a) => same_bits(name, &a),
-                _ => panic!("{name}: a file gave a hand-written aircraft"),
-            };
-            assert!(n > 1000, "{name}: only {n} of 2000 states evaluated");
+            for o in [false, true] {
+                let n = match load(&dir.join(format!("{name}.toml"))).unwrap().1 {
+                    AnyAircraft::Data0(a) => same_bits(name, &a, o),
+                    AnyAircraft::Data1(a) => same_bits(name, &a, o),
+                    AnyAircraft::Data2(a) => same_bits(name, &a, o),
+                    AnyAircraft::Data3(a) => same_bits(name, &a, o),
+                    _ => panic!("{name}: a file gave a hand-written aircraft"),
+                };
+                assert!(n > 1000, "{name}: only {n} of 2000 states evaluated");
+            }
         }
     }
 
@@ -841,6 +944,61 @@ mod tests {
         bad.registers = 9;
         let e = compile(&bad).unwrap_err();
         assert!(e.contains("program refused"), "{e}");
+    }
+
+    #[test]
+    fn code_for_outputs_holds_its_constants_and_leaves_only_the_outputs() {
+        // r9 = r0 + c7, r10 = r9 · c8, output r10 and the constant r8 itself.
+        let constants: &'static [f64] = Box::leak(vec![0.25, 3.0].into_boxed_slice());
+        let mut p = Program::<f64>::empty(7);
+        p.ops = Box::leak(vec![Op::Add(9, 0, 7), Op::Mul(10, 9, 8)].into_boxed_slice());
+        p.constants = constants;
+        p.first_constant = 7;
+        p.registers = 11;
+        let n = compile_for_outputs(&p, &[10, 8, dasmat_core::calc::NONE]).unwrap();
+        assert!(n.outputs_only() && n.is_for(&p));
+        let mut q = p;
+        q.native = Some(n);
+        let file = |prog: &Program<'static, f64>| prog.with_registers::<64, _>(|x| x[0] = 2.0, |x, _| x[..11].to_vec());
+        let got = file(&q);
+        // The outputs as the interpreter computes them; r9 is not left, nor the unread c7.
+        assert_eq!((got[10], got[8]), (6.75, 3.0));
+        assert_eq!((got[9], got[7]), (0.0, 0.0), "only the outputs are left: {got:?}");
+        assert_eq!(file(&p)[9], 2.25, "the interpreter leaves every register");
+        // `run`, which promises every register, interprets.
+        let mut regs = [0.0; 11];
+        regs[0] = 2.0;
+        q.run(&mut regs);
+        assert_eq!((regs[9], regs[10], regs[7]), (2.25, 6.75, 0.25));
+        // A copy given other constants is interpreted, with those constants.
+        let mut r = q;
+        r.constants = Box::leak(vec![0.5, 3.0].into_boxed_slice());
+        assert!(!n.is_for(&r));
+        assert_eq!(file(&r)[10], 7.5, "stale constants in the code");
+        // A program with a helper that reads the register file (a table of three dimensions)
+        // is compiled to leave every register.
+        use dasmat_core::calc::{TableDef, MAX_DIMS};
+        let mut t = Program::<f64>::empty(7);
+        t.numbers =
+            Box::leak(vec![0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0].into_boxed_slice());
+        let mut located = [0u16; MAX_DIMS];
+        located[1] = 2;
+        located[2] = 4;
+        let mut lengths = [0u16; MAX_DIMS];
+        lengths[..3].copy_from_slice(&[2, 2, 2]);
+        t.tables = Box::leak(
+            vec![TableDef {
+                dims: 3,
+                located,
+                lengths,
+                values: 6,
+            }]
+            .into_boxed_slice(),
+        );
+        t.ops = Box::leak(vec![Op::Table(7, 0)].into_boxed_slice());
+        t.registers = 8;
+        let n = compile_for_outputs(&t, &[7]).unwrap();
+        assert!(!n.outputs_only(), "a register-file helper must see every register");
     }
 
     #[test]
