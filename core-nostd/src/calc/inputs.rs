@@ -83,7 +83,8 @@ pub const MODEL_INPUTS: [(ModelInput, &str, &str); CONDITION_INPUTS] = [
 
 /// Writes the flight-condition registers of a program's register file `r` (the inputs not
 /// given are 0) and the controls `u` after them, in one fixed-size copy each: the file is at
-/// least 64 registers (its smallest class), which holds the 22 conditions and up to 42 controls.
+/// least 64 registers (its smallest class), which holds the 22 conditions and up to 42
+/// controls; of more, those that fit are written.
 #[inline(always)]
 pub fn write_conditions<S: crate::Scalar>(r: &mut [S], given: &[(ModelInput, S)], u: &[S]) {
     let mut head = [S::ZERO; CONDITION_INPUTS];
@@ -97,6 +98,10 @@ pub fn write_conditions<S: crate::Scalar>(r: &mut [S], given: &[(ModelInput, S)]
     }
     if let Some(c) = r.get_mut(CONDITION_INPUTS..CONDITION_INPUTS + u.len()) {
         c.copy_from_slice(u);
+    } else {
+        for (d, &v) in r.iter_mut().skip(CONDITION_INPUTS).zip(u) {
+            *d = v;
+        }
     }
 }
 

@@ -9,8 +9,9 @@
 //!
 //! Register layout, fixed by whoever builds the program: first the `inputs` registers (written
 //! by the caller before [`Program::run`]); the constants are copied from [`Program::constants`]
-//! to registers `first_constant ..` at the start of each run; every other register holds a
-//! computed variable or temporary (zero before the first operation).
+//! to registers `first_constant ..` at the start of each run (machine code made with
+//! [`Native::for_outputs`] holds them itself); every other register holds a computed variable
+//! or temporary (zero before the first operation).
 
 mod inputs;
 mod table;
@@ -170,7 +171,8 @@ pub struct Program<'a, S> {
     pub ops: &'a [Op],
     /// Number of input registers (0 .. inputs).
     pub inputs: u16,
-    /// Constant values, copied to registers `first_constant ..` at the start of each run.
+    /// Constant values, copied to registers `first_constant ..` at the start of each run
+    /// (except for machine code that holds them: [`Native::for_outputs`]).
     pub constants: &'a [S],
     /// First constant register.
     pub first_constant: u16,
@@ -251,9 +253,12 @@ impl<S> Native<S> {
     ///
     /// # Safety
     ///
-    /// As for [`Native::new`], except that the register file holds the inputs only (the
-    /// constants are not copied; every other register is zero), and that the code must leave
-    /// in it, exactly as the interpreter computes them, the registers its caller reads.
+    /// As for [`Native::new`], except that the register file holds what the caller's `load`
+    /// wrote (the inputs, and possibly more) and zero elsewhere, the constants not copied; and
+    /// that the code must leave in it, exactly as the interpreter computes them, the registers
+    /// its caller reads — those it was made for: a caller that later reads others (a copy whose
+    /// output registers were changed) reads what the code left, not undefined behaviour but
+    /// not the program's values either.
     pub unsafe fn for_outputs(
         entry: unsafe extern "C" fn(*mut S, usize) -> u32,
         context: usize,
@@ -273,7 +278,7 @@ impl<S> Native<S> {
 
     fn fingerprint(p: &Program<'_, S>) -> [usize; 5] {
         [
-            p.registers as usize ^ (p.first_constant as usize).rotate_left(32),
+            p.registers as usize | (p.first_constant as usize) << 16,
             p.ops.as_ptr() as usize ^ p.ops.len().rotate_left(48),
             p.terms.as_ptr() as usize ^ p.terms.len().rotate_left(48),
             p.numbers.as_ptr() as usize ^ p.numbers.len().rotate_left(48),
@@ -458,7 +463,8 @@ impl<S: Scalar> Program<'_, S> {
 
     /// Runs the program with a register file of at most `R` registers on the stack: `load`
     /// writes the inputs, `read` takes the results and whether a table was looked up outside
-    /// its breakpoints.
+    /// its breakpoints. Machine code made with [`Native::for_outputs`] leaves only the
+    /// registers it was made for; the interpreter and [`Native::new`]'s code leave every one.
     ///
     /// The register file is the smallest power-of-two size class ([`register_class`]: 64 …
     /// 4096, at most `R`) that holds [`Program::registers`]; every register index is masked to

@@ -3,9 +3,11 @@
 //! function the core runs in place of its interpreter ([`dasmat_core::calc::Native`]).
 //!
 //! The function does what the interpreter does, operation by operation and bit for bit: each
-//! operation writes its result to the register file, and reads its operands from it or, where
-//! the code has them already (computed or loaded before), uses those values (Cranelift keeps
-//! them in machine registers where it can), arithmetic is the same IEEE operations in
+//! operation writes its result to the register file ([`compile`]) or, for a caller that reads
+//! only some registers ([`compile_for_outputs`]), keeps it and stores only those at the end; it
+//! reads its operands from the file or, where the code has them already (computed, loaded
+//! before, or a constant, which is an immediate), uses those values (Cranelift keeps them in
+//! machine registers where it can), arithmetic is the same IEEE operations in
 //! the same order (a·b + c stays a multiplication and an addition, never a fused one), and
 //! everything that is not plain arithmetic — the transcendental functions, `pow`, and the
 //! interpolation of tables of three or more dimensions — calls the very functions the
@@ -26,7 +28,7 @@ use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{default_libcall_names, Linkage, Module};
-use dasmat_core::calc::{Extrapolate, Native, Op, Program, TableDef, MAX_REGISTER_CLASS};
+use dasmat_core::calc::{BreakpointSet, Extrapolate, Native, Op, Program, TableDef, MAX_REGISTER_CLASS};
 use dasmat_core::Scalar;
 
 /// True unless `DASMAT_JIT=0`.
@@ -174,13 +176,25 @@ pub fn compile_for_outputs(p: &Program<'static, f64>, outputs: &[u16]) -> Result
 /// file (not compiled in line).
 fn reads_register_file(p: &Program<'static, f64>) -> bool {
     p.ops.iter().any(|op| match *op {
-        Op::Locate(_, _, set) => !p
-            .breakpoints
-            .get(set as usize)
-            .is_some_and(|s| (2..=INLINE_BREAKPOINTS).contains(&(s.len as usize))),
-        Op::Table(_, t) => p.tables.get(t as usize).is_none_or(|def| def.dims > 2),
+        Op::Locate(_, _, set) => inline_set(p, set).is_none(),
+        Op::Table(_, t) => inline_table(p, t).is_none(),
         _ => false,
     })
+}
+
+/// The breakpoints of set `set` when its location is compiled in line: 2 to
+/// [`INLINE_BREAKPOINTS`] points in the number store (others call the helper).
+fn inline_set(p: &Program<'static, f64>, set: u16) -> Option<(&'static BreakpointSet, &'static [f64])> {
+    let s = p.breakpoints.get(set as usize)?;
+    let start = s.offset as usize;
+    let bp = p.numbers.get(start..start + s.len as usize)?;
+    (2..=INLINE_BREAKPOINTS).contains(&bp.len()).then_some((s, bp))
+}
+
+/// Table `t` when its interpolation is compiled in line: 1 or 2 dimensions (others call the
+/// helper).
+fn inline_table(p: &Program<'static, f64>, t: u16) -> Option<&'static TableDef> {
+    p.tables.get(t as usize).filter(|def| def.dims <= 2)
 }
 
 fn compile_with(p: &Program<'static, f64>, outputs: Option<&[u16]>) -> Result<Native<f64>, String> {
@@ -270,7 +284,7 @@ fn compile_with(p: &Program<'static, f64>, outputs: Option<&[u16]>) -> Result<Na
         }
         // The caller's registers, at the end: each as the code has it (computed, loaded or a
         // constant); a register the code never touched is an input the caller wrote, or one
-        // no operation writes (zero, as the interpreter leaves it).
+        // no operation writes (what the caller's load left, as for the interpreter).
         let mut written = std::collections::HashSet::new();
         for &r in outputs.unwrap_or(&[]) {
             if written.insert(r) {
@@ -301,8 +315,9 @@ fn compile_with(p: &Program<'static, f64>, outputs: Option<&[u16]>) -> Result<Na
     // SAFETY: the code reads and writes only registers below `p.registers` (the program passed
     // `validate` above), computes them as the interpreter does (this module's tests check it
     // bit for bit), and its context (leaked above) lives for the process. Compiled for
-    // `outputs`, it reads no constant from the register file (they are immediates), and stores
-    // each of `outputs` as computed.
+    // `outputs`, it reads no constant from the register file (they are immediates), calls no
+    // helper that reads the file, and stores each of `outputs` that it computed, loaded or
+    // holds as a constant; the others it never touched, so they hold what the caller wrote.
     Ok(unsafe {
         match outputs {
             Some(_) => Native::for_outputs(entry, context, p),
@@ -331,8 +346,9 @@ struct Gen<'a> {
     refs: std::collections::HashMap<&'a str, FuncRef>,
     /// The value each register holds now, where the code has it (loaded or computed): a read
     /// of it uses that value instead of loading the register back, so no chain of operations
-    /// waits on the memory round trip of a store and a load. Every result is still stored
-    /// (the helpers and the caller read the register file); a helper's results are loaded.
+    /// waits on the memory round trip of a store and a load. With `store_all`, every result is
+    /// still stored (the helpers and the caller read the register file); a helper's results
+    /// are loaded.
     known: Vec<Option<Value>>,
     /// The interval index (an integer) a `Locate` in line left in a register, for the tables
     /// that read it; cleared when the register is written again.
@@ -414,13 +430,8 @@ impl Gen<'_> {
         op: (u16, u16, u16),
     ) -> Option<Value> {
         let (d, a, set) = op;
-        let s = p.breakpoints.get(set as usize)?;
-        let start = s.offset as usize;
-        let bp = p.numbers.get(start..start + s.len as usize)?;
+        let (s, bp) = inline_set(p, set)?;
         let n = bp.len();
-        if !(2..=INLINE_BREAKPOINTS).contains(&n) {
-            return None;
-        }
         let x = self.load(b, a);
         let lo = b.ins().f64const(bp[0]);
         let hi = b.ins().f64const(bp[n - 1]);
@@ -678,7 +689,7 @@ impl Gen<'_> {
                 self.remember(d.wrapping_add(1), None);
                 return Some(b.inst_results(call)[0]);
             }
-            Op::Table(d, t) if p.tables.get(t as usize).is_some_and(|def| def.dims <= 2) => {
+            Op::Table(d, t) if inline_table(p, t).is_some() => {
                 let y = self.table_inline(b, p, &p.tables[t as usize]);
                 self.store(b, d, y);
             }
@@ -734,7 +745,7 @@ mod tests {
     use crate::aircraft::load;
     use crate::definition::data_aircraft::DataAircraft;
     use crate::model::AnyAircraft;
-    use dasmat_core::calc::Op;
+    use dasmat_core::calc::{BreakpointSet, Op, TableDef, MAX_DIMS, NONE};
     use dasmat_core::wind::WindInput;
     use std::path::Path;
 
@@ -977,7 +988,6 @@ mod tests {
         assert_eq!(file(&r)[10], 7.5, "stale constants in the code");
         // A program with a helper that reads the register file (a table of three dimensions)
         // is compiled to leave every register.
-        use dasmat_core::calc::{TableDef, MAX_DIMS};
         let mut t = Program::<f64>::empty(7);
         t.numbers =
             Box::leak(vec![0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0].into_boxed_slice());
@@ -1003,7 +1013,6 @@ mod tests {
 
     #[test]
     fn tables_in_line_give_the_interpreters_bits_for_any_index() {
-        use dasmat_core::calc::{TableDef, MAX_DIMS};
         // A 3 × 4 table and a 5-point one in a store with numbers beyond both (read where an
         // index leaves its table but not the store, as the interpreter reads them).
         let numbers: Vec<f64> = (0..40).map(|k| (k as f64 * 0.37).sin() * 10.0 - 3.0).collect();
@@ -1189,5 +1198,213 @@ mod tests {
             Op::Select(_, c, a, b) => Op::Select(8, c, a, b),
             other => other,
         }
+    }
+
+    fn leak<T>(v: Vec<T>) -> &'static [T] {
+        Box::leak(v.into_boxed_slice())
+    }
+
+    /// An index below `n` from the sequence.
+    fn ri(seed: &mut u64, n: usize) -> usize {
+        (((rng(seed) + 1.0) * 0.5 * n as f64) as usize).min(n - 1)
+    }
+
+    /// Random programs that `validate` accepts (arithmetic, selections, dot products,
+    /// locations in sets of 1, 2, 3, 5 and 70 points, tables of 1 to 3 dimensions) compiled for
+    /// random outputs (NONE, beyond the file, inputs, constants, repeated): the outputs and the
+    /// "outside" flag are the interpreter's bit for bit, with the caller writing its inputs
+    /// only or (half the runs) registers past them too; a program with a helper that reads
+    /// the register file is compiled to leave every register; `run` leaves every register as
+    /// the interpreter does. (Written by the review of the code for outputs.)
+    #[test]
+    fn random_programs_for_outputs_give_the_interpreters_outputs() {
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let (inputs, temps_end, regs) = (6u16, 24u16, 30u16);
+        // numbers: sets of 1, 2, 3, 5, 70 points, then table values
+        let mut numbers: Vec<f64> = vec![0.5];
+        numbers.extend([-1.0, 1.0]);
+        numbers.extend([-1.0, 0.0, 2.0]);
+        numbers.extend([-2.0, -0.5, 0.0, 0.3, 1.5]);
+        numbers.extend((0..70).map(|k| -3.0 + k as f64 * 0.1));
+        let tv = numbers.len() as u32;
+        numbers.extend((0..40).map(|k| (k as f64 * 0.77).sin()));
+        let numbers = leak(numbers);
+        let sets_def = [(0u32, 1u16), (1, 2), (3, 3), (6, 5), (11, 70)];
+        let rules = [
+            Extrapolate::Neither,
+            Extrapolate::Min,
+            Extrapolate::Max,
+            Extrapolate::Both,
+        ];
+        let (mut checked, mut outs_only, mut full) = (0, 0, 0);
+        for iter in 0..1500 {
+            let allow_fallback = iter % 3 == 0;
+            let breakpoints = leak(
+                sets_def
+                    .iter()
+                    .map(|&(offset, len)| BreakpointSet {
+                        offset,
+                        len,
+                        extrapolate: rules[ri(&mut seed, 4)],
+                    })
+                    .collect::<Vec<_>>(),
+            );
+            let mut tables = vec![];
+            for dims in [1u8, 2, 1, 2, 3] {
+                let mut located = [0u16; MAX_DIMS];
+                let mut lengths = [0u16; MAX_DIMS];
+                for k in 0..dims as usize {
+                    located[k] = ri(&mut seed, (regs - 1) as usize) as u16;
+                    lengths[k] = 1 + ri(&mut seed, 3) as u16;
+                }
+                tables.push(TableDef {
+                    dims: dims as _,
+                    located,
+                    lengths,
+                    values: tv + ri(&mut seed, 10) as u32,
+                });
+            }
+            let tables = leak(tables);
+            let nconst = 6usize;
+            let constants = leak(
+                (0..nconst)
+                    .map(|_| (rng(&mut seed) * 4.0 * 8.0).round() / 8.0)
+                    .collect::<Vec<f64>>(),
+            );
+            let mut pairs = vec![];
+            let mut terms = vec![];
+            let mut ops = vec![];
+            let nops = 1 + ri(&mut seed, 14);
+            let src = |s: &mut u64| ri(s, regs as usize) as u16;
+            for _ in 0..nops {
+                let d = inputs + ri(&mut seed, (temps_end - inputs) as usize) as u16;
+                let (a, b, c) = (src(&mut seed), src(&mut seed), src(&mut seed));
+                let op = match ri(&mut seed, 16) {
+                    0 => Op::Add(d, a, b),
+                    1 => Op::Mul(d, a, b),
+                    2 => Op::Sub(d, a, b),
+                    3 => Op::Div(d, a, b),
+                    4 => Op::Select(d, a, b, c),
+                    5 => Op::Min(d, a, b),
+                    6 => Op::Copy(d, a),
+                    7 => Op::Sin(d, a),
+                    8 => Op::MulAdd(d, a, b, c),
+                    9 => Op::Gt(d, a, b),
+                    10 | 11 => {
+                        let d = d.min(temps_end - 2);
+                        let set = if allow_fallback {
+                            ri(&mut seed, 5)
+                        } else {
+                            1 + ri(&mut seed, 3)
+                        };
+                        Op::Locate(d, a, set as u16)
+                    }
+                    12 | 13 => {
+                        let t = if allow_fallback {
+                            ri(&mut seed, 5)
+                        } else {
+                            ri(&mut seed, 4)
+                        };
+                        Op::Table(d, t as u16)
+                    }
+                    14 => {
+                        let f = pairs.len() as u16;
+                        let n = ri(&mut seed, 3) as u16;
+                        for _ in 0..n {
+                            pairs.push((src(&mut seed), src(&mut seed)));
+                        }
+                        Op::Dot(d, f, n)
+                    }
+                    _ => {
+                        let f = terms.len() as u16;
+                        let n = ri(&mut seed, 3) as u16;
+                        for _ in 0..n {
+                            terms.push((src(&mut seed), rng(&mut seed)));
+                        }
+                        Op::DotK(d, f, n, ri(&mut seed, 2) as u16)
+                    }
+                };
+                ops.push(op);
+            }
+            let mut p = Program::<f64>::empty(inputs);
+            p.ops = leak(ops);
+            p.constants = constants;
+            p.first_constant = temps_end;
+            p.registers = regs;
+            p.numbers = numbers;
+            p.breakpoints = breakpoints;
+            p.tables = tables;
+            p.pairs = leak(pairs);
+            p.terms = leak(terms);
+            if p.validate::<64>().is_err() {
+                continue;
+            }
+            // outputs: random registers including NONE, >= regs, inputs, constants, duplicates
+            let mut outputs = vec![];
+            for _ in 0..(1 + ri(&mut seed, 8)) {
+                outputs.push(match ri(&mut seed, 10) {
+                    0 => NONE,
+                    1 => regs + ri(&mut seed, 40) as u16,
+                    _ => ri(&mut seed, regs as usize) as u16,
+                });
+            }
+            if ri(&mut seed, 2) == 0 {
+                outputs.extend(outputs.clone());
+            }
+            let n = compile_for_outputs(&p, &outputs).unwrap();
+            assert_eq!(n.outputs_only(), !reads_register_file(&p));
+            if n.outputs_only() {
+                outs_only += 1
+            } else {
+                full += 1
+            }
+            let mut q = p;
+            q.native = Some(n);
+            for trial in 0..8 {
+                let vals: Vec<f64> = (0..regs)
+                    .map(|_| match ri(&mut seed, 8) {
+                        0 => f64::NAN,
+                        1 => 0.0,
+                        2 => (rng(&mut seed) * 4.0).round(),
+                        _ => rng(&mut seed) * 3.0,
+                    })
+                    .collect();
+                // Half the trials: the caller also writes past its inputs (temps and a constant), as a load of 10 controls into a program with fewer does.
+                let past = trial % 2 == 1;
+                let run = |prog: &Program<'static, f64>| {
+                    prog.with_registers::<64, _>(
+                        |r| {
+                            let end = if past { 27 } else { inputs as usize };
+                            r[..end].copy_from_slice(&vals[..end]);
+                        },
+                        |r, out| (outputs.iter().map(|&o| Program::read(r, o)).collect::<Vec<f64>>(), out),
+                    )
+                };
+                let (x, y) = (run(&p), run(&q));
+                for (k, (u, v)) in x.0.iter().zip(&y.0).enumerate() {
+                    assert!(
+                        u.to_bits() == v.to_bits() || (u.is_nan() && v.is_nan()),
+                        "iter {iter} output r{} interp {u} code {v}\n{:?}\noutputs {:?} vals {:?} past {past}",
+                        outputs[k],
+                        p.ops,
+                        outputs,
+                        vals
+                    );
+                }
+                assert_eq!(x.1, y.1, "outside flag, iter {iter}");
+                // run() must interpret (every register)
+                let mut ra = vals.clone();
+                let mut rb = vals.clone();
+                let oa = p.run(&mut ra);
+                let ob = q.run(&mut rb);
+                assert_eq!(oa, ob);
+                for (u, v) in ra.iter().zip(&rb) {
+                    assert!(u.to_bits() == v.to_bits() || (u.is_nan() && v.is_nan()));
+                }
+                checked += 1;
+            }
+        }
+        println!("{checked} runs of random programs: {outs_only} compiled for outputs, {full} leaving every register");
+        assert!(outs_only > 250 && full > 25, "{outs_only} and {full}");
     }
 }
