@@ -166,8 +166,8 @@ pub fn compile(p: &Program<'static, f64>) -> Result<Native<f64>, String> {
 /// Compiles `p` for a caller that reads only the registers `outputs` after a run
 /// ([`Native::for_outputs`]): the constants are immediates of the code, not copied into the
 /// register file, and no other result is stored. A program that calls a helper reading the
-/// register file (a breakpoint set of more than [`INLINE_BREAKPOINTS`] points, a table of three
-/// or more dimensions) is compiled as [`compile`] does.
+/// register file (a breakpoint set of more than 64 points, a table of three or more
+/// dimensions) is compiled as [`compile`] does.
 pub fn compile_for_outputs(p: &Program<'static, f64>, outputs: &[u16]) -> Result<Native<f64>, String> {
     compile_with(p, Some(outputs))
 }
