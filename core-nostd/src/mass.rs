@@ -96,9 +96,9 @@ pub struct ProgramMass<'a, S, const R: usize> {
 }
 
 impl<S, const R: usize> ProgramMass<'_, S, R> {
-    /// Calls `f` with each register [`MassModel::properties`] reads after a run: every one, as the
-    /// machine code made for these registers ([`crate::calc::Native::for_outputs`]) leaves no
-    /// other. Its output fields are read as they were when that code was made.
+    /// Calls `f` with each register [`MassModel::properties`] reads after a run: every
+    /// one, as the machine code made for these registers ([`crate::calc::Native::for_outputs`])
+    /// leaves no other. Its output fields are read as they were when that code was made.
     pub fn registers_read(&self, mut f: impl FnMut(u16)) {
         self.outputs.iter().for_each(|&r| f(r));
     }

@@ -65,9 +65,9 @@ pub struct ProgramPropulsion<'a, S, const K: usize, const R: usize> {
 }
 
 impl<S, const K: usize, const R: usize> ProgramPropulsion<'_, S, K, R> {
-    /// Calls `f` with each register [`Propulsion::evaluate`] reads after a run: every one, as the
-    /// machine code made for these registers ([`crate::calc::Native::for_outputs`]) leaves no
-    /// other. Its output fields are read as they were when that code was made.
+    /// Calls `f` with each register [`Propulsion::evaluate`] reads after a run: every
+    /// one, as the machine code made for these registers ([`crate::calc::Native::for_outputs`])
+    /// leaves no other. Its output fields are read as they were when that code was made.
     pub fn registers_read(&self, mut f: impl FnMut(u16)) {
         for e in self.engines {
             [e.thrust, e.power, e.fuel_flow, e.running].into_iter().for_each(&mut f);

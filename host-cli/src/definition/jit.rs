@@ -36,18 +36,7 @@ pub fn enabled() -> bool {
     std::env::var("DASMAT_JIT").map_or(true, |v| v != "0")
 }
 
-/// The three programs of a loaded aircraft: aerodynamics, propulsion, mass.
-pub fn programs_mut<const K: usize, const N: usize>(
-    a: &mut crate::definition::data_aircraft::DataAircraft<K, N>,
-) -> [&mut Program<'static, f64>; 3] {
-    [
-        &mut a.aerodynamics.program,
-        &mut a.propulsion.program,
-        &mut a.mass.program,
-    ]
-}
-
-/// The three programs of a loaded aircraft, each with the registers the core reads from it
+/// The three programs of a loaded aircraft (aerodynamics, propulsion, mass), each with the registers the core reads from it
 /// after a run (for [`compile_for_outputs`]).
 pub fn programs_with_outputs<const K: usize, const N: usize>(
     a: &mut crate::definition::data_aircraft::DataAircraft<K, N>,
@@ -69,7 +58,7 @@ pub fn interpreted<const K: usize, const N: usize>(
     a: &crate::definition::data_aircraft::DataAircraft<K, N>,
 ) -> crate::definition::data_aircraft::DataAircraft<K, N> {
     let mut b = *a;
-    for p in programs_mut(&mut b) {
+    for (p, _) in programs_with_outputs(&mut b) {
         p.native = None;
     }
     b
@@ -966,7 +955,7 @@ mod tests {
         p.constants = constants;
         p.first_constant = 7;
         p.registers = 11;
-        let n = compile_for_outputs(&p, &[10, 8, dasmat_core::calc::NONE]).unwrap();
+        let n = compile_for_outputs(&p, &[10, 8, NONE]).unwrap();
         assert!(n.outputs_only() && n.is_for(&p));
         let mut q = p;
         q.native = Some(n);
