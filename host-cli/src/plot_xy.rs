@@ -73,32 +73,19 @@ pub fn plot_xy(p: &XyPlot, path: &Path) -> Result<(), String> {
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp-{}.{ext}",
-        path.file_stem().and_then(|s| s.to_str()).unwrap_or("plot"),
-        std::process::id()
-    ));
-    let drawn = match ext.as_str() {
-        "png" => draw(BitMapBackend::new(&tmp, (w, h)).into_drawing_area(), p),
-        "svg" => draw(SVGBackend::new(&tmp, (w, h)).into_drawing_area(), p),
-        _ => {
-            return Err(format!(
-                "plot_xy: the file must end in .png or .svg: {}",
-                path.display()
-            ))
+    if !matches!(ext.as_str(), "png" | "svg") {
+        return Err(format!(
+            "plot_xy: the file must end in .png or .svg: {}",
+            path.display()
+        ));
+    }
+    crate::fileio::write_by_path(path, |tmp| {
+        match ext.as_str() {
+            "png" => draw(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), p),
+            _ => draw(SVGBackend::new(tmp, (w, h)).into_drawing_area(), p),
         }
-    }
-    .map_err(|e| format!("plot_xy {}: {e}", path.display()))
-    .and_then(|()| {
-        std::fs::File::open(&tmp)
-            .and_then(|f| f.sync_all())
-            .and_then(|()| std::fs::rename(&tmp, path))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
-    });
-    if drawn.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    drawn
+        .map_err(|e| format!("plot_xy {}: {e}", path.display()))
+    })
 }
 
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, p: &XyPlot) -> Result<(), String>

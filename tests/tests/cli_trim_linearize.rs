@@ -150,7 +150,7 @@ fn bad_input_gets_a_clear_error() {
         "{ \"format\": \"something-else\", \"version\": 1 }",
     )
     .unwrap();
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 11] = [
         (&["trim"], "give the airspeed"),
         (&["trim", "--tas-m-s", "20"], "outside the aircraft's data envelope"),
         (&["trim", "--tas-m-s", "45", "--gamma-deg", "18"], "outside its limits"),
@@ -167,6 +167,15 @@ fn bad_input_gets_a_clear_error() {
             "only applies to controls in rad",
         ),
         (&["trim", "--tas-m-s", "45", "--sweep", "tas=55:35:1"], "STEP must"),
+        // More points than a usize counts: refused, not wrapped to 0 points (issue 30, item 10).
+        (
+            &["trim", "--tas-m-s", "45", "--sweep", "tas=35:55:1e-19"],
+            "200000000000000000000 points is too many (at most 100000)",
+        ),
+        (
+            &["trim", "--tas-m-s", "45", "--sweep", "tas=35:55:1e-300"],
+            "points is too many",
+        ),
         (&["linearize", "--from", "broken.json"], "broken.json:1:"),
         (
             &["linearize", "--from", "other.json"],

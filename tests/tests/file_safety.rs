@@ -510,9 +510,109 @@ fn a_killed_run_leaves_the_previous_results_whole_and_its_own_readable_and_marke
         .unwrap()
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".tmp-"))
+        .filter(|n| n.contains(".tmp"))
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+// ---- issue 30, items 6, 8, 9 and 16: streamed files, links beside the target, special files --
+
+/// Two runs streaming to one file (issue 30, item 8): the second is refused at its start with
+/// what is going on, the first goes on alone, and its file holds its rows only. A link planted
+/// as the partial file (item 6) is refused and the file it points to left as it was.
+#[cfg(unix)]
+#[test]
+fn two_runs_never_stream_into_one_file_and_a_planted_link_is_refused() {
+    let dir = scratch_dir("file_safety_concurrent");
+    let s = script(&dir, "long.rhai", LONG);
+    let mut first = Command::new(dasmat_bin())
+        .current_dir(&dir)
+        .args([
+            "run",
+            s.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+            "--",
+            "100000",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = dir.join("long.csv.partial");
+    let t0 = Instant::now();
+    while std::fs::metadata(&partial).map(|m| m.len()).unwrap_or(0) < 100_000 {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no streamed rows after 60 s");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let (ok, _, err) = run_script(&dir, &s, &["20"]);
+    let _ = first.kill();
+    let _ = first.wait();
+    assert!(!ok, "a second run streamed into the first one's file");
+    assert!(
+        err.contains("another run is streaming into") && err.contains("long.csv.partial"),
+        "{err}"
+    );
+    assert!(!dir.join("long.csv").exists(), "the second run put a file in place");
+    // The first run's rows are all its own: time rises by one step a row.
+    let text = std::fs::read_to_string(&partial).unwrap();
+    let whole = &text[..text.rfind('\n').unwrap()];
+    for (k, l) in whole.lines().skip(1).enumerate() {
+        let t: f64 = l.split(',').next().unwrap().parse().unwrap();
+        assert!((t - k as f64 * 0.01).abs() < 1e-9, "row {k}: {l}");
+    }
+    // A killed run's partial file is taken over by the next run.
+    let (ok, _, err) = run_script(&dir, &s, &["1"]);
+    assert!(ok, "{err}");
+    assert_eq!(Csv::read(&dir.join("long.csv")).rows.len(), 101);
+    // A link as the partial file: refused, its target untouched.
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "precious\n").unwrap();
+    std::os::unix::fs::symlink(&victim, &partial).unwrap();
+    let (ok, _, err) = run_script(&dir, &s, &["1"]);
+    assert!(!ok && err.contains("symbolic link"), "{err}");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious\n");
+}
+
+/// `--out` onto a FIFO or a character device (issue 30, item 9): written into as it is, never
+/// replaced by a regular file; a folder is refused. The device is a copy of /dev/null made with
+/// mknod in the scratch folder (needs root; skipped with a reason otherwise), so a failure
+/// cannot replace the system's.
+#[cfg(unix)]
+#[test]
+fn out_onto_a_fifo_or_a_device_writes_into_it_and_keeps_it() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch_dir("file_safety_special");
+    let fifo = dir.join("pipe.json");
+    let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let (ok, _, err) = run_dasmat(&dir, &["trim", "--tas-m-s", "45", "--out", fifo.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let text = reader.join().unwrap();
+    assert!(text.contains("dasmat-operating-point"), "{text}");
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+    let (ok, _, err) = run_dasmat(&dir, &["trim", "--tas-m-s", "45", "--out", dir.to_str().unwrap()]);
+    assert!(!ok && err.contains("is a folder"), "{err}");
+    let null = dir.join("null");
+    let c = std::ffi::CString::new(null.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path; makedev(1, 3) is the null device.
+    if unsafe { libc::mknod(c.as_ptr(), libc::S_IFCHR | 0o666, libc::makedev(1, 3)) } != 0 {
+        println!(
+            "skipped the device case: mknod needs root ({})",
+            std::io::Error::last_os_error()
+        );
+        return;
+    }
+    let (ok, _, err) = run_dasmat(&dir, &["trim", "--tas-m-s", "45", "--out", null.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let m = std::fs::symlink_metadata(&null).unwrap();
+    assert!(m.file_type().is_char_device(), "the device was replaced: {m:?}");
 }
 
 #[test]

@@ -296,6 +296,11 @@ fn bad_case_files_are_refused_with_what_to_do() {
         (("gravitation = \"j2\"", "gravitation = \"j4\""), "unknown gravitation"),
         (("vehicle = \"sphere\"", "vehicle = \"f22\""), "unknown vehicle"),
         (("step_s = 0.01", "step_s = 0.0"), "positive"),
+        // 3·10¹³ steps: refused at once, as a script's run is, not run for days (issue 30, item 11).
+        (
+            ("step_s = 0.01", "step_s = 1e-12"),
+            "3.000e13 integration steps, more than the 1e9",
+        ),
         (("[initial]", "[set]\nCDX = 1.0\n[initial]"), "no such constant"),
     ] {
         let text = base.replacen(edit.0, edit.1, 1);

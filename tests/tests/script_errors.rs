@@ -117,6 +117,33 @@ fn the_sandbox_holds() {
     // Huge arrays are refused too.
     let (ok, err) = run_source("huge", "let a = [];\na.pad(20000000, 0);\n", &[]);
     assert!(!ok && err.contains("Size of array"), "{err}");
+    let (ok, err) = run_source("huge_string", "let s = \"\";\ns.pad(4000000000, 'x');\n", &[]);
+    assert!(!ok && err.contains("Length of string"), "{err}");
+}
+
+/// A push costs the same at any length of the array (issue 30, item 15: each push walked the
+/// whole array, so 160,000 pushes took 22 s and the operation budget did not bound it). 16×
+/// the pushes take about 16× the time when a push is constant, 256× when it grows with the
+/// array: the test allows 64×. Each figure is the fastest of three runs.
+#[test]
+fn pushing_onto_an_array_is_linear() {
+    let timed = |n: usize| {
+        let src = format!("let a = [];\nfor i in 0..{n} {{ a.push(i); }}\nlet s = \"\";\nfor i in 0..{n} {{ s += \"x\"; }}\nprint(a.len() + s.len());\n");
+        (0..3)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                let (ok, err) = run_source(&format!("push_{n}"), &src, &[]);
+                assert!(ok, "{err}");
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (small, large) = (timed(25_000), timed(400_000));
+    println!(
+        "25,000 pushes {small:.3} s, 400,000 pushes {large:.3} s: ratio {:.1}",
+        large / small
+    );
+    assert!(large < 64.0 * small, "25,000 pushes {small:.3} s, 400,000 {large:.3} s");
 }
 
 #[test]

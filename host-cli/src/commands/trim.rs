@@ -334,6 +334,9 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
     Ok(())
 }
 
+/// The most points one sweep may have.
+const MAX_SWEEP_POINTS: usize = 100_000;
+
 /// Parses VAR=START:STOP:STEP.
 fn parse_sweep(spec: &str) -> Result<(String, Vec<f64>), String> {
     let bad = || format!("--sweep {spec}: expected VAR=START:STOP:STEP, e.g. --sweep tas=35:55:1");
@@ -351,10 +354,14 @@ fn parse_sweep(spec: &str) -> Result<(String, Vec<f64>), String> {
             "--sweep {spec}: STEP must be non-zero and lead from START to STOP"
         ));
     }
-    let n = ((stop - start) / step + 1e-9).floor() as usize + 1;
-    if n > 100_000 {
-        return Err(format!("--sweep {spec}: {n} points is too many (at most 100000)"));
+    // Counted in f64 first: a tiny STEP gives more points than a usize holds.
+    let n = ((stop - start) / step + 1e-9).floor() + 1.0;
+    if n > MAX_SWEEP_POINTS as f64 {
+        return Err(format!(
+            "--sweep {spec}: {n:.0} points is too many (at most {MAX_SWEEP_POINTS}): give a larger STEP"
+        ));
     }
+    let n = n as usize;
     Ok((
         var.trim().to_string(),
         (0..n).map(|k| start + k as f64 * step).collect(),

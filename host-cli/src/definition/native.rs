@@ -1550,7 +1550,7 @@ fn import(
         return;
     }
     let base = path.parent().unwrap_or(Path::new("."));
-    if let Err(m) = crate::fileio::paths::no_links(base, rel, file) {
+    if let Err(m) = crate::fileio::paths::readable(base, rel, file) {
         doc.bad(fv, format!("import `{name}`: {m}"));
         return;
     }

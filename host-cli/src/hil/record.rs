@@ -86,10 +86,9 @@ impl RunHeader {
 
 /// Writes a recording.
 pub struct Recorder {
-    out: BufWriter<std::fs::File>,
+    /// `NAME.partial` while it is written, held by this run ([`crate::fileio::partial`]).
+    out: BufWriter<crate::fileio::partial::PartialFile>,
     path: String,
-    /// The file being written (`NAME.partial`) and its final name.
-    files: (std::path::PathBuf, std::path::PathBuf),
     placed: bool,
     seq: u32,
     /// CRC-32C state over every byte written so far.
@@ -103,15 +102,12 @@ impl Recorder {
     /// ([`Recorder::flush`]): an older recording of that name stays whole until then, and a
     /// killed run leaves `NAME.partial` (`dasmat replay --partial` reads it).
     pub fn create(path: &Path, run: &RunHeader) -> Result<Self, String> {
-        let partial = crate::fileio::partial_path(path);
-        let f = std::fs::File::create(&partial)
-            .map_err(|e| format!("cannot create the recording {}: {e}", partial.display()))?;
+        let f = crate::fileio::partial::PartialFile::create(path).map_err(|e| format!("the recording: {e}"))?;
         let head = serde_json::to_string(run).map_err(|e| e.to_string())?;
         let lines = format!("{MAGIC} {VERSION} crc32c={:08x}\n{head}\n", crc32c(head.as_bytes()));
         let mut r = Self {
             out: BufWriter::new(f),
             path: path.display().to_string(),
-            files: (partial, path.to_path_buf()),
             placed: false,
             seq: 0,
             file_crc: 0xFFFF_FFFF,
@@ -153,18 +149,9 @@ impl Recorder {
     pub fn flush(&mut self) -> Result<(), String> {
         self.out
             .flush()
-            .and_then(|_| self.out.get_ref().sync_all())
             .map_err(|e| format!("writing the recording {}: {e}", self.path))?;
-        if !self.placed {
-            std::fs::rename(&self.files.0, &self.files.1).map_err(|e| {
-                format!(
-                    "cannot rename the recording {} to {}: {e}",
-                    self.files.0.display(),
-                    self.path
-                )
-            })?;
-            self.placed = true;
-        }
+        self.out.get_mut().place().map_err(|e| format!("the recording: {e}"))?;
+        self.placed = true;
         Ok(())
     }
     /// After a failed run, for every protocol: flushes the recording (without its end mark) and

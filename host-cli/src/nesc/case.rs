@@ -175,6 +175,16 @@ impl Case {
                 "too many outputs; shorten duration_s or lengthen output_every_s".into()
             ));
         }
+        // The scripts' bound on one run (a quarter of an hour or more of computing).
+        let steps = (file.duration_s / file.step_s).round();
+        if steps > crate::sim::record::MAX_STEPS as f64 {
+            return Err(err(format!(
+                "duration_s = {} at step_s = {} is {steps:.3e} integration steps, more than the {:.0e} a run may take: lengthen step_s or shorten duration_s",
+                file.duration_s,
+                file.step_s,
+                crate::sim::record::MAX_STEPS as f64
+            )));
+        }
         let i = &file.initial;
         let named = [
             ("latitude_deg", i.latitude_deg),

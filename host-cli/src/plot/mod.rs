@@ -129,27 +129,18 @@ pub fn plot(rec: &Recording, spec: &PlotSpec, path: &Path) -> Result<(), String>
     // Drawn into a temporary file beside the plot (same extension: the backend picks the
     // format by it), flushed, then renamed over it: an older plot stays whole until the new one
     // is complete.
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp-{}.{ext}",
-        path.file_stem().and_then(|s| s.to_str()).unwrap_or("plot"),
-        std::process::id()
-    ));
-    let drawn = match ext.as_str() {
-        "png" => draw(BitMapBackend::new(&tmp, (w, h)).into_drawing_area(), rec, spec),
-        "svg" => draw(SVGBackend::new(&tmp, (w, h)).into_drawing_area(), rec, spec),
-        _ => return Err(format!("plot: the file must end in .png or .svg: {}", path.display())),
+    if !matches!(ext.as_str(), "png" | "svg") {
+        return Err(format!("plot: the file must end in .png or .svg: {}", path.display()));
     }
-    .map_err(|e| format!("plot {}: {e}", path.display()))
-    .and_then(|()| {
-        std::fs::File::open(&tmp)
-            .and_then(|f| f.sync_all())
-            .and_then(|()| std::fs::rename(&tmp, path))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
-    });
-    if drawn.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    drawn
+    // Drawn into a temporary file beside the plot (same extension: the backend picks the
+    // format by it), then put in place: an older plot stays whole until the new one is complete.
+    crate::fileio::write_by_path(path, |tmp| {
+        match ext.as_str() {
+            "png" => draw(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), rec, spec),
+            _ => draw(SVGBackend::new(tmp, (w, h)).into_drawing_area(), rec, spec),
+        }
+        .map_err(|e| format!("plot {}: {e}", path.display()))
+    })
 }
 
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, rec: &Recording, spec: &PlotSpec) -> Result<(), String>

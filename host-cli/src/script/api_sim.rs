@@ -322,7 +322,7 @@ fn law_file_path(ctx: &Context, file: &str) -> Result<std::path::PathBuf, String
             let base = crate::aircraft::builtin_dir();
             let rel = std::path::Path::new(file);
             if rel.components().all(|c| matches!(c, std::path::Component::Normal(_))) {
-                crate::fileio::paths::no_links(&base, rel, file)?;
+                crate::fileio::paths::readable(&base, rel, file)?;
                 let full = base.join(rel);
                 if full.is_file() {
                     return Ok(full);

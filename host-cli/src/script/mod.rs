@@ -5,8 +5,8 @@
 //! `plot(res, #{ file: "x.png", panels: [["alpha", "theta"]] })`. The reference is
 //! `docs/scripting.md`.
 //!
-//! Sandbox: limits on operations, call depth, expression depth and the sizes of strings, arrays
-//! and maps; no `import` of files; file access only through the API, inside the output folder
+//! Sandbox: limits on operations, call depth, expression depth and memory (all values together,
+//! and the calls that allocate by a length: `sizes`); no `import` of files; file access only through the API, inside the output folder
 //! (writes) or the script's folder and the output folder (reads), by relative paths.
 
 mod api_aircraft;
@@ -24,6 +24,7 @@ mod api_signals;
 mod api_sim;
 mod closer;
 mod sim_handle;
+mod sizes;
 
 mod convert;
 
@@ -88,7 +89,7 @@ impl Context {
         for base in [&self.out_dir, &self.script_dir] {
             let full = base.join(&p);
             if std::fs::symlink_metadata(&full).is_ok() {
-                crate::fileio::paths::no_links(base, &p, name)?;
+                crate::fileio::paths::readable(base, &p, name)?;
             }
             if full.is_file() {
                 return Ok(full);
@@ -124,12 +125,10 @@ pub mod limits {
     pub const CALL_LEVELS: usize = 64;
     /// Expression nesting depth (global, in functions).
     pub const EXPR_DEPTH: (usize, usize) = (128, 64);
-    /// Longest string (bytes).
+    /// Longest string (bytes) one call may make at once (`pad`).
     pub const STRING: usize = 10_000_000;
-    /// Longest array.
+    /// Longest array or BLOB one call may make at once (`pad`, `blob(len)`).
     pub const ARRAY: usize = 10_000_000;
-    /// Largest map.
-    pub const MAP: usize = 100_000;
     /// Memory budget of a script's run, all values together (MB).
     pub const MEMORY_MB: usize = 2048;
 }
@@ -152,9 +151,10 @@ pub fn engine(ctx: Arc<Context>, hash: String) -> Engine {
     e.set_max_operations(ctx.max_operations.max(1));
     e.set_max_call_levels(limits::CALL_LEVELS);
     e.set_max_expr_depths(limits::EXPR_DEPTH.0, limits::EXPR_DEPTH.1);
-    e.set_max_string_size(limits::STRING);
-    e.set_max_array_size(limits::ARRAY);
-    e.set_max_map_size(limits::MAP);
+    // No Rhai size limits: they walk a whole value after each change (`sizes`: a push cost
+    // the array's length). The memory budget below bounds all values together; the calls
+    // that allocate by a length are checked against `limits` in `sizes`.
+    sizes::register(&mut e);
     e.set_module_resolver(rhai::module_resolvers::DummyModuleResolver::new());
     // The total memory of the script's values, checked as it runs (each value's size alone is
     // bounded above).

@@ -104,36 +104,23 @@ fn free_space(path: &Path) -> Option<u64> {
 /// file is renamed to `NAME` when the run ends. A run that is killed or fails leaves
 /// `NAME.partial`, readable up to its last whole row (`docs/file-formats.md`).
 pub struct CsvStream {
-    file: std::fs::File,
+    file: crate::fileio::partial::PartialFile,
     buf: String,
     rows: usize,
-    partial: std::path::PathBuf,
-    path: std::path::PathBuf,
     last_write: std::time::Instant,
 }
 
 impl CsvStream {
-    /// Creates `NAME.partial` with the header `t [s],name [unit],…`.
+    /// Creates `NAME.partial` with the header `t [s],name [unit],…`, held by this run until it
+    /// ends ([`crate::fileio::partial`]: a second run streaming to the same name is refused).
     pub fn create(path: &Path, names: &[String], units: &[String]) -> Result<Self, String> {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                format!(
-                    "cannot write {}: cannot create the folder {}: {e}",
-                    path.display(),
-                    dir.display()
-                )
-            })?;
-        }
-        let partial = crate::fileio::partial_path(path);
-        let file = std::fs::File::create(&partial).map_err(|e| format!("cannot create {}: {e}", partial.display()))?;
+        let file = crate::fileio::partial::PartialFile::create(path)?;
         let mut buf = csv_header(names, units);
         buf.push('\n');
         let mut s = Self {
             file,
             buf,
             rows: 0,
-            partial,
-            path: path.to_path_buf(),
             last_write: std::time::Instant::now(),
         };
         s.write_out()?;
@@ -143,7 +130,7 @@ impl CsvStream {
         use std::io::Write;
         self.file
             .write_all(self.buf.as_bytes())
-            .map_err(|e| format!("cannot write {}: {e}", self.partial.display()))?;
+            .map_err(|e| format!("cannot write {}: {e}", self.file.partial().display()))?;
         self.buf.clear();
         self.last_write = std::time::Instant::now();
         Ok(())
@@ -165,17 +152,8 @@ impl CsvStream {
     /// Ends the file: written out, flushed to disk, renamed to its name. Returns the path.
     pub fn finish(&mut self) -> Result<std::path::PathBuf, String> {
         self.write_out()?;
-        self.file
-            .sync_all()
-            .map_err(|e| format!("cannot write {}: {e}", self.partial.display()))?;
-        std::fs::rename(&self.partial, &self.path).map_err(|e| {
-            format!(
-                "cannot rename {} to {}: {e}",
-                self.partial.display(),
-                self.path.display()
-            )
-        })?;
-        Ok(self.path.clone())
+        self.file.place()?;
+        Ok(self.file.path().to_path_buf())
     }
 }
 

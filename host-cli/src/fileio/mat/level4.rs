@@ -7,7 +7,7 @@
 //! and the values column by column. Written here: doubles, little-endian; text as doubles of
 //! the character codes (T = 1).
 
-use super::{decode_numbers, MatValue, MatVar, Num, Reader};
+use super::{decode_numbers, Budget, MatValue, MatVar, Num, Reader};
 
 /// Pads strings to a character matrix (rows × the longest length), column-major codes.
 fn char_matrix(rows: &[String]) -> (usize, usize, Vec<f64>) {
@@ -59,7 +59,7 @@ pub fn encode(vars: &[MatVar]) -> Result<Vec<u8>, String> {
 }
 
 /// The variables of a level-4 file.
-pub fn decode(bytes: &[u8]) -> Result<Vec<MatVar>, String> {
+pub(crate) fn decode(bytes: &[u8], budget: &mut Budget) -> Result<Vec<MatVar>, String> {
     let mut vars = vec![];
     let mut pos = 0;
     while pos < bytes.len() {
@@ -119,7 +119,9 @@ pub fn decode(bytes: &[u8]) -> Result<Vec<MatVar>, String> {
             .checked_mul(cols)
             .and_then(|n| n.checked_mul(kind.size()))
             .ok_or_else(|| format!("`{name}`: {rows}×{cols} is too large"))?;
-        let data = decode_numbers(r.take(n, &format!("the values of `{name}`"))?, kind, big);
+        let values = r.take(n, &format!("the values of `{name}`"))?;
+        budget.charge((rows * cols) as u64 * 8, &format!("`{name}` ({rows}×{cols})"))?;
+        let data = decode_numbers(values, kind, big);
         pos = r.pos;
         let value = if t == 1 {
             let text = (0..rows)

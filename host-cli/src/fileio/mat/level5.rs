@@ -6,7 +6,7 @@
 //! A variable is an `miMATRIX` element: array flags (class, complex/logical bits), dimensions,
 //! name, then the values; `miCOMPRESSED` holds one such element deflated with zlib.
 
-use super::{decode_numbers, MatValue, MatVar, Num, Reader, MAX_BYTES};
+use super::{decode_numbers, Budget, MatValue, MatVar, Num, Reader};
 use std::io::{Read, Write};
 
 const MI_INT8: u32 = 1;
@@ -172,7 +172,13 @@ fn class_name(class: u8) -> &'static str {
 }
 
 /// Parses the contents of an `miMATRIX` element: (name, value).
-fn parse_matrix(bytes: &[u8], big: bool, depth: usize, shown: &str) -> Result<(String, MatValue), String> {
+fn parse_matrix(
+    bytes: &[u8],
+    big: bool,
+    depth: usize,
+    shown: &str,
+    budget: &mut Budget,
+) -> Result<(String, MatValue), String> {
     if bytes.is_empty() {
         return Ok((
             String::new(),
@@ -222,18 +228,31 @@ fn parse_matrix(bytes: &[u8], big: bool, depth: usize, shown: &str) -> Result<(S
         .ok_or_else(|| format!("{shown}: {rows}×{cols} does not fit in the file"))?;
     let value = match class {
         CLASS_CELL => {
+            // Each cell is an element of at least its 8-byte tag.
+            if count > bytes.len() / 8 {
+                return Err(format!("{shown}: {rows}×{cols} cells do not fit in the file"));
+            }
+            budget.charge(
+                (count * std::mem::size_of::<MatValue>()) as u64,
+                &format!("{shown} ({rows}×{cols} cells)"),
+            )?;
             let mut items = Vec::with_capacity(count);
             for k in 0..count {
                 let (ty, data) = sub(&mut r, "a cell")?;
                 if ty != MI_MATRIX {
                     return Err(format!("{shown}: cell {} is not an array", k + 1));
                 }
-                items.push(parse_matrix(data, big, depth + 1, &format!("{shown}{{{}}}", k + 1))?.1);
+                items.push(parse_matrix(data, big, depth + 1, &format!("{shown}{{{}}}", k + 1), budget)?.1);
             }
             MatValue::Cell { rows, cols, items }
         }
         CLASS_CHAR => {
             let (ty, data) = sub(&mut r, "the characters")?;
+            // A char, and the string it goes into.
+            budget.charge(
+                (data.len() + count) as u64 * 5,
+                &format!("{shown} ({rows}×{cols} characters)"),
+            )?;
             let chars: Vec<char> = match ty {
                 MI_UTF8 | MI_UINT8 | MI_INT8 => String::from_utf8_lossy(data).chars().collect(),
                 MI_UTF16 | MI_UINT16 => {
@@ -278,6 +297,7 @@ fn parse_matrix(bytes: &[u8], big: bool, depth: usize, shown: &str) -> Result<(S
                     data.len()
                 ));
             }
+            budget.charge(count as u64 * 8, &format!("{shown} ({rows}×{cols} values)"))?;
             MatValue::Numeric {
                 rows,
                 cols,
@@ -289,8 +309,45 @@ fn parse_matrix(bytes: &[u8], big: bool, depth: usize, shown: &str) -> Result<(S
     Ok((name, value))
 }
 
+/// Inflates the compressed variable at byte `at`: no more than the element its first tag
+/// declares (and the padding to 8 bytes), that size charged against `budget` before it is
+/// inflated. A stream that holds more than its tag declares, or whose tag is cut short, is
+/// refused with where it is.
+fn inflate(data: &[u8], big: bool, at: usize, budget: &mut Budget) -> Result<Vec<u8>, String> {
+    let cannot = |e: std::io::Error| format!("the compressed variable at byte {at} cannot be inflated: {e}");
+    let mut z = flate2::read::ZlibDecoder::new(data);
+    let mut tag = [0u8; 8];
+    z.read_exact(&mut tag).map_err(cannot)?;
+    let word = |b: &[u8]| {
+        let b = [b[0], b[1], b[2], b[3]];
+        u64::from(if big {
+            u32::from_be_bytes(b)
+        } else {
+            u32::from_le_bytes(b)
+        })
+    };
+    // A small element (its count in the tag's upper half) is the tag alone.
+    let declared = if word(&tag[..4]) >> 16 != 0 { 0 } else { word(&tag[4..]) };
+    budget.charge(
+        8 + declared,
+        &format!("the compressed variable at byte {at}, whose element declares {declared} bytes,"),
+    )?;
+    // Grown as the bytes come: a tag may declare more than the stream holds.
+    let mut out = Vec::with_capacity((8 + declared).min(1 << 20) as usize);
+    out.extend_from_slice(&tag);
+    // At most 7 bytes of padding may follow the declared element; one more byte is too many.
+    let most = declared.next_multiple_of(8) + 1;
+    z.take(most).read_to_end(&mut out).map_err(cannot)?;
+    if (out.len() as u64 - 8) >= most {
+        return Err(format!(
+            "the compressed variable at byte {at} inflates to more than the {declared} bytes its element declares"
+        ));
+    }
+    Ok(out)
+}
+
 /// The variables of a level-5 file.
-pub fn decode(bytes: &[u8]) -> Result<Vec<MatVar>, String> {
+pub(crate) fn decode(bytes: &[u8], budget: &mut Budget) -> Result<Vec<MatVar>, String> {
     let big = match &bytes[126..128] {
         b"IM" => false,
         b"MI" => true,
@@ -299,35 +356,111 @@ pub fn decode(bytes: &[u8]) -> Result<Vec<MatVar>, String> {
     let mut r = Reader::new(bytes, big);
     r.pos = 128;
     let mut vars = vec![];
-    let mut add = |data: &[u8], at: usize| -> Result<(), String> {
-        let (name, value) = parse_matrix(data, big, 0, &format!("the variable at byte {at}"))?;
-        vars.push(MatVar { name, value });
-        Ok(())
-    };
     while r.remaining() >= 8 {
         let at = r.pos;
         let (ty, data) = sub(&mut r, "a variable")?;
-        match ty {
-            MI_MATRIX => add(data, at)?,
+        let shown = format!("the variable at byte {at}");
+        let inflated;
+        let matrix = match ty {
+            MI_MATRIX => data,
             MI_COMPRESSED => {
-                let mut inflated = vec![];
-                flate2::read::ZlibDecoder::new(data)
-                    .take(MAX_BYTES + 1)
-                    .read_to_end(&mut inflated)
-                    .map_err(|e| format!("the compressed variable at byte {at} cannot be inflated: {e}"))?;
-                if inflated.len() as u64 > MAX_BYTES {
-                    return Err(format!(
-                        "the compressed variable at byte {at} inflates to more than {MAX_BYTES} bytes"
-                    ));
-                }
+                inflated = inflate(data, big, at, budget)?;
                 let mut inner = Reader::new(&inflated, big);
-                let (ty, data) = sub(&mut inner, "a compressed variable")?;
-                if ty == MI_MATRIX {
-                    add(data, at)?;
+                match sub(&mut inner, "a compressed variable")? {
+                    (MI_MATRIX, data) => data,
+                    _ => continue, // a compressed element that is not a variable
                 }
             }
-            _ => {} // other top-level elements (none in practice) carry no variable
-        }
+            _ => continue, // other top-level elements (none in practice) carry no variable
+        };
+        let (name, value) = parse_matrix(matrix, big, 0, &shown, budget)?;
+        vars.push(MatVar { name, value });
     }
     Ok(vars)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{decode_within, MAX_DECODED_BYTES};
+    use super::*;
+
+    /// A level-5 file of one compressed `uint8` column of `n` zeros, whose inner element
+    /// declares `declared` bytes (its true size when `None`), followed by `extra` zero bytes in
+    /// the deflated stream: a few hundred bytes that decode to 8 bytes a value.
+    fn deflated_zeros(n: usize, declared: Option<u32>, extra: usize) -> Vec<u8> {
+        let mut c = vec![];
+        element(&mut c, MI_UINT32, &[9, 0, 0, 0, 0, 0, 0, 0]); // class 9: uint8
+        let mut dims = (n as i32).to_le_bytes().to_vec();
+        dims.extend_from_slice(&1i32.to_le_bytes());
+        element(&mut c, MI_INT32, &dims);
+        element(&mut c, MI_INT8, b"z");
+        element(&mut c, MI_UINT8, &vec![0; n]);
+        let mut m = vec![];
+        element(&mut m, MI_MATRIX, &c);
+        if let Some(d) = declared {
+            m[4..8].copy_from_slice(&d.to_le_bytes());
+        }
+        m.extend(std::iter::repeat_n(0, extra));
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::best());
+        z.write_all(&m).unwrap();
+        let z = z.finish().unwrap();
+        let mut out = encode(&[], false).unwrap();
+        out.extend_from_slice(&MI_COMPRESSED.to_le_bytes());
+        out.extend_from_slice(&(z.len() as u32).to_le_bytes());
+        out.extend_from_slice(&z);
+        out
+    }
+
+    /// A file whose values are stored as bytes and deflated decodes to 8 bytes a value: what
+    /// it would take is charged before it is allocated, and a file that asks for more than the
+    /// budget is refused with a message that says so (issue 30, item 5: a 583 KB file asked for
+    /// one 4.8 GB allocation). Within the budget the same file reads.
+    #[test]
+    fn a_decompression_bomb_is_refused_before_it_is_allocated() {
+        let n = 400_000;
+        let bomb = deflated_zeros(n, None, 0);
+        assert!(bomb.len() < 2_000, "{} bytes", bomb.len());
+        let err = decode_within(&bomb, 3_000_000).unwrap_err();
+        assert!(err.contains("`z` (400000×1 values) would take 3200000 bytes"), "{err}");
+        assert!(err.contains("decompression bomb"), "{err}");
+        let vars = decode_within(&bomb, 4_000_000).unwrap();
+        assert_eq!(vars[0].value.vector().map(<[f64]>::len), Some(n));
+        // The inflated bytes count too: a budget below the element itself stops the inflation.
+        let err = decode_within(&bomb, 100_000).unwrap_err();
+        assert!(err.contains("whose element declares"), "{err}");
+        // A tag that declares more than the budget is refused before anything is inflated.
+        let err = decode_within(&deflated_zeros(16, Some(u32::MAX - 8), 0), MAX_DECODED_BYTES).unwrap_err();
+        assert!(err.contains("declares 4294967287 bytes"), "{err}");
+    }
+
+    /// A deflated stream may hold its element and its padding, no more; one whose tag declares
+    /// less than it holds is refused, with where it is.
+    #[test]
+    fn a_stream_longer_than_its_element_is_refused() {
+        assert!(decode_within(&deflated_zeros(16, None, 0), 1 << 20).is_ok());
+        // The element is 72 bytes, a whole number of 8: no padding may follow.
+        let err = decode_within(&deflated_zeros(16, None, 1), 1 << 20).unwrap_err();
+        assert!(err.contains("at byte 128 inflates to more than the 72 bytes"), "{err}");
+        let err = decode_within(&deflated_zeros(16, None, 1 << 20), 1 << 20).unwrap_err();
+        assert!(err.contains("inflates to more than"), "{err}");
+    }
+
+    /// A cell array whose dimensions claim more cells than its element can hold (each cell is
+    /// an element of 8 bytes or more) is refused before its list is allocated: in a 2 GiB file,
+    /// a list of 2³¹ cells would have asked for ~100 GB.
+    #[test]
+    fn a_cell_array_larger_than_its_file_is_refused() {
+        let mut c = vec![];
+        element(&mut c, MI_UINT32, &[CLASS_CELL, 0, 0, 0, 0, 0, 0, 0]);
+        let mut dims = 500_000i32.to_le_bytes().to_vec();
+        dims.extend_from_slice(&1i32.to_le_bytes());
+        element(&mut c, MI_INT32, &dims);
+        element(&mut c, MI_INT8, b"c");
+        // Bytes enough for 500,000 values, not for 500,000 elements of 8 bytes or more.
+        c.extend(std::iter::repeat_n(0, 1 << 20));
+        let mut file = encode(&[], false).unwrap();
+        element(&mut file, MI_MATRIX, &c);
+        let err = decode_within(&file, MAX_DECODED_BYTES).unwrap_err();
+        assert!(err.contains("`c`: 500000×1 cells do not fit in the file"), "{err}");
+    }
 }

@@ -12,9 +12,38 @@ pub mod level5;
 
 use std::path::Path;
 
-/// The most bytes a file (or one compressed variable once inflated) may have: 2 GiB, the size
-/// of a recording kept in memory.
+/// The most bytes a file may have: 2 GiB, the size of a recording kept in memory.
 pub const MAX_BYTES: u64 = 2 << 30;
+
+/// The most memory the variables of one file may take once decoded (values as f64, characters,
+/// cells) together with its compressed variables once inflated: 2 GiB. A file's values may be
+/// stored as bytes and its variables deflated, so a small file could otherwise ask for far more
+/// memory than it has bytes (a 600 KB file of deflated `uint8` zeros decodes to gigabytes of
+/// f64); every size a file declares is charged against this before anything is allocated.
+pub const MAX_DECODED_BYTES: u64 = 2 << 30;
+
+/// What is left of [`MAX_DECODED_BYTES`] while a file is decoded.
+pub(crate) struct Budget {
+    left: u64,
+}
+
+impl Budget {
+    /// A budget of `bytes`.
+    pub fn new(bytes: u64) -> Self {
+        Self { left: bytes }
+    }
+    /// Takes `bytes` from the budget, or says what would exceed it.
+    pub fn charge(&mut self, bytes: u64, what: &str) -> Result<(), String> {
+        if bytes > self.left {
+            return Err(format!(
+                "{what} would take {bytes} bytes of memory, more than the {} left of what a MAT-file may decode to here ({MAX_DECODED_BYTES} bytes: is the file damaged, or a decompression bomb?)",
+                self.left
+            ));
+        }
+        self.left -= bytes;
+        Ok(())
+    }
+}
 
 /// A variable's value.
 #[derive(Clone, Debug, PartialEq)]
@@ -206,13 +235,19 @@ pub fn write(path: &Path, vars: &[MatVar], level: Level) -> Result<(), String> {
 /// The variables of a file's bytes, level 4 or 5 (told apart as MATLAB does: a level-5 file
 /// starts with 116 bytes of text, a level-4 file with a 4-byte type code that holds a zero byte).
 pub fn decode(bytes: &[u8]) -> Result<Vec<MatVar>, String> {
+    decode_within(bytes, MAX_DECODED_BYTES)
+}
+
+/// [`decode`] with a budget of `limit` bytes of decoded memory instead of [`MAX_DECODED_BYTES`].
+pub(crate) fn decode_within(bytes: &[u8], limit: u64) -> Result<Vec<MatVar>, String> {
     if bytes.len() as u64 > MAX_BYTES {
         return Err(format!("the file is larger than {} bytes", MAX_BYTES));
     }
+    let mut budget = Budget::new(limit);
     if bytes.len() >= 128 && bytes[..4].iter().all(|b| *b != 0) {
-        level5::decode(bytes)
+        level5::decode(bytes, &mut budget)
     } else {
-        level4::decode(bytes)
+        level4::decode(bytes, &mut budget)
     }
 }
 
