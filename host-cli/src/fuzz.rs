@@ -375,3 +375,68 @@ fn fuzz_hil_recording_reader() {
     let _ = std::fs::remove_dir_all(&dir);
     assert!(n > 10);
 }
+
+/// Variables of every kind the MAT readers take: matrices, strings, a cell array of strings.
+fn mat_sample() -> Vec<crate::fileio::mat::MatVar> {
+    use crate::fileio::mat::{MatValue, MatVar};
+    vec![
+        MatVar::new(
+            "A",
+            MatValue::from_rows(&[vec![1.0, -2.5, 3e300], vec![0.0, 1e-310, 7.0]], 3),
+        ),
+        MatVar::new("x", MatValue::column(&[45.0, 0.1, -0.0])),
+        MatVar::new("names", MatValue::strings(&["V".into(), "alpha".into()])),
+        MatVar::new("label", MatValue::text("Beaver 45 m/s")),
+    ]
+}
+
+#[test]
+fn fuzz_mat_reader() {
+    use crate::fileio::mat::{decode, encode, Level};
+    // Files of every level, and FDC's level-4 `.tri` and `.lin` files.
+    let mut corpus: Vec<Vec<u8>> = [Level::V4, Level::V5, Level::V5Compressed]
+        .iter()
+        .map(|l| encode(&mat_sample(), *l).expect("encode"))
+        .collect();
+    let fdc = root().join("tests/data/fdc");
+    corpus.extend(files(&fdc, "tri"));
+    corpus.extend(files(&fdc, "lin"));
+    let n = fuzz("mat", corpus, 1 << 16, |b| {
+        let _ = decode(b);
+    });
+    assert!(n > 10);
+}
+
+/// The compressed path's parser behind a valid zlib stream: each input is the inner element
+/// of a compressed variable (mutated before it is deflated, so the mutants reach the parser
+/// instead of failing the stream's checksum), put in a level-5 file.
+#[test]
+fn fuzz_mat_compressed_variables() {
+    use crate::fileio::mat::{decode, encode, Level, MatVar};
+    use std::io::{Read, Write};
+    // The inner elements of the sample's compressed variables, inflated.
+    let file = encode(&mat_sample(), Level::V5Compressed).expect("encode");
+    let mut corpus = vec![];
+    let mut at = 128;
+    while at + 8 <= file.len() {
+        let n = u32::from_le_bytes([file[at + 4], file[at + 5], file[at + 6], file[at + 7]]) as usize;
+        let mut inner = vec![];
+        flate2::read::ZlibDecoder::new(&file[at + 8..at + 8 + n])
+            .read_to_end(&mut inner)
+            .expect("inflate");
+        corpus.push(inner);
+        at += 8 + n;
+    }
+    let header = encode(&Vec::<MatVar>::new(), Level::V5).expect("header");
+    let n = fuzz("mat-compressed", corpus, 1 << 16, |inner| {
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
+        let _ = z.write_all(inner);
+        let Ok(z) = z.finish() else { return };
+        let mut b = header.clone();
+        b.extend_from_slice(&15u32.to_le_bytes());
+        b.extend_from_slice(&(z.len() as u32).to_le_bytes());
+        b.extend_from_slice(&z);
+        let _ = decode(&b);
+    });
+    assert!(n > 10);
+}

@@ -16,8 +16,8 @@
 //!   finished renames its file away while another opens it).
 //!
 //! Why `flock` through `libc` and not a crate: std's `File::try_lock` needs Rust 1.89, above the
-//! workspace's `rust-version`, and the lock crates' methods of the same names are shadowed by
-//! std's (`docs/design-notes.md`, *Streamed files*).
+//! workspace's `rust-version`, and `fs4` 1.0's methods have std's names, which std's own
+//! shadow (`docs/design-notes.md`, *Temporary and partial files*).
 
 use std::fs::File;
 use std::io::Write;

@@ -73,10 +73,16 @@ pub fn write_fitted(t: &Template, poly: &Polynomial, path: &Path, note: &str) ->
         .unwrap_or("fitted")
         .to_string();
     let text = fitted_text(t, poly, &name, note)?;
-    let check = std::env::temp_dir().join(format!("dasmat-fit-check-{}-{name}.toml", std::process::id()));
+    // Checked in a private temporary folder (random name, mode 0700): no name in the shared
+    // temporary folder that another user could plant a link under.
+    let scratch = tempfile::Builder::new()
+        .prefix("dasmat-fit-check-")
+        .tempdir()
+        .map_err(|e| format!("cannot make a temporary folder to check the fitted file: {e}"))?;
+    let check = scratch.path().join(format!("{name}.toml"));
     crate::fileio::write_atomic(&check, text.as_bytes()).map_err(|e| format!("{}: {e}", check.display()))?;
     let loaded = Template::load(&check);
-    let _ = std::fs::remove_file(&check);
+    drop(scratch);
     let loaded = loaded.map_err(|e| format!("the fitted file does not load (a bug): {e}"))?;
     if loaded.poly.coef != poly.coef {
         return Err("the fitted file does not read back to the fitted coefficients (a bug)".into());

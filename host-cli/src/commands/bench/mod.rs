@@ -354,8 +354,12 @@ fn linearize_us(ac: &Beaver<f64>, seconds: f64) -> Spread {
 /// each run's set-up) counts, so the figure cannot exceed the core's RK4 rate, whose work is a
 /// part of it.
 fn script_steps_per_s(seconds: f64, closure: bool) -> Result<Spread, String> {
-    let dir = std::env::temp_dir().join(format!("dasmat-bench-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    // A private temporary folder (random name, mode 0700), removed when dropped.
+    let scratch = tempfile::Builder::new()
+        .prefix("dasmat-bench-")
+        .tempdir()
+        .map_err(|e| format!("cannot make a temporary folder for the script bench: {e}"))?;
+    let dir = scratch.path().to_path_buf();
     let run = |runs: u64| -> Result<f64, String> {
         let ctl = if closure {
             "let th0 = trim.get(\"theta\");\nsim.controller(0.01, |t, y| #{ deltae: 0.5 * (y.theta - th0) });"
@@ -392,7 +396,7 @@ fn script_steps_per_s(seconds: f64, closure: bool) -> Result<Spread, String> {
     while Instant::now() < deadline || rates.len() < 3 {
         rates.push(runs as f64 * 10_000.0 / run(runs)?);
     }
-    let _ = std::fs::remove_dir_all(&dir);
+    drop(scratch);
     Ok(repeated(&rates))
 }
 
