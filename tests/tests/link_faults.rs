@@ -1,6 +1,7 @@
 //! Hostile and unlucky flight computers on real UDP sockets: unusable actuator commands, a
-//! closed port, a restart with the old session's frames still on the way, datagrams that are
-//! cut or too long, MAVLink answers behind false headers. Each is counted and handled, never a
+//! closed port, a restart with the old session's frames still on the way, stray frames of an
+//! unknown session, a restart seen only in a command's echo, datagrams that are cut or too
+//! long, MAVLink answers behind false headers. Each is counted and handled, never a
 //! crash, a spin or silent loss.
 
 use dasmat_core::fc::session::command;
@@ -264,6 +265,117 @@ fn frames_of_a_restarted_flight_computers_old_session_are_counted_stale_and_drop
         assert!(stat(&out, "lost") <= restarts as u64, "{what}: {out}");
         finite_flight(&dir);
     }
+}
+
+/// Where a stray frame of an unknown session goes among a live flight computer's answers.
+#[derive(Clone, Copy, Debug)]
+enum Stray {
+    /// An actuator frame after the answer.
+    ActuatorAfter,
+    /// An actuator frame before the answer.
+    ActuatorBefore,
+    /// A status frame after the answer.
+    Status,
+    /// A command echo after the answer.
+    CommandEcho,
+}
+
+/// A session id no flight computer of these tests has.
+const UNKNOWN_SESSION: u32 = 0x5EED_0BAD;
+
+#[test]
+fn a_stray_frame_of_an_unknown_session_is_counted_and_the_live_session_kept() {
+    // (where, how many answers in a row from the 100th get one)
+    for (stray, count) in [
+        (Stray::ActuatorAfter, 1),
+        (Stray::ActuatorBefore, 1),
+        (Stray::Status, 1),
+        (Stray::CommandEcho, 1),
+        (Stray::ActuatorAfter, 20),
+    ] {
+        let fc = hostile_fc(move |st, h, m| {
+            let mut out = vec![Out::Frame(h, m)];
+            if let Message::Actuator(a) = m {
+                if (100..100 + count).contains(&st.fc.answered) {
+                    let h = Header {
+                        session: UNKNOWN_SESSION,
+                        ..h
+                    };
+                    let extra = match stray {
+                        Stray::ActuatorAfter | Stray::ActuatorBefore => Message::Actuator(a),
+                        Stray::Status => Message::Status(Default::default()),
+                        Stray::CommandEcho => Message::Command(dasmat_core::link::Command {
+                            kind: command::ALTITUDE_HOLD,
+                            ..Default::default()
+                        }),
+                    };
+                    match stray {
+                        Stray::ActuatorBefore => out.insert(0, Out::Frame(h, extra)),
+                        _ => out.push(Out::Frame(h, extra)),
+                    }
+                }
+            }
+            out
+        });
+        let dir = scratch_dir("link_faults_stray");
+        let started = Instant::now();
+        let (ok, out, err) = short_linked_flight(&dir, &fc.addr, 6.0, "on_restart: \"resync\"");
+        let st = fc.thread.join().unwrap();
+        let what = format!("{stray:?} ×{count}");
+        assert!(ok, "{what}: {err}");
+        assert!(st.shut_down, "{what}: the flight computer was not shut down");
+        assert!(st.old_sessions.is_empty(), "{what}");
+        assert_eq!(
+            (stat(&out, "foreign"), stat(&out, "restarts"), stat(&out, "stale")),
+            (count as u64, 0, 0),
+            "{what}: {out}"
+        );
+        assert_eq!((stat(&out, "answered"), stat(&out, "lost")), (300, 0), "{what}: {out}");
+        assert!(!out.contains("flight computer sessions"), "{what}: {out}");
+        // No handshake to a retired session waited out.
+        assert!(
+            started.elapsed() < Duration::from_secs(8),
+            "{what}: {:?}",
+            started.elapsed()
+        );
+        finite_flight(&dir);
+    }
+}
+
+/// A flight computer that restarts just as a scheduled command reaches it answers only that
+/// command (refused, under its new session: it has no trim): the handshake the simulator sends
+/// after the unanswered attempt finds the restart, and the run resynchronises and flies on.
+#[test]
+fn a_restart_seen_only_in_a_command_echo_is_found_by_the_handshake_after_it() {
+    let fc = hostile_fc(|st, h, m| match m {
+        Message::Command(mut c) if c.kind == command::ALTITUDE_SELECT && st.old_sessions.is_empty() => {
+            st.restart();
+            c.kind |= command::REFUSED;
+            let h = Header {
+                session: st.fc.session,
+                ..h
+            };
+            vec![Out::Frame(h, Message::Command(c))]
+        }
+        m => vec![Out::Frame(h, m)],
+    });
+    let dir = scratch_dir("link_faults_restart_in_command");
+    let (ok, out, err) = short_linked_flight(
+        &dir,
+        &fc.addr,
+        6.0,
+        "on_restart: \"resync\", commands: [#{ t: 2.0, kind: \"altitude\", value: 1850.0 }]",
+    );
+    let st = fc.thread.join().unwrap();
+    assert!(ok, "{err}");
+    assert_eq!(st.old_sessions.len(), 1);
+    assert_eq!(
+        (stat(&out, "restarts"), stat(&out, "foreign"), stat(&out, "lost")),
+        (1, 1, 0),
+        "{out}"
+    );
+    assert!(out.contains("flight computer sessions"), "{out}");
+    finite_flight(&dir);
 }
 
 #[test]

@@ -6,9 +6,10 @@
 //! with a bounded wait and a policy on timeout (hold the last command, or abort); in real time
 //! it paces the samples by the wall clock instead and measures the jitter. It handshakes
 //! (protocol version and schema hash), sends the trim and the scenario's commands, notices a
-//! restart of the flight computer (its session id changes) and resynchronises or stops, counts
-//! everything and measures the round-trip latency; it can record every frame and every applied
-//! command, and `dasmat replay` ([`replay`]) re-runs a recorded session bit for bit.
+//! restart of the flight computer (a handshake with a new session id, or its handshake
+//! answering a sensor frame) and resynchronises or stops, drops other frames of unknown sessions,
+//! counts everything and measures the round-trip latency; it can record every frame and every
+//! applied command, and `dasmat replay` ([`replay`]) re-runs a recorded session bit for bit.
 
 pub mod driver;
 pub mod internal;
@@ -36,8 +37,8 @@ use transport::{Direction, Transport, TransportError};
 pub enum LinkError {
     /// The transport failed (the far end went away, the device was unplugged, …).
     Transport(TransportError),
-    /// The flight computer restarted: a frame of session `0` (new, or the same one answering
-    /// a sensor frame with its handshake) came.
+    /// The flight computer restarted: a handshake of session `0` (new, or the same one
+    /// answering a sensor frame with its handshake) came.
     Restart(u32),
     /// Anything else; the text says what happened and what to do.
     Failed(String),
@@ -311,7 +312,10 @@ impl<T: Transport> LinkController<T> {
 
     /// Receives until `want` accepts a frame or `deadline` passes; returns that frame. Frames
     /// of retired sessions (a restarted flight computer's old self) are counted stale and
-    /// dropped; a frame of an unknown session is a restart.
+    /// dropped. A handshake of an unknown session is the flight computer announcing that it
+    /// restarted ([`LinkError::Restart`]); any other frame of an unknown session is a stray (a
+    /// second sender on the line): counted foreign and dropped, the live session kept. A restarted flight computer that
+    /// only echoes a command is found by the handshake [`Self::command`] sends after them.
     fn wait(
         &mut self,
         deadline: Instant,
@@ -350,7 +354,9 @@ impl<T: Transport> LinkController<T> {
                 }
                 if let Some(p) = peer {
                     if h.session != p {
-                        if found.is_none() {
+                        if !matches!(m, Message::Handshake(_)) {
+                            stats.foreign += 1;
+                        } else if found.is_none() {
                             return Err(LinkError::Restart(h.session));
                         }
                         continue;
@@ -374,10 +380,22 @@ impl<T: Transport> LinkController<T> {
         Ok(found)
     }
 
+    /// This side's handshake: protocol, schema, the simulator's role and the run's period.
+    fn our_handshake(&self) -> Message {
+        Message::Handshake(Handshake {
+            version: PROTOCOL_VERSION,
+            schema: schema_hash(),
+            role: 0,
+            period: self.opt.period as f32,
+        })
+    }
+
     /// Handshake (repeated every 300 ms until answered, for at most `patience`), then the trim.
+    /// A session other than the one before that answers retires that one: its frames still
+    /// on the way are stale from then on.
     fn handshake(&mut self, patience: Duration) -> Result<(), LinkError> {
         let start = Instant::now();
-        self.peer = None;
+        let before = self.peer.take();
         loop {
             if start.elapsed() > patience {
                 return Err(LinkError::Failed(format!(
@@ -385,16 +403,7 @@ impl<T: Transport> LinkController<T> {
                     patience.as_secs_f64()
                 )));
             }
-            self.send(
-                0,
-                0.0,
-                &Message::Handshake(Handshake {
-                    version: PROTOCOL_VERSION,
-                    schema: schema_hash(),
-                    role: 0,
-                    period: self.opt.period as f32,
-                }),
-            )?;
+            self.send(0, 0.0, &self.our_handshake())?;
             // Paced by the clock: the next handshake leaves 300 ms after this one, whatever the
             // socket returns meanwhile.
             let got = self.wait(Instant::now() + Duration::from_millis(300), 0.0, |_, m| {
@@ -425,6 +434,11 @@ impl<T: Transport> LinkController<T> {
                         hs.period, ours, hs.period
                     )));
                 }
+                if let Some(old) = before.filter(|&old| old != h.session) {
+                    if !self.retired.contains(&old) {
+                        self.retired.push(old);
+                    }
+                }
                 self.peer = Some(h.session);
                 self.stats.sessions.push(h.session);
                 break;
@@ -445,8 +459,18 @@ impl<T: Transport> LinkController<T> {
 
     /// Sends a command and waits for its acknowledgement; a refusal (the echo with
     /// [`command::REFUSED`] set) is an error saying what was refused.
+    ///
+    /// An attempt that went unanswered while frames of an unknown session came is followed by
+    /// this side's handshake before the command again: a flight computer that restarted (and
+    /// echoes the command under its new session) answers it with its own, which announces the
+    /// restart; a live one answers under its session and the strays stay ignored.
     fn command(&mut self, c: &Command, time: f64) -> Result<(), LinkError> {
+        let mut foreign = self.stats.foreign;
         for _ in 0..10 {
+            if self.stats.foreign != foreign && self.peer.is_some() {
+                foreign = self.stats.foreign;
+                self.send(0, time, &self.our_handshake())?;
+            }
             self.send(0, time, &Message::Command(*c))?;
             let kind = c.kind;
             let got = self.wait(

@@ -21,6 +21,10 @@ pub struct LinkStats {
     pub first_rejection: Option<String>,
     /// Frames of the flight computer's earlier sessions (before a restart) dropped.
     pub stale: u64,
+    /// Intact frames of a session that is neither the flight computer's nor one a restart
+    /// retired (a stray sender on the line), other than a handshake: dropped, the live session
+    /// kept.
+    pub foreign: u64,
     /// The decoder's counters (corrupt frames, resynchronisations …).
     pub decoder: Counters,
     /// Flight-computer restarts noticed.
@@ -76,7 +80,7 @@ impl LinkStats {
     /// A one-paragraph report.
     pub fn report(&self) -> String {
         let mut s = format!(
-            "link: {} sent, {} answered, {} lost, {} late, {} corrupt, {} rejected, {} oversize, {} resynchronisations, {} restarts, {} stale; ",
+            "link: {} sent, {} answered, {} lost, {} late, {} corrupt, {} rejected, {} oversize, {} resynchronisations, {} restarts, {} stale, {} foreign; ",
             self.sent,
             self.received,
             self.lost,
@@ -87,6 +91,7 @@ impl LinkStats {
             self.decoder.resyncs,
             self.restarts,
             self.stale,
+            self.foreign,
         );
         if let Some(r) = &self.first_rejection {
             s += &format!("first rejected command at {r}; ");

@@ -327,6 +327,7 @@ pub fn register(e: &mut Engine) {
             "late" => s.late as f64,
             "rejected" => s.rejected as f64,
             "stale" => s.stale as f64,
+            "foreign" => s.foreign as f64,
             "oversize" => s.decoder.oversize as f64,
             "peer_rejected" => s.peer.map_or(f64::NAN, |p| p.rejected as f64),
             "corrupt" => s.corrupt() as f64,
@@ -347,7 +348,7 @@ pub fn register(e: &mut Engine) {
             "max" => s.latency(1.0),
             o => {
                 return fail(format!(
-                "link_stat: unknown `{o}`; use sent, received, lost, late, rejected, stale, oversize, peer_rejected, corrupt, resyncs, restarts, p50, p99, max, injected_drops, injected_corruptions, peer_frames, peer_corrupt, jitter_p50, jitter_p99, jitter_max, overruns"
+                "link_stat: unknown `{o}`; use sent, received, lost, late, rejected, stale, foreign, oversize, peer_rejected, corrupt, resyncs, restarts, p50, p99, max, injected_drops, injected_corruptions, peer_frames, peer_corrupt, jitter_p50, jitter_p99, jitter_max, overruns"
             ))
             }
         })
