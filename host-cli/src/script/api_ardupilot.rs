@@ -143,6 +143,7 @@ fn ardupilot_spec(s: &SimH, m: &Map) -> R<ArduPilotSpec> {
             on_restart: super::api_link::restart_policy(m, w)?,
             pacing: super::api_link::pacing(m, w)?,
             channels: channels(s, m)?,
+            restart_silence: ArduPilotOptions::DEFAULT_RESTART_SILENCE,
         },
         connect_timeout,
         record: str_opt(m, "record", w)?,
