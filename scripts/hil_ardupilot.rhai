@@ -10,7 +10,8 @@
 // `--model JSON:127.0.0.1` expects). Options: mode=realtime (wall-clock pacing; default
 // lockstep), timeout=S (the longest wait for a servo packet; the last controls are held),
 // on_restart=stop (a restarted ArduPilot, whose frame counter starts again, stops the run;
-// default resync: fly on with it).
+// default resync: fly on with it), restart_silence=S (a restart from a new address is taken
+// only after ArduPilot's address has been silent for S s; default 1, 0 at once).
 // Channels as ArduPlane's defaults: SERVO1 aileron, SERVO2 elevator, SERVO3 throttle (manifold
 // pressure), SERVO4 rudder; 1500 µs is the surfaces' trim. Every datagram both ways is
 // recorded in hil_ardupilot.hil; `dasmat replay` re-runs the flight from it.
@@ -29,10 +30,10 @@ let o = if is_def_var("OPTIONS") {
         let kv = a.split("=");
         if kv.len() == 2 && (kv[0] == "mode" || kv[0] == "on_restart") {
             o[kv[0]] = kv[1];
-        } else if kv.len() == 2 && kv[0] == "timeout" {
-            o.timeout = parse_float(kv[1]);
+        } else if kv.len() == 2 && (kv[0] == "timeout" || kv[0] == "restart_silence") {
+            o[kv[0]] = parse_float(kv[1]);
         } else {
-            throw `unknown option ${a}: use mode=realtime, timeout=S or on_restart=stop`;
+            throw `unknown option ${a}: use mode=realtime, timeout=S, on_restart=stop or restart_silence=S`;
         }
     }
     o
@@ -41,6 +42,9 @@ let bind = o.bind;
 let seconds = o.seconds;
 let rate = o.rate;
 let options = #{ mode: o.mode, timeout: o.timeout, on_restart: o.on_restart };
+if o.contains("restart_silence") {
+    options.restart_silence = o.restart_silence;
+}
 
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });

@@ -3,7 +3,9 @@
 //! flight at ArduPilot's 400 Hz with no frame lost, the stand-in's decoded state equal to the
 //! model's, its loop seen in the trajectory, the replay exact; hostile input refused and
 //! counted; a wrong frame rate and an absent ArduPilot are clear errors; real time; 32 channels;
-//! `dasmat hil --protocol ardupilot-json`.
+//! `dasmat hil --protocol ardupilot-json`; and, against a stand-in in Rust, a hijacker's restart
+//! claim refused while ArduPilot answers and a real restart on a new port taken after the old
+//! one fell silent (`--restart-silence`, `restart_silence`).
 
 use dasmat_tests::hil::{assert_replay_is_exact, link_stat as stat};
 use dasmat_tests::interop::{finish_client, start_client};
@@ -383,4 +385,202 @@ fn thirty_two_channels_real_time_and_the_hil_command() {
     assert!(out_dir.join("hil_ardupilot.csv").is_file() && out_dir.join("hil_ardupilot.hil").is_file());
     let (ok, _, err) = run_dasmat(&dir, &["hil", "--protocol", "ardupilot-json", "--drop-every", "3"]);
     assert!(!ok && err.contains("are the project link's"), "{err}");
+}
+
+/// A servo packet (16 channels at 1500 µs) of `rate` Hz and frame `frame`.
+fn servo(rate: u16, frame: u32) -> Vec<u8> {
+    let mut v = vec![];
+    v.extend_from_slice(&18458u16.to_le_bytes());
+    v.extend_from_slice(&rate.to_le_bytes());
+    v.extend_from_slice(&frame.to_le_bytes());
+    for _ in 0..16 {
+        v.extend_from_slice(&1500u16.to_le_bytes());
+    }
+    v
+}
+
+/// A lockstep ArduPilot stand-in in Rust at 400 Hz sending to `sim`: frame 1 (again every
+/// second until the first state comes), then each state answered with the next frame, until
+/// 2 s pass without one. At frame 100 it plays `scene`: "hijack" (another socket sends frame 0,
+/// then answers every state it gets) or "restart" (ArduPilot goes on from a new socket, its
+/// frame counter from 1). Returns (states to ArduPilot, states to the other socket).
+fn rust_ardupilot(sim: String, scene: &'static str) -> std::thread::JoinHandle<(u64, u64)> {
+    use std::net::UdpSocket;
+    use std::time::Duration;
+    fn answer(sock: &UdpSocket, sim: &str, mut frame: u32, stop_at: u32) -> u64 {
+        sock.set_read_timeout(Some(Duration::from_secs(2))).unwrap();
+        let mut buf = [0u8; 4096];
+        let mut states = 0;
+        while let Ok(n) = sock.recv(&mut buf) {
+            if n == 0 {
+                continue;
+            }
+            states += 1;
+            frame += 1;
+            if frame == stop_at {
+                break;
+            }
+            let _ = sock.send_to(&servo(400, frame), sim);
+        }
+        states
+    }
+    std::thread::spawn(move || {
+        let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
+        sock.set_read_timeout(Some(Duration::from_secs(1))).unwrap();
+        let mut buf = [0u8; 4096];
+        let mut first = 0;
+        // The simulator starts after this thread: frame 1 again every second until it answers
+        // (seldom enough that a copy does not reach a simulator that answered the first).
+        for _ in 0..30 {
+            sock.send_to(&servo(400, 1), &sim).unwrap();
+            if let Ok(n) = sock.recv(&mut buf) {
+                first = n;
+                break;
+            }
+        }
+        if first == 0 {
+            return (0, 0);
+        }
+        let mut states = 1;
+        let _ = sock.send_to(&servo(400, 2), &sim);
+        states += answer(&sock, &sim, 2, 100);
+        // Frame 100 is due now.
+        match scene {
+            "hijack" => {
+                let other = UdpSocket::bind("127.0.0.1:0").unwrap();
+                other.send_to(&servo(400, 0), &sim).unwrap();
+                let (o, s) = (other, sim.clone());
+                let hijacker = std::thread::spawn(move || answer(&o, &s, 0, u32::MAX));
+                let _ = sock.send_to(&servo(400, 100), &sim);
+                states += answer(&sock, &sim, 100, u32::MAX);
+                (states, hijacker.join().unwrap())
+            }
+            _ => {
+                let fresh = UdpSocket::bind("127.0.0.1:0").unwrap();
+                fresh.send_to(&servo(400, 1), &sim).unwrap();
+                states += answer(&fresh, &sim, 1, u32::MAX);
+                (states, 0)
+            }
+        }
+    })
+}
+
+/// ArduPilot's link hijacked, and ArduPilot really restarted on a new port, through
+/// `dasmat hil --protocol ardupilot-json` and the script's options: a restart claimed from a new
+/// address while ArduPilot still answers is held and refused (the hijacker gets no state, the
+/// run flies on with ArduPilot); a real one is taken once the old address has been silent for
+/// `--restart-silence`, printed and reported. Bad settings are clear errors.
+#[test]
+fn a_restart_from_a_new_address_waits_for_the_old_one_to_fall_silent() {
+    let dir = scratch_dir("ardupilot_restart_silence");
+    dasmat_bin();
+    // Hijacked, from the command line (default restart silence: 1 s).
+    let port = free_port();
+    let sim = format!("127.0.0.1:{port}");
+    let fc = rust_ardupilot(sim.clone(), "hijack");
+    let out_dir = dir.join("cli");
+    let (ok, out, err) = run_dasmat(
+        &dir,
+        &[
+            "hil",
+            "--protocol",
+            "ardupilot-json",
+            &sim,
+            "--seconds",
+            "1",
+            "--timeout",
+            "2",
+            "--quiet",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ],
+    );
+    let (to_ardupilot, to_hijacker) = fc.join().unwrap();
+    assert!(ok, "{err}");
+    println!("{out}\n{err}");
+    assert_eq!((to_ardupilot, to_hijacker), (399, 0));
+    assert_eq!(
+        (stat(&out, "answered"), stat(&out, "lost"), stat(&out, "restarts")),
+        (400, 0, 0),
+        "{out}"
+    );
+    assert!(
+        out.contains("1 restart claims from a new address, 0 taken (after 1.00 s of silence)"),
+        "{out}"
+    );
+    assert!(out.contains("last frame 400"), "{out}");
+    assert!(
+        err.contains("claims that ArduPilot restarted (frame 0 after frame 99); held until ArduPilot's address"),
+        "{err}"
+    );
+    // Really restarted on a new port, from the command line and from the script's options.
+    for how in ["cli", "script"] {
+        let port = free_port();
+        let sim = format!("127.0.0.1:{port}");
+        let fc = rust_ardupilot(sim.clone(), "restart");
+        let start = std::time::Instant::now();
+        let (ok, out, err) = if how == "cli" {
+            run_dasmat(
+                &dir,
+                &[
+                    "hil",
+                    "--protocol",
+                    "ardupilot-json",
+                    &sim,
+                    "--seconds",
+                    "1",
+                    "--timeout",
+                    "2",
+                    "--restart-silence",
+                    "0.3",
+                    "--quiet",
+                    "--out",
+                    out_dir.to_str().unwrap(),
+                ],
+            )
+        } else {
+            fly(&dir, &[&sim, "1", "400", "timeout=2", "restart_silence=0.3"])
+        };
+        let wall = start.elapsed().as_secs_f64();
+        let (to_ardupilot, _) = fc.join().unwrap();
+        assert!(ok, "{how}: {err}");
+        assert_eq!(to_ardupilot, 399, "{how}");
+        assert_eq!(
+            (stat(&out, "answered"), stat(&out, "lost"), stat(&out, "restarts")),
+            (400, 0, 1),
+            "{how}: {out}"
+        );
+        assert!(
+            out.contains("1 restart claims from a new address, 1 taken (after 0.30 s of silence)"),
+            "{how}: {out}"
+        );
+        assert!(
+            out.contains("ArduPilot moved from 127.0.0.1:") && out.contains("last frame 301"),
+            "{how}: {out}"
+        );
+        assert!(
+            err.contains("ArduPilot restarted from a new address: 127.0.0.1:")
+                && err.contains("(frame 1 after frame 99; "),
+            "{how}: {err}"
+        );
+        assert!(wall > 0.3, "{how}: {wall} s");
+    }
+    // Bad settings.
+    let (ok, _, err) = run_dasmat(&dir, &["hil", "--protocol", "ardupilot-json", "--restart-silence=-1"]);
+    assert!(!ok && err.contains("--restart-silence must be 0 to 3600 s"), "{err}");
+    let (ok, _, err) = run_dasmat(&dir, &["hil", "127.0.0.1:9", "--restart-silence", "1"]);
+    assert!(
+        !ok && err.contains("--restart-silence is for --protocol ardupilot-json"),
+        "{err}"
+    );
+    std::fs::write(
+        dir.join("b.rhai"),
+        "let ac = aircraft(\"beaver\");\nlet sim = simulation(ac, ac.trim(#{ tas: 45.0, altitude: 1828.8 }));\nsim.ardupilot(#{ restart_silence: -0.5 });\n",
+    )
+    .unwrap();
+    let (ok, _, err) = run_dasmat(&dir, &["run", "b.rhai", "--quiet"]);
+    assert!(
+        !ok && err.contains("ardupilot: restart_silence (s) is how long"),
+        "{err}"
+    );
 }

@@ -57,6 +57,11 @@ pub struct Args {
     /// Stop when the flight computer restarts (default: resynchronise and go on).
     #[arg(long)]
     stop_on_restart: bool,
+    /// ArduPilot JSON: how long ArduPilot's address must have been silent before a restart
+    /// from a new address (its frame counter starting again) is taken (s; default 1; 0: at
+    /// once, on a trusted network only). Packets from others meanwhile are refused and counted.
+    #[arg(long, value_name = "S")]
+    restart_silence: Option<f64>,
     /// Constant wind: SPEED@FROM_DEG (m/s, degrees), e.g. 8@270.
     #[arg(long, value_name = "SPEED@FROM_DEG")]
     wind: Option<String>,
@@ -78,6 +83,12 @@ pub fn run(a: &Args) -> Result<(), String> {
     }
     if a.protocol == Protocol::ArdupilotJson {
         return ardupilot(a);
+    }
+    if a.restart_silence.is_some() {
+        return Err(
+            "--restart-silence is for --protocol ardupilot-json (the project's link tells a restart by its session id)"
+                .into(),
+        );
     }
     let peer = a
         .peer
@@ -118,6 +129,12 @@ fn ardupilot(a: &Args) -> Result<(), String> {
     o.insert("timeout".into(), a.timeout.into());
     o.insert("mode".into(), mode(a).into());
     o.insert("on_restart".into(), on_restart(a).into());
+    if let Some(s) = a.restart_silence {
+        if !(s.is_finite() && (0.0..=3600.0).contains(&s)) {
+            return Err(format!("--restart-silence must be 0 to 3600 s, got {s}"));
+        }
+        o.insert("restart_silence".into(), s.into());
+    }
     fly(a, ARDUPILOT, "hil_ardupilot.rhai (built in)", o)
 }
 

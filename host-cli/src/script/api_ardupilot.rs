@@ -116,6 +116,7 @@ fn ardupilot_spec(s: &SimH, m: &Map) -> R<ArduPilotSpec> {
             "channels",
             "connect_timeout",
             "on_restart",
+            "restart_silence",
             "record",
         ],
         w,
@@ -134,6 +135,13 @@ fn ardupilot_spec(s: &SimH, m: &Map) -> R<ArduPilotSpec> {
     if !(connect_timeout > 0.0 && connect_timeout <= 600.0) {
         return fail("ardupilot: connect_timeout must be between 0 and 600 s");
     }
+    let restart_silence =
+        num_opt(m, "restart_silence", w)?.unwrap_or(ArduPilotOptions::DEFAULT_RESTART_SILENCE.as_secs_f64());
+    if !(0.0..=3600.0).contains(&restart_silence) {
+        return fail(format!(
+            "ardupilot: restart_silence (s) is how long ArduPilot's address must have been silent before a restart claimed from a new address is taken; give 0 to 3600 (0: at once, a trusted network only), got {restart_silence}"
+        ));
+    }
     Ok(ArduPilotSpec {
         bind: str_opt(m, "bind", w)?.unwrap_or_else(|| "127.0.0.1:9002".into()),
         options: ArduPilotOptions {
@@ -143,7 +151,7 @@ fn ardupilot_spec(s: &SimH, m: &Map) -> R<ArduPilotSpec> {
             on_restart: super::api_link::restart_policy(m, w)?,
             pacing: super::api_link::pacing(m, w)?,
             channels: channels(s, m)?,
-            restart_silence: ArduPilotOptions::DEFAULT_RESTART_SILENCE,
+            restart_silence: Duration::from_secs_f64(restart_silence),
         },
         connect_timeout,
         record: str_opt(m, "record", w)?,
