@@ -2,7 +2,8 @@
 # The README's test command: installs what the tests need on a fresh machine, then runs the
 # formatting and lint checks, the no_std build of dasmat-core for the Cortex-M4F, and every test.
 #
-# Needs: a Rust toolchain from rustup and Python 3 with venv. Installs: the thumbv7em-none-eabihf
+# Needs: a Rust toolchain from rustup and Python 3 with venv. apt-get waits up to 5 min for
+# another program holding the package manager's lock. Installs: the thumbv7em-none-eabihf
 # target and llvm-tools (rustup); qemu-system-arm, socat and slurm-wlm (apt-get, when run as root); a Python
 # virtual environment target/interop-venv with pymavlink, pyserial, flightgear-python, numpy and
 # scipy (pip), the real protocol clients of the interop tests; the npm packages of host-cli/view
@@ -28,9 +29,9 @@ command -v qemu-system-arm >/dev/null 2>&1 || missing="$missing qemu-system-arm"
 command -v socat >/dev/null 2>&1 || missing="$missing socat"
 if [ -n "$missing" ]; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-        apt-get update -qq
+        apt-get -o DPkg::Lock::Timeout=300 update -qq
         # shellcheck disable=SC2086
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing >/dev/null
+        DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -qq $missing >/dev/null
     else
         echo "missing and cannot be installed here (needs root and apt-get):$missing"
         echo "the tests that need them will skip (or fail under CI)"
@@ -42,8 +43,8 @@ command -v socat >/dev/null 2>&1 && socat -V | sed -n 2p
 step "Slurm (slurm-wlm: a single-node cluster for the job-array test of tests/tests/cluster.rs)"
 if ! command -v sbatch >/dev/null 2>&1 || ! command -v slurmd >/dev/null 2>&1; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-        apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm >/dev/null \
+        apt-get -o DPkg::Lock::Timeout=300 update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -qq slurm-wlm >/dev/null \
             || echo "apt-get could not install slurm-wlm: the Slurm test will skip (or fail under CI)"
     else
         echo "slurm-wlm missing and cannot be installed here (needs root and apt-get): the Slurm test will skip (or fail under CI)"
@@ -73,8 +74,8 @@ else
 fi
 if ! command -v chromium >/dev/null 2>&1; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-        apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+        apt-get -o DPkg::Lock::Timeout=300 update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -qq chromium >/dev/null
     else
         echo "chromium missing and cannot be installed here (needs root and apt-get): the view tests will skip (or fail under CI)"
     fi

@@ -191,3 +191,23 @@ fn bad_input_gets_a_clear_error() {
     let (ok, _, err) = run_dasmat(&dir, &["linearize", "--tas-m-s", "45", "--outputs", "nzz"]);
     assert!(!ok && err.contains("did you mean `nz`"), "{err}");
 }
+
+/// Linearizing about a point that is not a trim says so, with the state and its rate (issue
+/// 38, item 14); a trimmed point gives no warning.
+#[test]
+fn linearizing_about_a_point_that_is_not_steady_says_so() {
+    let dir = scratch_dir("linearize_unsteady");
+    let (ok, _, err) = run_dasmat(&dir, &["trim", "--tas-m-s", "45", "--out", "op.json"]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = run_dasmat(&dir, &["linearize", "--from", "op.json"]);
+    assert!(ok && !err.contains("warning"), "{err}");
+    let mut op: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("op.json")).unwrap()).unwrap();
+    let names: Vec<String> = serde_json::from_value(op["states"]["names"].clone()).unwrap();
+    let q = names.iter().position(|n| n == "q").unwrap();
+    op["states"]["values"][q] = serde_json::json!(0.1);
+    std::fs::write(dir.join("pitching.json"), op.to_string()).unwrap();
+    let (ok, _, err) = run_dasmat(&dir, &["linearize", "--from", "pitching.json"]);
+    assert!(ok, "{err}");
+    assert!(err.contains("warning: this point is not a steady flight: d"), "{err}");
+}

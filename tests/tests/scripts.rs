@@ -489,3 +489,43 @@ fn twin_engine_out_flies_the_user_written_aircraft() {
     }
     assert!((dry.num(n - 1, "m") - 1900.0).abs() < 1e-3);
 }
+
+/// A batch's metric on a control is named by the control (issue 38, item 5: it was
+/// `max_abs:column1`, and `r.metric("max_abs:deltae")` then failed), and its value is the
+/// control's: the trim elevator plus the 3° block.
+#[test]
+fn a_batch_metric_on_a_control_carries_the_controls_name() {
+    let dir = scratch_dir("batch_control_metric");
+    let path = dir.join("m.rhai");
+    std::fs::write(
+        &path,
+        r#"let ac = aircraft("beaver");
+let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8 });
+let sim = simulation(ac, trim);
+sim.input("deltae", block(1.0, 2.0, deg(3.0)));
+sim.integrator("rk4", 0.05);
+sim.record(["H", "deltae"], 0.05);
+let b = batch(sim);
+b.sweep("x0.theta", [trim.get("theta")]);
+b.metric("max", "deltae");
+let r = b.run(3.0);
+print(`max ${r.metric("max:deltae")[0]} trim ${trim.get("deltae")}`);
+"#,
+    )
+    .unwrap();
+    let (ok, out, err) = run_dasmat(
+        &dir,
+        &["run", path.to_str().unwrap(), "--quiet", "--out", dir.to_str().unwrap()],
+    );
+    assert!(ok, "{err}");
+    let num = |key: &str| -> f64 {
+        out.split(key)
+            .nth(1)
+            .and_then(|s| s.split_whitespace().next())
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let (max, trim) = (num("max "), num("trim "));
+    assert!((max - trim - 3f64.to_radians()).abs() < 1e-12, "{out}");
+}

@@ -95,6 +95,28 @@ pub fn run(a: &Args) -> Result<(), String> {
     dispatch!(&any, ac => run_with(ac.as_ref(), a))
 }
 
+/// Largest rate of a steady flight's steady states (V, α, β, p, q, r, θ, φ and the engine
+/// states) that still counts as a trim: what the trim solver leaves is far below it.
+const STEADY: f64 = 1e-6;
+
+/// A warning when `xdot` is not a steady flight's (issue 38, item 14): the model is then
+/// linearized about a point the aircraft moves away from. Heading, position and height may
+/// change in a steady turn or climb and are not looked at.
+fn unsteady<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, xdot: &[f64; N]) -> Option<String> {
+    let steady = (0..N).filter(|i| !matches!(i, 6 | 9 | 10 | 11));
+    let (i, r) = steady
+        .map(|i| (i, xdot[i].abs()))
+        .fold((0, 0.0), |b, c| if c.1 > b.1 || c.1.is_nan() { c } else { b });
+    (!(r <= STEADY)).then(|| {
+        format!(
+            "warning: this point is not a steady flight: d{}/dt = {:.3e} {}/s (more than {STEADY:e}); the linear model holds about a point the aircraft leaves. Trim first (dasmat trim … --out op.json, then --from op.json)",
+            ac.state_name(i),
+            xdot[i],
+            ac.state_unit(i)
+        )
+    })
+}
+
 fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) -> Result<(), String> {
     a.mat.validate("lin")?;
     let (x, u, condition) = match &a.from {
@@ -120,6 +142,9 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
     let mut envelope = crate::envelope::EnvelopeLog::default();
     if let Ok(e) = ac.evaluate(&x, &u, &dasmat_core::wind::WindInput::CALM) {
         envelope.observe(0.0, e.envelope, &x, &u, &ac.envelope(), ac.controls());
+        if let Some(w) = unsteady(ac, &e.xdot) {
+            eprintln!("{w}");
+        }
     }
     if envelope.first.is_some() {
         file.envelope = Some(envelope.to_json());
@@ -145,9 +170,9 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
     }
     if let Some(path) = a.mat.write_linear_model(&file)? {
         saved.push(format!(
-            "saved the linear model to {} (MATLAB: load {})",
+            "saved the linear model to {} (MATLAB: {})",
             path.display(),
-            path.display()
+            super::mat_out::matlab_load(&path)
         ));
     }
     if let Some(dir) = &a.csv_dir {

@@ -9,12 +9,24 @@ use crate::files::mat_layout as layout;
 use crate::files::operating_point::OperatingPoint;
 use std::path::{Path, PathBuf};
 
+/// The MATLAB command that loads `path`: `load('X.mat')`, and `load('X.tri', '-mat')` for a
+/// name not ending in `.mat` (MATLAB reads any other name as ASCII without `-mat`). Quotes in
+/// the name are doubled, as a MATLAB string needs.
+pub fn matlab_load(path: &Path) -> String {
+    let name = path.display().to_string().replace('\'', "''");
+    if extension(path) == "mat" {
+        format!("load('{name}')")
+    } else {
+        format!("load('{name}', '-mat')")
+    }
+}
+
 /// The MAT-file flags.
 #[derive(clap::Args, Clone, Debug)]
 pub struct MatOut {
-    /// Also write the result as a MATLAB MAT-file (`load FILE` in MATLAB; names and units
+    /// Also write the result as a MATLAB MAT-file (`load('FILE')` in MATLAB; names and units
     /// included). `trim --mat X.tri` and `linearize --mat X.lin` write FDC 1.3's layout
-    /// (level 4) instead.
+    /// (level 4) instead (`load('X.tri', '-mat')`).
     #[arg(long, value_name = "FILE")]
     pub mat: Option<PathBuf>,
     /// MAT-file level: 7 (level 5 compressed, MATLAB's default), 6 (level 5 uncompressed) or
@@ -82,5 +94,20 @@ impl MatOut {
         let Some(path) = &self.mat else { return Ok(None) };
         mat::write(path, vars, self.level()?)?;
         Ok(Some(path.clone()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::matlab_load;
+    use std::path::Path;
+
+    /// FDC's names need `-mat` (issue 38, item 7); quotes are doubled.
+    #[test]
+    fn the_load_hint_is_a_command_matlab_runs() {
+        assert_eq!(matlab_load(Path::new("cr4560.tri")), "load('cr4560.tri', '-mat')");
+        assert_eq!(matlab_load(Path::new("out/lin.LIN")), "load('out/lin.LIN', '-mat')");
+        assert_eq!(matlab_load(Path::new("turn.mat")), "load('turn.mat')");
+        assert_eq!(matlab_load(Path::new("it's.mat")), "load('it''s.mat')");
     }
 }

@@ -233,9 +233,9 @@ fn write_runs(a: &Args, ctx: &Context) -> Result<(), String> {
     }
     if let Some(path) = a.mat.write_vars(&vars)? {
         eprintln!(
-            "wrote {kept} run(s) to {} (MATLAB: load {}; run1(:, 1) is the time)",
+            "wrote {kept} run(s) to {} (MATLAB: {}; run1(:, 1) is the time)",
             path.display(),
-            path.display()
+            super::mat_out::matlab_load(&path)
         );
     }
     Ok(())

@@ -326,9 +326,9 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
     }
     if let Some(path) = mat {
         println!(
-            "saved the operating point to {} (MATLAB: load {})",
+            "saved the operating point to {} (MATLAB: {})",
             path.display(),
-            path.display()
+            super::mat_out::matlab_load(&path)
         );
     }
     Ok(())

@@ -273,8 +273,8 @@ impl BatchSpec {
             .iter()
             .map(|(s, c)| {
                 let name = match self.base.record.get(*c) {
-                    Some(Column::Output(id)) => id.info().name.to_string(),
-                    _ => format!("column{c}"),
+                    Some(col) => super::column_name_unit(ac, col).0,
+                    None => format!("column{c}"),
                 };
                 format!("{}:{name}", s.name())
             })

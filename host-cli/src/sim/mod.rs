@@ -173,6 +173,16 @@ pub fn whole_steps(span: f64, dt: f64, what: &str) -> Result<usize, String> {
     Ok(n as usize)
 }
 
+/// A recorded column's name and unit as the recording and a batch's metrics show them: the
+/// output's, the control's (`deltae`, rad) or the engine state's.
+pub fn column_name_unit<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, col: &Column) -> (String, String) {
+    match col {
+        Column::Output(id) => (id.info().name.to_string(), id.info().unit.to_string()),
+        Column::Control(c) => (ac.controls()[*c].name.to_string(), ac.controls()[*c].unit.to_string()),
+        Column::EngineState(k) => (ac.state_name(*k).to_string(), ac.state_unit(*k).to_string()),
+    }
+}
+
 /// Runs `spec` on `ac`. `progress(fraction)` is called about a hundred times.
 pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
     ac: &A,
@@ -279,11 +289,7 @@ pub fn simulate<A: Model<N, M>, const N: usize, const M: usize>(
 
     let mut rec = Recording::default();
     for col in &spec.record {
-        let (name, unit) = match col {
-            Column::Output(id) => (id.info().name.to_string(), id.info().unit.to_string()),
-            Column::Control(c) => (ac.controls()[*c].name.to_string(), ac.controls()[*c].unit.to_string()),
-            Column::EngineState(k) => (ac.state_name(*k).to_string(), ac.state_unit(*k).to_string()),
-        };
+        let (name, unit) = column_name_unit(ac, col);
         rec.names.push(name);
         rec.units.push(unit);
         // In memory: room for every sample at once (a reservation: pages are only taken as
