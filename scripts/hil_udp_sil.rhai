@@ -5,8 +5,8 @@
 //   dasmat run scripts/hil_udp_sil.rhai [--wind 8@270] [-- PEER [TIMEOUT_S] [KEY=VALUE ...]]
 //
 // PEER is a UDP address (host:port); tcp:host:port (the example firmware in QEMU with
-// `-serial tcp:127.0.0.1:PORT,server=on,wait=off,nodelay=on`); or a serial device (/dev/...,
-// COMn) at 921600 baud: the firmware in QEMU with `-serial pty`, or a real board on a USB-serial
+// `-serial tcp:127.0.0.1:PORT,server=on,wait=off,nodelay=on`); or a serial device (a character
+// device such as /dev/ttyUSB0 or a pty, a link to one such as socat's, or COMn) at 921600 baud: the firmware in QEMU with `-serial pty`, or a real board on a USB-serial
 // adapter. Options: mode=realtime (wall-clock pacing; default lockstep), drop=N and corrupt=M
 // (inject faults: drop every Nth sensor frame, corrupt every Mth), on_restart=stop.
 //
@@ -46,8 +46,12 @@ let timeout = o.timeout;
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 
-let transport = if peer.starts_with("/dev/") || peer.starts_with("COM") {
+// A serial device is told by what it is (a character device, or a link to one as socat makes),
+// not by its name.
+let transport = if is_serial_device(peer) {
     #{ transport: "serial", device: peer, baud: 921600 }
+} else if peer.starts_with("/") || peer.starts_with("COM") {
+    throw `${peer} is not a serial device (a character device or a link to one): is the board plugged in, or QEMU started with -serial pty?`;
 } else if peer.starts_with("tcp:") {
     #{ transport: "tcp", peer: peer.sub_string(4) }
 } else {

@@ -302,7 +302,23 @@ fn link_spec(m: &Map) -> R<LinkSpec> {
 }
 
 /// Registers the link API.
+/// Whether `path` names a serial device: on Unix a character device (a link to one, as socat
+/// makes, included), told by what it is, not by its name; elsewhere a `COMn` name.
+pub fn is_serial_device(path: &str) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        std::fs::metadata(path).is_ok_and(|m| m.file_type().is_char_device())
+    }
+    #[cfg(not(unix))]
+    {
+        let p = path.trim_start_matches(r"\\.\");
+        p.len() > 3 && p[..3].eq_ignore_ascii_case("COM") && p[3..].bytes().all(|b| b.is_ascii_digit())
+    }
+}
+
 pub fn register(e: &mut Engine) {
+    e.register_fn("is_serial_device", is_serial_device);
     e.register_fn("link", |s: &mut SimH, m: Map| -> R<()> {
         let spec = link_spec(&m)?;
         s.close_loop(super::closer::LoopCloser::Link(Box::new(spec)))
@@ -353,4 +369,28 @@ pub fn register(e: &mut Engine) {
             }
         })
     });
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use super::is_serial_device;
+
+    /// A serial device is told by what it is (issue 38, item 9): a character device and a link
+    /// to one are; an address, a regular file and a missing path are not, whatever their names.
+    #[test]
+    fn a_serial_device_is_told_by_what_it_is() {
+        let dir = std::env::temp_dir().join(format!("dasmat-serial-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let link = dir.join("ttyV0");
+        std::os::unix::fs::symlink("/dev/null", &link).unwrap();
+        let file = dir.join("ttyUSB0");
+        std::fs::write(&file, "").unwrap();
+        assert!(is_serial_device("/dev/null"));
+        assert!(is_serial_device(link.to_str().unwrap()));
+        assert!(!is_serial_device(file.to_str().unwrap()));
+        assert!(!is_serial_device("127.0.0.1:9001"));
+        assert!(!is_serial_device("/dev/no-such-port"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
