@@ -238,28 +238,8 @@ fn run_with<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, a: &Args) ->
     println!(
         "\n  modes (of all {N} states; xe, ye and psi in still air are pure integrators, H is kept: `dasmat modes FILE --states fdc8` gives FDC's 8-state modes)"
     );
-    println!(
-        "    {:<28} {:>22} {:>10} {:>8} {:>10} {:>10} {:>10}",
-        "mode", "eigenvalue (1/s)", "wn rad/s", "zeta", "period s", "tau s", "t1/2|t2 s"
-    );
-    for m in modes.iter() {
-        let opt = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
-        let half = m
-            .time_to_half
-            .map(|v| format!("{v:.2}"))
-            .or(m.time_to_double.map(|v| format!("x2 {v:.1}")))
-            .unwrap_or_else(|| "-".into());
-        println!(
-            "    {:<28} {:>10.5} {:>+10.5}i {:>10.4} {:>8.4} {:>10} {:>10} {:>10}",
-            m.kind.name(),
-            m.eigenvalue.re,
-            m.eigenvalue.im,
-            m.natural_frequency,
-            m.damping,
-            opt(m.period),
-            opt(m.time_constant),
-            half
-        );
+    for m in &file.modes {
+        println!("    {}", m.line());
     }
     for line in saved {
         println!("{line}");

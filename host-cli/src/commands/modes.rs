@@ -48,17 +48,9 @@ pub fn run(a: &Args) -> Result<(), String> {
     Ok(())
 }
 
-/// One line per mode.
+/// One line per mode ([`ModeRecord::line`]).
 pub fn print_modes(modes: &[ModeRecord]) {
     for m in modes {
-        let p = m.period_s.map(|p| format!(", period {p:.3} s")).unwrap_or_default();
-        let t = m
-            .time_constant_s
-            .map(|t| format!(", time constant {t:.3} s"))
-            .unwrap_or_default();
-        println!(
-            "  {:<28} lambda = {:.5} {:+.5}i, wn {:.4} rad/s, zeta {:.4}{p}{t}",
-            m.kind, m.eigenvalue[0], m.eigenvalue[1], m.natural_frequency_rad_s, m.damping
-        );
+        println!("  {}", m.line());
     }
 }

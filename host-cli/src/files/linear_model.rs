@@ -181,6 +181,36 @@ impl LinearModelFile {
     }
 }
 
+impl ModeRecord {
+    /// The mode as one line, the same in every command and in scripts (`dasmat modes`,
+    /// `dasmat linearize`, `lin.print_modes()`): an oscillatory mode with its eigenvalue
+    /// λ = σ ± iω, natural frequency ωn = |λ|, damping ratio ζ = −σ/ωn and period 2π/ω; a real
+    /// mode with λ and, when it decays, its time constant τ = −1/λ; then the time to half
+    /// amplitude ln 2/(−σ), or for a mode that grows the time to double ln 2/σ. A real mode has
+    /// no damping ratio, and a growing one no time constant: neither is printed for it.
+    pub fn line(&self) -> String {
+        let [re, im] = self.eigenvalue;
+        let mut s = format!("{:<28} lambda = {re:.5}", self.kind);
+        if im != 0.0 {
+            s += &format!(
+                " {im:+.5}i, wn {:.4} rad/s, zeta {:.4}",
+                self.natural_frequency_rad_s, self.damping
+            );
+            if let Some(p) = self.period_s {
+                s += &format!(", period {p:.3} s");
+            }
+        } else if let Some(t) = self.time_constant_s.filter(|t| *t > 0.0) {
+            s += &format!(", time constant {t:.3} s");
+        }
+        if let Some(t) = self.time_to_half_s {
+            s += &format!(", time to half {t:.3} s");
+        } else if let Some(t) = self.time_to_double_s {
+            s += &format!(", time to double {t:.3} s (unstable)");
+        }
+        s
+    }
+}
+
 /// The stored form of modes.
 pub fn mode_records<const N: usize>(modes: &Modes<N>) -> Vec<ModeRecord> {
     modes
@@ -216,5 +246,54 @@ pub fn modes_of(a: &[Vec<f64>]) -> Result<Vec<ModeRecord>, String> {
         n => Err(format!(
             "A is {n}×{n}; modes are analysed for models of 12 to 16 states"
         )),
+    }
+}
+
+#[cfg(test)]
+mod mode_line_tests {
+    use super::ModeRecord;
+
+    fn mode(kind: &str, re: f64, im: f64) -> ModeRecord {
+        let modes = super::modes_of(&{
+            // A 12-state A with one block holding the eigenvalue(s); the rest −1.
+            let mut a = vec![vec![0.0; 12]; 12];
+            for (i, row) in a.iter_mut().enumerate() {
+                row[i] = -1.0 - i as f64;
+            }
+            a[0][0] = re;
+            a[1][1] = re;
+            a[0][1] = im;
+            a[1][0] = -im;
+            a
+        })
+        .unwrap();
+        let mut m = modes
+            .into_iter()
+            .find(|m| (m.eigenvalue[0] - re).abs() < 1e-12 && (m.eigenvalue[1] - im.abs()).abs() < 1e-12)
+            .unwrap();
+        m.kind = kind.into();
+        m
+    }
+
+    /// One layout for every mode (issue 38, item 11): a growing real mode has its time to
+    /// double, and neither ζ = −1 nor a negative time constant; a decaying one its time
+    /// constant and time to half; an oscillatory one ωn, ζ, its period and its time to half
+    /// or to double.
+    #[test]
+    fn a_mode_line_says_what_the_mode_does() {
+        let spiral = mode("spiral", 0.01, 0.0).line();
+        assert!(spiral.contains("time to double 69.315 s (unstable)"), "{spiral}");
+        assert!(
+            !spiral.contains("zeta") && !spiral.contains("time constant"),
+            "{spiral}"
+        );
+        let roll = mode("roll", -2.0, 0.0).line();
+        assert!(roll.contains("time constant 0.500 s, time to half 0.347 s"), "{roll}");
+        let dutch = mode("Dutch roll", 0.05, 2.0).line();
+        assert!(dutch.contains("+2.00000i, wn 2.0006 rad/s, zeta -0.0250"), "{dutch}");
+        assert!(
+            dutch.contains("period 3.142 s, time to double 13.863 s (unstable)"),
+            "{dutch}"
+        );
     }
 }

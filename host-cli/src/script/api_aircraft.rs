@@ -548,22 +548,8 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
             .collect()
     }
     e.register_fn("print_modes", |l: &mut LinModel| {
-        println!(
-            "{:<28} {:>22} {:>10} {:>8} {:>10} {:>10}",
-            "mode", "eigenvalue (1/s)", "wn rad/s", "zeta", "period s", "tau s"
-        );
         for m in &l.0.modes {
-            let o = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
-            println!(
-                "{:<28} {:>10.5} {:>+10.5}i {:>10.4} {:>8.4} {:>10} {:>10}",
-                m.kind,
-                m.eigenvalue[0],
-                m.eigenvalue[1],
-                m.natural_frequency_rad_s,
-                m.damping,
-                o(m.period_s),
-                o(m.time_constant_s)
-            );
+            println!("{}", m.line());
         }
     });
     let c = ctx.clone();
