@@ -37,6 +37,54 @@ impl Loc {
     }
 }
 
+/// A text's line starts and character counts, to turn byte offsets into line and column in
+/// time that grows neither with the text nor with the line (a file may be one long line:
+/// counting from its start for every place would take quadratic time).
+pub struct LineIndex {
+    /// Byte offset of each line's start.
+    starts: Vec<usize>,
+    /// Characters before each block of [`LineIndex::BLOCK`] bytes.
+    chars: Vec<usize>,
+}
+
+impl LineIndex {
+    const BLOCK: usize = 64;
+
+    /// The index of `text`.
+    pub fn new(text: &str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let mut chars = Vec::with_capacity(text.len() / Self::BLOCK + 1);
+        let mut n = 0;
+        for block in text.as_bytes().chunks(Self::BLOCK) {
+            chars.push(n);
+            n += block.iter().filter(|&&b| !is_continuation(b)).count();
+        }
+        chars.push(n);
+        Self { starts, chars }
+    }
+    /// Characters of `text` (the indexed text) before byte `offset`.
+    fn chars_before(&self, text: &str, offset: usize) -> usize {
+        let block = offset / Self::BLOCK;
+        let rest = text.as_bytes().get(block * Self::BLOCK..offset).unwrap_or(&[]);
+        self.chars.get(block).copied().unwrap_or(0) + rest.iter().filter(|&&b| !is_continuation(b)).count()
+    }
+    /// (line, column) of byte `offset` of `text` (the indexed text), 1-based, the column in
+    /// characters.
+    pub fn pos(&self, text: &str, offset: usize) -> (u32, u32) {
+        let offset = offset.min(text.len());
+        let line = self.starts.partition_point(|&s| s <= offset).max(1);
+        let start = self.starts[line - 1];
+        let col = self.chars_before(text, offset) - self.chars_before(text, start);
+        (line as u32, col as u32 + 1)
+    }
+}
+
+/// A byte that continues a UTF-8 character (10xxxxxx).
+fn is_continuation(b: u8) -> bool {
+    b & 0xc0 == 0x80
+}
+
 impl fmt::Display for Loc {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.line == 0 {
@@ -276,4 +324,21 @@ pub struct Calculations {
     pub variables: Vec<Variable>,
     /// Tables.
     pub tables: Vec<Table>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_index_gives_the_places_counting_gives() {
+        // Lines longer than a block, characters of 1 to 4 bytes across block boundaries.
+        let text = format!("{}\nα{}β\n\n{}", "x".repeat(100), "é😀".repeat(40), "∂".repeat(70));
+        let file: Arc<str> = Arc::from("t");
+        let index = LineIndex::new(&text);
+        for offset in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
+            let l = Loc::at_offset(&file, &text, offset);
+            assert_eq!(index.pos(&text, offset), (l.line, l.col), "at byte {offset}");
+        }
+    }
 }

@@ -11,6 +11,8 @@ pub mod data_aircraft;
 pub mod daveml;
 pub mod export;
 pub mod expr;
+#[cfg(test)]
+pub(crate) mod hostile;
 pub mod ir;
 pub mod jit;
 pub mod native;

@@ -5,7 +5,7 @@
 use super::compile::{check_all, Bindings, Compiler, OwnedProgram};
 use super::daveml;
 use super::expr;
-use super::ir::{Binary, Calculations, Expr, Extrapolate, Loc, Problems, Table, Variable};
+use super::ir::{Binary, Calculations, Expr, Extrapolate, LineIndex, Loc, Problems, Table, Variable};
 use super::units;
 use dasmat_core::aero::CoefficientAxes;
 use dasmat_core::calc::{CONDITION_INPUTS, MODEL_INPUTS};
@@ -186,14 +186,20 @@ pub struct Source {
 struct Doc<'t> {
     file: Arc<str>,
     text: &'t str,
+    lines: LineIndex,
     problems: Problems,
 }
 
 type Val<'i> = Spanned<DeValue<'i>>;
 
 impl<'t> Doc<'t> {
+    /// The place `offset` bytes into the file.
+    fn loc_at(&self, offset: usize) -> Loc {
+        let (line, col) = self.lines.pos(self.text, offset);
+        Loc::new(&self.file, line, col)
+    }
     fn loc(&self, v: &Val<'_>) -> Loc {
-        Loc::at_offset(&self.file, self.text, v.span().start)
+        self.loc_at(v.span().start)
     }
     fn bad(&mut self, v: &Val<'_>, msg: impl Into<String>) {
         let l = self.loc(v);
@@ -248,7 +254,7 @@ impl<'t> Doc<'t> {
         if let Some(s) = v.get_ref().as_str() {
             // The string's text starts one character after its opening quote.
             let start = v.span().start + 1;
-            let l = Loc::at_offset(&self.file, self.text, start);
+            let l = self.loc_at(start);
             return match expr::parse(s, &self.file, (l.line, l.col)) {
                 Ok(e) => Some(e),
                 Err(e) => {
@@ -271,7 +277,7 @@ fn only_keys(doc: &mut Doc<'_>, t: &DeTable<'_>, known: &[&str], section: &str) 
     for (k, _) in t.iter() {
         let name = k.get_ref().as_ref();
         if !known.contains(&name) {
-            let l = Loc::at_offset(&doc.file, doc.text, k.span().start);
+            let l = doc.loc_at(k.span().start);
             let hint = crate::names::suggest(name, known);
             doc.problems.push(
                 &l,
@@ -320,6 +326,7 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
     let mut doc = Doc {
         file: label.clone(),
         text,
+        lines: LineIndex::new(text),
         problems: Problems::default(),
     };
     let root = match DeTable::parse(text) {
@@ -453,7 +460,7 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
     if let Some(c) = table_of(&mut doc, "constants") {
         for (k, v) in c.iter() {
             if bind.inputs.contains_key(k.get_ref().as_ref()) {
-                let l = Loc::at_offset(label, text, k.span().start);
+                let l = doc.loc_at(k.span().start);
                 doc.problems.push(
                     &l,
                     format!(
@@ -612,7 +619,7 @@ pub(crate) fn parse(path: &Path, label: &Arc<str>, text: &str) -> Result<Definit
                     name: k.get_ref().to_string(),
                     expr,
                     unit: None,
-                    loc: Loc::at_offset(label, text, k.span().start),
+                    loc: doc.loc_at(k.span().start),
                 });
             }
         }
@@ -1593,7 +1600,7 @@ fn import(
                     let id = k.get_ref().to_string();
                     let Some(u) = units_of.get(id.as_str()) else {
                         let ids: Vec<&str> = units_of.keys().copied().collect();
-                        let l = Loc::at_offset(&doc.file, doc.text, k.span().start);
+                        let l = doc.loc_at(k.span().start);
                         doc.problems.push(
                             &l,
                             format!("`{id}` is not a variable of {file}{}", crate::names::suggest(&id, &ids)),
@@ -1644,7 +1651,7 @@ fn import(
                             .filter(|v| !v.computed)
                             .map(|v| v.var_id.as_str())
                             .collect();
-                        let l = Loc::at_offset(&doc.file, doc.text, k.span().start);
+                        let l = doc.loc_at(k.span().start);
                         doc.problems.push(
                             &l,
                             format!(

@@ -34,7 +34,7 @@ use std::sync::Arc;
 
 use roxmltree::{Document, Node, ParsingOptions};
 
-use super::ir::{Binary, Calculations, Expr, Loc, Problems, Table, Variable};
+use super::ir::{Binary, Calculations, Expr, LineIndex, Loc, Problems, Table, Variable};
 use crate::names::suggest;
 use numbers::{constant, parse_number, tokens};
 use tables::GridDef;
@@ -225,32 +225,11 @@ pub fn read_file(path: &Path) -> Result<DaveModel, Problems> {
 // ---------------------------------------------------------------------------------------------
 // Shared helpers.
 
-/// Line starts of a text, to turn byte offsets into line:column quickly.
-struct Lines {
-    starts: Vec<usize>,
-}
-
-impl Lines {
-    fn new(text: &str) -> Self {
-        let mut starts = vec![0];
-        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
-        Self { starts }
-    }
-    /// (line, column), 1-based, column in characters.
-    fn pos(&self, text: &str, offset: usize) -> (u32, u32) {
-        let offset = offset.min(text.len());
-        let line = self.starts.partition_point(|&s| s <= offset).max(1);
-        let start = self.starts[line - 1];
-        let col = text.get(start..offset).map_or(0, |s| s.chars().count());
-        (line as u32, col as u32 + 1)
-    }
-}
-
 /// The reading context: where the text is, and the problems found so far.
 pub(crate) struct Ctx<'t> {
     file: Arc<str>,
     text: &'t str,
-    lines: Lines,
+    lines: LineIndex,
     problems: Problems,
     /// Nesting of the MathML being read.
     math_depth: usize,
@@ -263,7 +242,7 @@ impl<'t> Ctx<'t> {
         Self {
             file,
             text,
-            lines: Lines::new(text),
+            lines: LineIndex::new(text),
             problems: Problems::default(),
             math_depth: 0,
             math_too_deep: false,

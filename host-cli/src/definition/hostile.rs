@@ -1,0 +1,269 @@
+//! Hostile definitions (issue 30, round 2): text that must not become code, names that must
+//! read back as themselves, deep and long input that must load in a small stack and in time
+//! that grows no faster than the input.
+
+use super::native::{self, Definition};
+use super::{codegen, export};
+use crate::model::AnyAircraft;
+use dasmat_core::wind::WindInput;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Runs `f` in a thread with the default test stack (2 MiB), as the CLI's worker threads
+/// have: a stack overflow there aborts the whole test binary, so a test around this passes
+/// only when the input is handled without running out of stack.
+fn in_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+    let h = std::thread::Builder::new()
+        .stack_size(2 << 20)
+        .spawn(f)
+        .expect("a thread");
+    match h.join() {
+        Ok(v) => v,
+        Err(e) => std::panic::resume_unwind(e),
+    }
+}
+
+/// A small generator (xorshift64*), for the points the models are compared at.
+struct Rng(u64);
+
+impl Rng {
+    /// A number in [0, 1).
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The bits `d` computes at `points` points (from `seed`): its programs' outputs, the
+/// aircraft's derivatives, its fixed numbers.
+pub(crate) fn fingerprint(d: &Definition, points: usize, seed: u64) -> Vec<u64> {
+    let mut bits: Vec<u64> = vec![];
+    for v in d.geometry.iter().chain([&d.mass.0]).chain(&d.mass.1).chain(&d.mass.2) {
+        bits.push(v.to_bits());
+    }
+    for c in &d.controls {
+        bits.extend([c.min, c.max, c.default].map(f64::to_bits));
+    }
+    let mut rng = Rng(seed | 1);
+    let mut prop_outputs: Vec<u16> = d.prop_outputs.to_vec();
+    prop_outputs.extend(&d.state_derivatives);
+    for e in &d.engines {
+        prop_outputs.extend([e.thrust, e.power, e.fuel_flow, e.running]);
+    }
+    let ac = AnyAircraft::from_definition(d);
+    for _ in 0..points {
+        let n = d.aero.0.inputs.max(d.prop.inputs) as usize;
+        let inputs: Vec<f64> = (0..n)
+            .map(|i| match i {
+                0 => 20.0 + 60.0 * rng.next(),
+                _ => rng.next() - 0.5,
+            })
+            .collect();
+        let (a, out_a) = d.aero.0.eval(&inputs, &d.aero.1);
+        let (p, out_p) = d.prop.eval(&inputs, &prop_outputs);
+        bits.extend(a.iter().chain(&p).map(|v| v.to_bits()));
+        bits.extend([out_a as u64, out_p as u64]);
+        if let Some((m, outputs)) = &d.mass_program {
+            bits.extend(m.eval(&inputs, outputs).0.iter().map(|v| v.to_bits()));
+        }
+        if let Ok(ac) = &ac {
+            let mut state = |i: usize| match i {
+                0 => 30.0 + 30.0 * rng.next(),
+                11 => 1000.0 + 500.0 * rng.next(),
+                i if i >= 12 => 100.0 * rng.next(),
+                _ => 0.2 * (rng.next() - 0.5),
+            };
+            let xdot = crate::dispatch!(ac, a => {
+                let x = core::array::from_fn(&mut state);
+                let u = core::array::from_fn(|_| 0.05);
+                crate::model::Model::derivatives(&**a, &x, &u, &WindInput::CALM).map(|d| d.to_vec())
+            });
+            match xdot {
+                Ok(x) => bits.extend(x.iter().map(|v| v.to_bits())),
+                Err(e) => bits.extend(format!("{e:?}").bytes().map(u64::from)),
+            }
+        }
+    }
+    bits
+}
+
+/// Exports `d`, reads the file back (as `file` in `dir`) and checks that it computes the same
+/// bits, and that writing it again writes the same file (after its first line, which names
+/// the file it was written from): the file read back.
+fn round_trip(d: &Definition, dir: &Path, file: &str) -> Definition {
+    let text = export::native_toml(d).unwrap_or_else(|e| panic!("export: {e}"));
+    let path = dir.join(file);
+    std::fs::write(&path, &text).expect("written");
+    let back = native::load(&path).unwrap_or_else(|p| panic!("the exported file does not load:\n{p}"));
+    assert!(
+        fingerprint(d, 6, 7) == fingerprint(&back, 6, 7),
+        "the exported file computes other bits"
+    );
+    let again = export::native_toml(&back).unwrap_or_else(|e| panic!("export again: {e}"));
+    let body = |t: &str| t.lines().skip(1).collect::<Vec<_>>().join("\n");
+    assert!(
+        body(&text) == body(&again),
+        "exporting the exported file writes another file"
+    );
+    back
+}
+
+fn glider(variables: &str, cx: &str) -> String {
+    format!(
+        r#"format = "dasmat-aircraft 1"
+name = "hostile"
+description = "a glider for hostile input"
+
+[geometry]
+chord_m = 0.72
+span_m = 15.0
+area_m2 = 10.5
+
+[mass]
+mass_kg = 350.0
+ix_kg_m2 = 1800.0
+iy_kg_m2 = 750.0
+iz_kg_m2 = 2450.0
+
+[[controls]]
+name = "elevator"
+unit = "rad"
+role = "pitch"
+limits_deg = [-20.0, 15.0]
+
+[[controls]]
+name = "aileron"
+unit = "rad"
+role = "roll"
+limits_deg = [-18.0, 18.0]
+
+[[controls]]
+name = "rudder"
+unit = "rad"
+role = "yaw"
+limits_deg = [-30.0, 30.0]
+
+[variables]
+CL = "0.35 + 5.6*alpha + 5.0*q_hat + 0.45*elevator"
+{variables}
+[aerodynamics]
+axes = "stability"
+CX = "{cx}"
+CY = "-0.35*beta + 0.12*rudder"
+CZ = "-CL"
+Cl = "-0.06*beta - 0.60*p_hat + 0.20*r_hat - 0.15*aileron"
+Cm = "0.02 - 0.85*alpha - 16.0*q_hat - 1.4*elevator"
+Cn = "0.055*beta - 0.07*p_hat - 0.03*r_hat - 0.01*aileron - 0.05*rudder"
+"#
+    )
+}
+
+/// A fresh folder for files of one test.
+pub(crate) fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dasmat-hostile-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    dir
+}
+
+/// A DAVE-ML file with input `x` and the calculations `(varID, MathML)`.
+fn daveml(calcs: &[(String, String)]) -> String {
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<DAVEfunc xmlns=\"http://daveml.org/2010/DAVEML\">\n<fileHeader name=\"hostile\"/>\n\
+         <variableDef name=\"x\" varID=\"x\" units=\"nd\"><isInput/></variableDef>\n",
+    );
+    for (id, math) in calcs {
+        s.push_str(&format!(
+            "<variableDef name=\"{id}\" varID=\"{id}\" units=\"nd\"><calculation>\
+             <math xmlns=\"http://www.w3.org/1998/Math/MathML\">{math}</math></calculation></variableDef>\n"
+        ));
+    }
+    s.push_str("</DAVEfunc>\n");
+    s
+}
+
+/// A sum of `n` terms in MathML, one term a line: x, 0.5, 3·x, x, …
+fn mathml_sum(n: usize) -> String {
+    let mut s = String::from("<apply><plus/>\n");
+    for i in 0..n {
+        s.push_str(match i % 3 {
+            0 => "<ci>x</ci>\n",
+            1 => "<cn>0.5</cn>\n",
+            _ => "<apply><times/><ci>x</ci><cn>3</cn></apply>\n",
+        });
+    }
+    s.push_str("</apply>");
+    s
+}
+
+/// A sum of `n` terms `x` in MathML, all on one line (3 MB for 300k terms).
+fn mathml_sum_one_line(n: usize) -> String {
+    format!("<apply><plus/>{}</apply>", "<ci>x</ci>".repeat(n))
+}
+
+/// What a deep definition must do in a small stack: load, build an aircraft that evaluates,
+/// export to a file that computes the same bits, and generate its firmware module.
+fn deep_checks(d: &Definition, dir: &Path) {
+    let ac = AnyAircraft::from_definition(d).unwrap_or_else(|e| panic!("{e}"));
+    assert!(ac.nx() >= 12);
+    round_trip(d, dir, "exported.toml");
+    let module = codegen::rust_module(d).unwrap_or_else(|e| panic!("{e}"));
+    assert!(module.contains("pub fn aircraft()"));
+}
+
+#[test]
+fn a_daveml_sum_of_100000_terms_on_one_line_loads() {
+    in_small_stack(|| {
+        let dir = scratch("daveml-sum");
+        std::fs::write(
+            dir.join("sum.dml"),
+            daveml(&[("y".into(), mathml_sum_one_line(100_000))]),
+        )
+        .expect("written");
+        let text = glider("", "-(0.0095 + 0.016*CL*CL) + 1e-7*sum.y")
+            + "\n[imports.sum]\nfile = \"sum.dml\"\nbind = { x = \"alpha\" }\n";
+        std::fs::write(dir.join("sum.toml"), text).expect("written");
+        let d = native::load(&dir.join("sum.toml")).unwrap_or_else(|p| panic!("{p}"));
+        deep_checks(&d, &dir);
+        let _ = std::fs::remove_dir_all(&dir);
+    });
+}
+
+/// The figures of a DAVE-ML sum's load time (issue 30, item 4: it grew with the square of
+/// the terms on one line): the time to read and compile sums of 30k to 300k terms
+/// (`cargo test -p dasmat --lib hostile::daveml_sum_load_times -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn daveml_sum_load_times() {
+    for (n, one_line) in [
+        (30_000, true),
+        (100_000, true),
+        (300_000, true),
+        (100_000, false),
+        (300_000, false),
+    ] {
+        let sum = if one_line {
+            mathml_sum_one_line(n)
+        } else {
+            mathml_sum(n)
+        };
+        let text = daveml(&[("y".into(), sum)]);
+        let t = Instant::now();
+        let m = super::daveml::read("sum.dml", &text).unwrap_or_else(|p| panic!("{p}"));
+        let read = t.elapsed().as_secs_f64();
+        let mut b = super::compile::Bindings::default();
+        b.inputs.insert("x".into(), 0);
+        let mut c = super::compile::Compiler::new(&m.calcs, &b, 1);
+        let r = c.variable("y", &Default::default());
+        let p = c.finish(&[r]).unwrap_or_else(|p| panic!("{p}"));
+        let all = t.elapsed().as_secs_f64();
+        println!(
+            "{n} terms{} ({} bytes): read {read:.2} s, read and compiled {all:.2} s ({} ops)",
+            if one_line { " on one line" } else { "" },
+            text.len(),
+            p.0.ops.len()
+        );
+    }
+}
