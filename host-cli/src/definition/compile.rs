@@ -120,6 +120,8 @@ pub struct Compiler<'a> {
     temps: u32,
     var_reg: HashMap<String, u32>,
     visiting: Vec<String>,
+    /// Where each name of `visiting` is in it.
+    visiting_at: HashMap<String, usize>,
     numbers: Vec<f64>,
     bp_of: HashMap<(Vec<u64>, u8), u16>,
     breakpoints: Vec<BreakpointSet>,
@@ -128,6 +130,63 @@ pub struct Compiler<'a> {
     tabledefs: Vec<TableDef>,
     /// Problems found so far.
     pub problems: Problems,
+}
+
+/// One step of compiling an expression (see [`Compiler::run`]).
+enum Step<'s> {
+    /// Compile the expression (its register goes on the value stack); the flag: it is known
+    /// not to be a sum worth an [`Op::Dot`].
+    Expr(&'s Expr, bool),
+    /// The expression of the innermost variable being compiled is done: its register.
+    EndVariable,
+    /// The operation of the value on top.
+    Unary(Unary),
+    /// The operation of the two values on top (the first operand below).
+    Binary(Binary),
+    /// acc + x·y of the three values on top (acc lowest).
+    MulAdd,
+    /// xⁿ of the value on top, by repeated multiplication.
+    Power(u32),
+    /// The constant 1 (the second factor of a sum's term that is no product).
+    One,
+    /// The sum of the products of the 2n values on top, pairwise.
+    Dot(usize),
+    /// The pieces before this index are still to apply to the value on top.
+    Piece(&'s [(Expr, Expr)], usize),
+    /// The condition of this piece is on top (the value so far below it).
+    PieceCondition(&'s [(Expr, Expr)], usize),
+    /// The value of this piece is on top (its condition and the value so far below it).
+    PieceSelect(&'s [(Expr, Expr)], usize),
+    /// The value of a table lookup's argument `next` is on top.
+    TableArgument(TableLookup<'s>),
+}
+
+/// A table lookup being compiled, one argument at a time.
+struct TableLookup<'s> {
+    /// The table's index in the calculations.
+    table: usize,
+    /// Its arguments.
+    args: &'s [Expr],
+    /// The argument being compiled.
+    next: usize,
+    /// The located registers of the arguments done.
+    locs: [u32; MAX_DIMS],
+    /// The breakpoint counts of the arguments done.
+    lengths: [u16; MAX_DIMS],
+}
+
+/// The steps left and the values computed so far.
+#[derive(Default)]
+struct Walk<'s> {
+    steps: Vec<Step<'s>>,
+    values: Vec<Option<u32>>,
+}
+
+impl Walk<'_> {
+    /// The value on top (`None` also when there is none, which the steps never leave).
+    fn pop(&mut self) -> Option<u32> {
+        self.values.pop().flatten()
+    }
 }
 
 fn ext_code(e: Extrapolate) -> u8 {
@@ -174,6 +233,7 @@ impl<'a> Compiler<'a> {
             temps: 0,
             var_reg: HashMap::new(),
             visiting: vec![],
+            visiting_at: HashMap::new(),
             numbers: vec![],
             bp_of: HashMap::new(),
             breakpoints: vec![],
@@ -288,46 +348,70 @@ impl<'a> Compiler<'a> {
     }
 
     /// True for a sum of at least three terms of which at least two are products.
-    fn dot_worthwhile(&self, e: &Expr) -> bool {
+    fn dot_worthwhile(e: &Expr) -> bool {
         let mut terms = vec![];
         Self::sum_terms(e, &mut terms);
         terms.len() >= 3 && terms.iter().filter(|t| matches!(t, Expr::Bin(Binary::Mul, ..))).count() >= 2
     }
 
     /// The terms of a left-deep sum `((t₀ + t₁) + t₂) + …`, first term first.
-    fn sum_terms<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
-        match e {
-            Expr::Bin(Binary::Add, a, b) => {
-                Self::sum_terms(a, out);
-                out.push(b);
-            }
-            e => out.push(e),
+    fn sum_terms<'e>(mut e: &'e Expr, out: &mut Vec<&'e Expr>) {
+        let at = out.len();
+        while let Expr::Bin(Binary::Add, a, b) = e {
+            out.push(b);
+            e = a;
         }
+        out.push(e);
+        out[at..].reverse();
     }
 
     /// Compiles the variable `name` (and what it needs); its register, or `None` (with a
     /// problem recorded) when it cannot be.
     pub fn variable(&mut self, name: &str, used_at: &Loc) -> Option<u32> {
+        let mut walk = Walk::default();
+        self.enter_variable(name, used_at, &mut walk);
+        self.run(walk)
+    }
+
+    /// Compiles an expression; its register.
+    pub fn expr(&mut self, e: &Expr) -> Option<u32> {
+        let mut walk = Walk::default();
+        walk.steps.push(Step::Expr(e, false));
+        self.run(walk)
+    }
+
+    /// A variable met in an expression: its register on the value stack, or the steps that
+    /// compile it.
+    fn enter_variable<'s>(&mut self, name: &str, used_at: &Loc, walk: &mut Walk<'s>)
+    where
+        'a: 's,
+    {
         if let Some(&r) = self.var_reg.get(name) {
-            return Some(r);
+            walk.values.push(Some(r));
+            return;
         }
         if let Some(why) = self.bind.unavailable.get(name) {
             self.problems
                 .push(used_at, format!("`{name}` cannot be used here: {why}"));
-            return None;
+            walk.values.push(None);
+            return;
         }
         if let Some(&r) = self.bind.inputs.get(name) {
             if r < 32 {
                 self.uses |= 1 << r;
             }
-            return Some(r as u32);
+            walk.values.push(Some(r as u32));
+            return;
         }
         if let Some(&v) = self.bind.constants.get(name) {
-            return Some(self.constant(v));
+            let c = self.constant(v);
+            walk.values.push(Some(c));
+            return;
         }
-        let alias = self.bind.aliases.get(name);
-        let var = self.vars.get(name).map(|&i| &self.calcs.variables[i]);
-        let expr: &Expr = match (alias, var) {
+        let (calcs, bind): (&'a Calculations, &'a Bindings) = (self.calcs, self.bind);
+        let alias = bind.aliases.get(name);
+        let var = self.vars.get(name).map(|&i| &calcs.variables[i]);
+        let expr: &'a Expr = match (alias, var) {
             (Some(e), _) => e,
             (None, Some(v)) => &v.expr,
             (None, None) => {
@@ -342,10 +426,11 @@ impl<'a> Compiler<'a> {
                     format!("unknown variable `{name}`{hint}")
                 };
                 self.problems.push(used_at, what);
-                return None;
+                walk.values.push(None);
+                return;
             }
         };
-        if let Some(pos) = self.visiting.iter().position(|v| v == name) {
+        if let Some(&pos) = self.visiting_at.get(name) {
             let mut cycle: Vec<&str> = self.visiting[pos..].iter().map(String::as_str).collect();
             let mut members: Vec<String> = cycle.iter().map(|s| s.to_string()).collect();
             members.sort();
@@ -356,127 +441,260 @@ impl<'a> Compiler<'a> {
                 self.problems
                     .push(&loc, format!("circular calculation: {}", cycle.join(" → ")));
             }
-            return None;
+            walk.values.push(None);
+            return;
         }
+        self.visiting_at.insert(name.to_string(), self.visiting.len());
         self.visiting.push(name.to_string());
-        let r = self.expr(expr);
-        self.visiting.pop();
-        if let Some(r) = r {
-            self.var_reg.insert(name.to_string(), r);
-        }
-        r
+        walk.steps.push(Step::EndVariable);
+        walk.steps.push(Step::Expr(expr, false));
     }
 
-    /// Compiles an expression; its register.
-    pub fn expr(&mut self, e: &Expr) -> Option<u32> {
+    /// Runs the steps of `walk` until none is left; the one value they leave.
+    ///
+    /// Expressions are compiled with a stack of steps on the heap instead of recursion (a
+    /// chain of thousands of variables, each defined by the one before, or a sum of thousands
+    /// of terms, is as deep as it is long). The steps compile in the order the recursive
+    /// definition would: each operand before its operation, left before right.
+    fn run<'s>(&mut self, mut walk: Walk<'s>) -> Option<u32>
+    where
+        'a: 's,
+    {
         use Op as O;
-        Some(match e {
+        while let Some(step) = walk.steps.pop() {
+            let pushed = match step {
+                Step::Expr(e, not_dot) => {
+                    self.start(e, not_dot, &mut walk);
+                    continue;
+                }
+                Step::EndVariable => {
+                    let r = walk.pop();
+                    if let Some(name) = self.visiting.pop() {
+                        self.visiting_at.remove(&name);
+                        if let Some(r) = r {
+                            self.var_reg.insert(name, r);
+                        }
+                    }
+                    r
+                }
+                Step::Unary(op) => walk.pop().map(|a| {
+                    let k: fn(&[u16; 4]) -> Op = match op {
+                        Unary::Neg => |r| O::Neg(r[0], r[1]),
+                        Unary::Abs => |r| O::Abs(r[0], r[1]),
+                        Unary::Sqrt => |r| O::Sqrt(r[0], r[1]),
+                        Unary::Sin => |r| O::Sin(r[0], r[1]),
+                        Unary::Cos => |r| O::Cos(r[0], r[1]),
+                        Unary::Tan => |r| O::Tan(r[0], r[1]),
+                        Unary::Asin => |r| O::Asin(r[0], r[1]),
+                        Unary::Acos => |r| O::Acos(r[0], r[1]),
+                        Unary::Atan => |r| O::Atan(r[0], r[1]),
+                        Unary::Exp => |r| O::Exp(r[0], r[1]),
+                        Unary::Ln => |r| O::Ln(r[0], r[1]),
+                        Unary::Log10 => |r| O::Log10(r[0], r[1]),
+                        Unary::Floor => |r| O::Floor(r[0], r[1]),
+                        Unary::Ceil => |r| O::Ceil(r[0], r[1]),
+                        Unary::Not => |r| O::Not(r[0], r[1]),
+                    };
+                    self.op(k, [a, 0, 0])
+                }),
+                Step::Binary(op) => {
+                    let (b, a) = (walk.pop(), walk.pop());
+                    match (a, b) {
+                        (Some(a), Some(b)) => {
+                            let k: fn(&[u16; 4]) -> Op = match op {
+                                Binary::Add => |r| O::Add(r[0], r[1], r[2]),
+                                Binary::Sub => |r| O::Sub(r[0], r[1], r[2]),
+                                Binary::Mul => |r| O::Mul(r[0], r[1], r[2]),
+                                Binary::Div => |r| O::Div(r[0], r[1], r[2]),
+                                Binary::Pow => |r| O::Pow(r[0], r[1], r[2]),
+                                Binary::Atan2 => |r| O::Atan2(r[0], r[1], r[2]),
+                                Binary::Min => |r| O::Min(r[0], r[1], r[2]),
+                                Binary::Max => |r| O::Max(r[0], r[1], r[2]),
+                                Binary::Rem => |r| O::Rem(r[0], r[1], r[2]),
+                                Binary::Lt => |r| O::Lt(r[0], r[1], r[2]),
+                                Binary::Le => |r| O::Le(r[0], r[1], r[2]),
+                                Binary::Gt => |r| O::Gt(r[0], r[1], r[2]),
+                                Binary::Ge => |r| O::Ge(r[0], r[1], r[2]),
+                                Binary::Eq => |r| O::Eq(r[0], r[1], r[2]),
+                                Binary::Ne => |r| O::Ne(r[0], r[1], r[2]),
+                                Binary::And => |r| O::And(r[0], r[1], r[2]),
+                                Binary::Or => |r| O::Or(r[0], r[1], r[2]),
+                            };
+                            Some(self.op(k, [a, b, 0]))
+                        }
+                        _ => None,
+                    }
+                }
+                Step::MulAdd => {
+                    let (y, x, acc) = (walk.pop(), walk.pop(), walk.pop());
+                    match (acc, x, y) {
+                        (Some(acc), Some(x), Some(y)) => {
+                            Some(self.op(|r| O::MulAdd(r[0], r[1], r[2], r[3]), [x, y, acc]))
+                        }
+                        _ => None,
+                    }
+                }
+                Step::Power(n) => walk.pop().map(|x| {
+                    let mut p = x;
+                    for _ in 1..n {
+                        p = self.op(|r| O::Mul(r[0], r[1], r[2]), [p, x, 0]);
+                    }
+                    p
+                }),
+                Step::One => Some(self.constant(1.0)),
+                Step::Dot(n) => {
+                    let from = walk.values.len().saturating_sub(2 * n);
+                    let operands: Vec<Option<u32>> = walk.values.drain(from..).collect();
+                    let pairs: Option<Vec<(u32, u32)>> = operands
+                        .chunks(2)
+                        .map(|p| Some((p.first().copied().flatten()?, p.get(1).copied().flatten()?)))
+                        .collect();
+                    pairs.map(|pairs| match self.dot_k(&pairs) {
+                        Some(d) => d,
+                        None => self.dot(pairs),
+                    })
+                }
+                Step::Piece(pieces, left) => {
+                    // The value so far (`otherwise`, then each later piece's selection) is on
+                    // top; the pieces are applied from the last to the first.
+                    match walk.values.last() {
+                        Some(Some(_)) if left > 0 => {
+                            walk.steps.push(Step::PieceCondition(pieces, left - 1));
+                            walk.steps.push(Step::Expr(&pieces[left - 1].1, false));
+                        }
+                        _ => {}
+                    }
+                    continue;
+                }
+                Step::PieceCondition(pieces, i) => {
+                    if walk.values.last() == Some(&None) {
+                        // A condition that did not compile ends the piecewise.
+                        walk.pop();
+                        walk.pop();
+                        None
+                    } else {
+                        walk.steps.push(Step::PieceSelect(pieces, i));
+                        walk.steps.push(Step::Expr(&pieces[i].0, false));
+                        continue;
+                    }
+                }
+                Step::PieceSelect(pieces, i) => {
+                    let (v, c, acc) = (walk.pop(), walk.pop(), walk.pop());
+                    match (acc, c, v) {
+                        (Some(acc), Some(c), Some(v)) => {
+                            let acc = self.op(|r| O::Select(r[0], r[1], r[2], r[3]), [c, v, acc]);
+                            walk.values.push(Some(acc));
+                            walk.steps.push(Step::Piece(pieces, i));
+                            continue;
+                        }
+                        _ => None,
+                    }
+                }
+                Step::TableArgument(mut t) => match walk.pop() {
+                    None => None,
+                    Some(x) => {
+                        self.locate(&mut t, x);
+                        t.next += 1;
+                        match t.args.get(t.next) {
+                            Some(arg) => {
+                                walk.steps.push(Step::TableArgument(t));
+                                walk.steps.push(Step::Expr(arg, false));
+                                continue;
+                            }
+                            None => Some(self.table_end(&t)),
+                        }
+                    }
+                },
+            };
+            walk.values.push(pushed);
+        }
+        walk.values.pop().flatten()
+    }
+
+    /// The first step of compiling `e`: its value, or the steps that compute it. `not_dot`:
+    /// `e` is known not to be a sum worth an [`Op::Dot`] (the first operand of a sum that
+    /// was not: its terms are those of the sum but the last, so it is not either).
+    fn start<'s>(&mut self, e: &'s Expr, not_dot: bool, walk: &mut Walk<'s>)
+    where
+        'a: 's,
+    {
+        let steps = &mut walk.steps;
+        match e {
             Expr::Num(v) => {
                 if !v.is_finite() {
                     self.problems
                         .push(&Loc::default(), format!("the number {v} is not finite"));
-                    return None;
+                    walk.values.push(None);
+                } else {
+                    let c = self.constant(*v);
+                    walk.values.push(Some(c));
                 }
-                self.constant(*v)
             }
-            Expr::Var(n, loc) => self.variable(n, loc)?,
+            Expr::Var(n, loc) => self.enter_variable(n, loc, walk),
             Expr::Un(op, a) => {
-                let a = self.expr(a)?;
-                let k: fn(&[u16; 4]) -> Op = match op {
-                    Unary::Neg => |r| O::Neg(r[0], r[1]),
-                    Unary::Abs => |r| O::Abs(r[0], r[1]),
-                    Unary::Sqrt => |r| O::Sqrt(r[0], r[1]),
-                    Unary::Sin => |r| O::Sin(r[0], r[1]),
-                    Unary::Cos => |r| O::Cos(r[0], r[1]),
-                    Unary::Tan => |r| O::Tan(r[0], r[1]),
-                    Unary::Asin => |r| O::Asin(r[0], r[1]),
-                    Unary::Acos => |r| O::Acos(r[0], r[1]),
-                    Unary::Atan => |r| O::Atan(r[0], r[1]),
-                    Unary::Exp => |r| O::Exp(r[0], r[1]),
-                    Unary::Ln => |r| O::Ln(r[0], r[1]),
-                    Unary::Log10 => |r| O::Log10(r[0], r[1]),
-                    Unary::Floor => |r| O::Floor(r[0], r[1]),
-                    Unary::Ceil => |r| O::Ceil(r[0], r[1]),
-                    Unary::Not => |r| O::Not(r[0], r[1]),
-                };
-                self.op(k, [a, 0, 0])
+                steps.push(Step::Unary(*op));
+                steps.push(Step::Expr(a, false));
             }
-            Expr::Bin(Binary::Add, _, _) if self.dot_worthwhile(e) => {
-                // A sum of several products (a polynomial's column): one operation.
+            Expr::Bin(Binary::Add, _, _) if !not_dot && Self::dot_worthwhile(e) => {
+                // A sum of several products (a polynomial's column): one operation. Each term
+                // a product x·y, or t·1.
                 let mut terms = vec![];
                 Self::sum_terms(e, &mut terms);
-                let mut pairs = vec![];
-                let mut failed = false;
-                for t in terms {
-                    let pair = match t {
-                        Expr::Bin(Binary::Mul, x, y) => (self.expr(x), self.expr(y)),
-                        t => (self.expr(t), Some(self.constant(1.0))),
-                    };
-                    match pair {
-                        (Some(x), Some(y)) => pairs.push((x, y)),
-                        _ => failed = true,
+                steps.push(Step::Dot(terms.len()));
+                for t in terms.into_iter().rev() {
+                    match t {
+                        Expr::Bin(Binary::Mul, x, y) => {
+                            steps.push(Step::Expr(y, false));
+                            steps.push(Step::Expr(x, false));
+                        }
+                        t => {
+                            steps.push(Step::One);
+                            steps.push(Step::Expr(t, false));
+                        }
                     }
-                }
-                if failed {
-                    return None;
-                }
-                match self.dot_k(&pairs) {
-                    Some(d) => d,
-                    None => self.dot(pairs),
                 }
             }
             Expr::Bin(Binary::Add, a, b) if matches!(**b, Expr::Bin(Binary::Mul, ..)) => {
-                let Expr::Bin(_, x, y) = &**b else { return None };
-                let (acc, x, y) = (self.expr(a), self.expr(x), self.expr(y));
-                let (acc, x, y) = (acc?, x?, y?);
-                self.op(|r| O::MulAdd(r[0], r[1], r[2], r[3]), [x, y, acc])
+                let Expr::Bin(_, x, y) = &**b else {
+                    return;
+                };
+                steps.push(Step::MulAdd);
+                steps.push(Step::Expr(y, false));
+                steps.push(Step::Expr(x, false));
+                steps.push(Step::Expr(a, true));
             }
             // A small whole power: repeated multiplication, as hand-written code computes it.
             Expr::Bin(Binary::Pow, a, b) if matches!(**b, Expr::Num(n) if n == n.trunc() && (1.0..=4.0).contains(&n)) =>
             {
-                let Expr::Num(n) = **b else { return None };
-                let x = self.expr(a)?;
-                let mut p = x;
-                for _ in 1..n as u32 {
-                    p = self.op(|r| O::Mul(r[0], r[1], r[2]), [p, x, 0]);
-                }
-                p
+                let n = match **b {
+                    Expr::Num(n) => n as u32,
+                    _ => 1,
+                };
+                steps.push(Step::Power(n));
+                steps.push(Step::Expr(a, false));
             }
             Expr::Bin(op, a, b) => {
                 // Both sides first, so that every problem in either is reported.
-                let (a, b) = (self.expr(a), self.expr(b));
-                let (a, b) = (a?, b?);
-                let k: fn(&[u16; 4]) -> Op = match op {
-                    Binary::Add => |r| O::Add(r[0], r[1], r[2]),
-                    Binary::Sub => |r| O::Sub(r[0], r[1], r[2]),
-                    Binary::Mul => |r| O::Mul(r[0], r[1], r[2]),
-                    Binary::Div => |r| O::Div(r[0], r[1], r[2]),
-                    Binary::Pow => |r| O::Pow(r[0], r[1], r[2]),
-                    Binary::Atan2 => |r| O::Atan2(r[0], r[1], r[2]),
-                    Binary::Min => |r| O::Min(r[0], r[1], r[2]),
-                    Binary::Max => |r| O::Max(r[0], r[1], r[2]),
-                    Binary::Rem => |r| O::Rem(r[0], r[1], r[2]),
-                    Binary::Lt => |r| O::Lt(r[0], r[1], r[2]),
-                    Binary::Le => |r| O::Le(r[0], r[1], r[2]),
-                    Binary::Gt => |r| O::Gt(r[0], r[1], r[2]),
-                    Binary::Ge => |r| O::Ge(r[0], r[1], r[2]),
-                    Binary::Eq => |r| O::Eq(r[0], r[1], r[2]),
-                    Binary::Ne => |r| O::Ne(r[0], r[1], r[2]),
-                    Binary::And => |r| O::And(r[0], r[1], r[2]),
-                    Binary::Or => |r| O::Or(r[0], r[1], r[2]),
-                };
-                self.op(k, [a, b, 0])
+                steps.push(Step::Binary(*op));
+                steps.push(Step::Expr(b, false));
+                steps.push(Step::Expr(a, *op == Binary::Add));
             }
             Expr::Piecewise(pieces, otherwise) => {
-                let mut acc = self.expr(otherwise)?;
-                for (v, c) in pieces.iter().rev() {
-                    let (c, v) = (self.expr(c)?, self.expr(v)?);
-                    acc = self.op(|r| O::Select(r[0], r[1], r[2], r[3]), [c, v, acc]);
-                }
-                acc
+                steps.push(Step::Piece(pieces, pieces.len()));
+                steps.push(Step::Expr(otherwise, false));
             }
-            Expr::Table(name, args, loc) => return self.table(name, args, loc),
-        })
+            Expr::Table(name, args, loc) => match self.table_start(name, args, loc) {
+                // A table has one dimension at least (`table_start` checks).
+                Some(t) => match t.args.first() {
+                    Some(first) => {
+                        steps.push(Step::TableArgument(t));
+                        steps.push(Step::Expr(first, false));
+                    }
+                    None => walk.values.push(None),
+                },
+                None => walk.values.push(None),
+            },
+        }
     }
 
     fn breakpoint_set(&mut self, bp: &[f64], ext: Extrapolate) -> u16 {
@@ -495,7 +713,9 @@ impl<'a> Compiler<'a> {
         s
     }
 
-    fn table(&mut self, name: &str, args: &[Expr], loc: &Loc) -> Option<u32> {
+    /// A table lookup's checks: the lookup to compile (its arguments next), or `None` with a
+    /// problem recorded.
+    fn table_start<'s>(&mut self, name: &str, args: &'s [Expr], loc: &Loc) -> Option<TableLookup<'s>> {
         let Some(&ti) = self.tables.get(name) else {
             let names: Vec<&str> = self.tables.keys().copied().collect();
             let what = if self.vars.contains_key(name) {
@@ -540,39 +760,54 @@ impl<'a> Compiler<'a> {
             );
             return None;
         }
-        let mut located = [0u16; MAX_DIMS];
-        let mut lengths = [0u16; MAX_DIMS];
-        let mut locs = [0u32; MAX_DIMS];
-        for (k, arg) in args.iter().enumerate() {
-            let x = self.expr(arg)?;
-            let ext = t.extrapolate.get(k).copied().unwrap_or_default();
-            let set = self.breakpoint_set(&t.breakpoints[k], ext);
-            let l = match self.located.get(&(x, set)) {
-                Some(&l) => l,
-                None => {
-                    let l = self.temp();
-                    self.temp();
-                    self.emit(|r| Op::Locate(r[0], r[1], r[2]), l, [x, set as u32 | 1 << 31, 0]);
-                    self.located.insert((x, set), l);
-                    l
-                }
-            };
-            locs[k] = l;
-            lengths[k] = t.breakpoints[k].len() as u16;
-        }
+        Some(TableLookup {
+            table: ti,
+            args,
+            next: 0,
+            locs: [0; MAX_DIMS],
+            lengths: [0; MAX_DIMS],
+        })
+    }
+
+    /// The breakpoint lookup of argument `t.next` of a table lookup, whose value is in
+    /// register `x`.
+    fn locate(&mut self, t: &mut TableLookup<'_>, x: u32) {
+        let k = t.next;
+        let table = &self.calcs.tables[t.table];
+        let ext = table.extrapolate.get(k).copied().unwrap_or_default();
+        let set = self.breakpoint_set(&table.breakpoints[k], ext);
+        let l = match self.located.get(&(x, set)) {
+            Some(&l) => l,
+            None => {
+                let l = self.temp();
+                self.temp();
+                self.emit(|r| Op::Locate(r[0], r[1], r[2]), l, [x, set as u32 | 1 << 31, 0]);
+                self.located.insert((x, set), l);
+                l
+            }
+        };
+        t.locs[k] = l;
+        t.lengths[k] = self.calcs.tables[t.table].breakpoints[k].len() as u16;
+    }
+
+    /// A table lookup whose arguments are all located: its register.
+    fn table_end(&mut self, t: &TableLookup<'_>) -> u32 {
+        let (ti, locs, lengths) = (t.table, t.locs, t.lengths);
+        let d = t.args.len();
         let values = match self.values_of.get(&ti) {
             Some(&v) => v,
             None => {
                 let v = self.numbers.len() as u32;
-                self.numbers.extend_from_slice(&t.values);
+                self.numbers.extend_from_slice(&self.calcs.tables[ti].values);
                 self.values_of.insert(ti, v);
                 v
             }
         };
         if let Some(&d) = self.tables_of.get(&(ti, locs)) {
-            return Some(d);
+            return d;
         }
         let tid = self.tabledefs.len() as u32;
+        let mut located = [0u16; MAX_DIMS];
         // Located registers are final temporaries (no constants among them): map now.
         for k in 0..d {
             located[k] = locs[k] as u16;
@@ -586,7 +821,7 @@ impl<'a> Compiler<'a> {
         let dst = self.temp();
         self.emit(|r| Op::Table(r[0], r[1]), dst, [tid | 1 << 31, 0, 0]);
         self.tables_of.insert((ti, locs), dst);
-        Some(dst)
+        dst
     }
 
     /// Registers for the temporaries, reused once a value is dead (its last reader has run):

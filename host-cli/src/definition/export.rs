@@ -52,74 +52,128 @@ fn prec(e: &Expr) -> u8 {
 /// The expression as text the expression parser reads back to the same tree (up to a
 /// negated literal, which reads back as the negative literal: the same value).
 pub fn expr(e: &Expr) -> String {
-    let wrap = |x: &Expr, need: bool| if need { format!("({})", expr(x)) } else { expr(x) };
-    match e {
-        Expr::Num(v) => num(*v),
-        Expr::Var(n, _) => name(n),
-        Expr::Un(Unary::Neg, a) => format!("-{}", wrap(a, prec(a) < 7)),
-        Expr::Un(Unary::Not, a) => format!("!{}", wrap(a, prec(a) < 7)),
-        Expr::Un(op, a) => {
-            let f = match op {
-                Unary::Abs => "abs",
-                Unary::Sqrt => "sqrt",
-                Unary::Sin => "sin",
-                Unary::Cos => "cos",
-                Unary::Tan => "tan",
-                Unary::Asin => "asin",
-                Unary::Acos => "acos",
-                Unary::Atan => "atan",
-                Unary::Exp => "exp",
-                Unary::Ln => "ln",
-                Unary::Log10 => "log10",
-                Unary::Floor => "floor",
-                Unary::Ceil => "ceil",
-                Unary::Neg | Unary::Not => "",
-            };
-            format!("{f}({})", expr(a))
-        }
-        Expr::Bin(op @ (Binary::Atan2 | Binary::Min | Binary::Max), a, b) => {
-            let f = match op {
-                Binary::Atan2 => "atan2",
-                Binary::Min => "min",
-                _ => "max",
-            };
-            format!("{f}({}, {})", expr(a), expr(b))
-        }
-        Expr::Bin(Binary::Pow, a, b) => {
-            // Right-associative, above the unary operators: -x^2 is -(x²).
-            format!("{} ^ {}", wrap(a, prec(a) <= 7), wrap(b, prec(b) < 6))
-        }
-        Expr::Bin(op, a, b) => {
-            let s = match op {
-                Binary::Add => "+",
-                Binary::Sub => "-",
-                Binary::Mul => "*",
-                Binary::Div => "/",
-                Binary::Rem => "%",
-                Binary::Lt => "<",
-                Binary::Le => "<=",
-                Binary::Gt => ">",
-                Binary::Ge => ">=",
-                Binary::Eq => "==",
-                Binary::Ne => "!=",
-                Binary::And => "&&",
-                _ => "||",
-            };
-            // Left-associative: the left operand needs parentheses only when it binds more
-            // loosely, the right one also when it binds the same.
-            let p = prec(e);
-            format!("{} {s} {}", wrap(a, prec(a) < p), wrap(b, prec(b) <= p))
-        }
-        Expr::Piecewise(pieces, otherwise) => {
-            let mut s = expr(otherwise);
-            for (v, c) in pieces.iter().rev() {
-                s = format!("if({}, {}, {s})", expr(c), expr(v));
+    let mut out = String::new();
+    write_expr(&mut out, e);
+    out
+}
+
+/// Writes `e` to `out`. Without recursion (a sum of many
+/// terms is as deep as it is long), into one string (no text copied more than once).
+fn write_expr(out: &mut String, e: &Expr) {
+    enum Part<'e> {
+        Expr(&'e Expr, bool),
+        Text(&'static str),
+    }
+    let mut todo = vec![Part::Expr(e, false)];
+    while let Some(part) = todo.pop() {
+        let (e, parens) = match part {
+            Part::Text(t) => {
+                out.push_str(t);
+                continue;
             }
-            s
+            Part::Expr(e, parens) => (e, parens),
+        };
+        if parens {
+            out.push('(');
+            todo.push(Part::Text(")"));
         }
-        Expr::Table(n, args, _) => {
-            let a: Vec<String> = args.iter().map(expr).collect();
-            format!("{}({})", name(n), a.join(", "))
+        match e {
+            Expr::Num(v) => out.push_str(&num(*v)),
+            Expr::Var(n, _) => out.push_str(&name(n)),
+            Expr::Un(op @ (Unary::Neg | Unary::Not), a) => {
+                out.push(if *op == Unary::Neg { '-' } else { '!' });
+                todo.push(Part::Expr(a, prec(a) < 7));
+            }
+            Expr::Un(op, a) => {
+                let f = match op {
+                    Unary::Abs => "abs",
+                    Unary::Sqrt => "sqrt",
+                    Unary::Sin => "sin",
+                    Unary::Cos => "cos",
+                    Unary::Tan => "tan",
+                    Unary::Asin => "asin",
+                    Unary::Acos => "acos",
+                    Unary::Atan => "atan",
+                    Unary::Exp => "exp",
+                    Unary::Ln => "ln",
+                    Unary::Log10 => "log10",
+                    Unary::Floor => "floor",
+                    Unary::Ceil => "ceil",
+                    Unary::Neg | Unary::Not => "",
+                };
+                out.push_str(f);
+                out.push('(');
+                todo.extend([Part::Text(")"), Part::Expr(a, false)]);
+            }
+            Expr::Bin(op @ (Binary::Atan2 | Binary::Min | Binary::Max), a, b) => {
+                out.push_str(match op {
+                    Binary::Atan2 => "atan2(",
+                    Binary::Min => "min(",
+                    _ => "max(",
+                });
+                todo.extend([
+                    Part::Text(")"),
+                    Part::Expr(b, false),
+                    Part::Text(", "),
+                    Part::Expr(a, false),
+                ]);
+            }
+            Expr::Bin(Binary::Pow, a, b) => {
+                // Right-associative, above the unary operators: -x^2 is -(x²).
+                todo.extend([
+                    Part::Expr(b, prec(b) < 6),
+                    Part::Text(" ^ "),
+                    Part::Expr(a, prec(a) <= 7),
+                ]);
+            }
+            Expr::Bin(op, a, b) => {
+                let s = match op {
+                    Binary::Add => " + ",
+                    Binary::Sub => " - ",
+                    Binary::Mul => " * ",
+                    Binary::Div => " / ",
+                    Binary::Rem => " % ",
+                    Binary::Lt => " < ",
+                    Binary::Le => " <= ",
+                    Binary::Gt => " > ",
+                    Binary::Ge => " >= ",
+                    Binary::Eq => " == ",
+                    Binary::Ne => " != ",
+                    Binary::And => " && ",
+                    _ => " || ",
+                };
+                // Left-associative: the left operand needs parentheses only when it binds more
+                // loosely, the right one also when it binds the same.
+                let p = prec(e);
+                todo.extend([Part::Expr(b, prec(b) <= p), Part::Text(s), Part::Expr(a, prec(a) < p)]);
+            }
+            Expr::Piecewise(pieces, otherwise) => {
+                // if(c₀, v₀, if(c₁, v₁, … otherwise)).
+                for _ in pieces {
+                    todo.push(Part::Text(")"));
+                }
+                todo.push(Part::Expr(otherwise, false));
+                for (v, c) in pieces.iter().rev() {
+                    todo.extend([
+                        Part::Text(", "),
+                        Part::Expr(v, false),
+                        Part::Text(", "),
+                        Part::Expr(c, false),
+                        Part::Text("if("),
+                    ]);
+                }
+            }
+            Expr::Table(n, args, _) => {
+                out.push_str(&name(n));
+                out.push('(');
+                todo.push(Part::Text(")"));
+                for (i, a) in args.iter().enumerate().rev() {
+                    todo.push(Part::Expr(a, false));
+                    if i > 0 {
+                        todo.push(Part::Text(", "));
+                    }
+                }
+            }
         }
     }
 }

@@ -97,8 +97,9 @@ struct Parser<'a> {
     depth: usize,
 }
 
-/// Deepest nesting accepted (keeps hostile input from exhausting the stack).
-const MAX_DEPTH: usize = 64;
+/// Deepest nesting accepted (keeps hostile input from exhausting the stack). Chains of
+/// left-associative operators (`a + b + c …`, any length) do not nest: they are read in a loop.
+pub const MAX_DEPTH: usize = 64;
 
 impl Parser<'_> {
     fn peek(&self) -> Option<&Tok> {
@@ -155,23 +156,26 @@ impl Parser<'_> {
             return Ok(lhs);
         }
     }
-    fn expr(&mut self) -> Result<Expr, ParseError> {
+    /// `f` one level deeper: parentheses, arguments, unary operators and exponents nest (the
+    /// parser recurses for each), at most [`MAX_DEPTH`] levels.
+    fn nested<T>(&mut self, f: impl FnOnce(&mut Self) -> Result<T, ParseError>) -> Result<T, ParseError> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            return self.err(format!("expression nested deeper than {MAX_DEPTH} levels"));
+            return self.err(format!(
+                "expression nested deeper than {MAX_DEPTH} levels (parentheses, function calls, \
+                 unary operators and powers count): split it into variables"
+            ));
         }
-        let e = self.binary_level(0);
+        let r = f(self);
         self.depth -= 1;
-        e
+        r
+    }
+    fn expr(&mut self) -> Result<Expr, ParseError> {
+        self.nested(|p| p.binary_level(0))
     }
     fn unary(&mut self) -> Result<Expr, ParseError> {
         if self.eat("-") {
-            self.depth += 1;
-            if self.depth > MAX_DEPTH {
-                return self.err("expression nested too deeply");
-            }
-            let e = self.unary()?;
-            self.depth -= 1;
+            let e = self.nested(Self::unary)?;
             // A negative literal stays a literal (so `-326.5` is the constant −326.5).
             return Ok(match e {
                 Expr::Num(v) => Expr::Num(-v),
@@ -179,12 +183,12 @@ impl Parser<'_> {
             });
         }
         if self.eat("!") {
-            let e = self.unary()?;
+            let e = self.nested(Self::unary)?;
             return Ok(Expr::un(Unary::Not, e));
         }
         let base = self.primary()?;
         if self.eat("^") {
-            let exp = self.unary()?;
+            let exp = self.nested(Self::unary)?;
             return Ok(Expr::bin(Binary::Pow, base, exp));
         }
         Ok(base)
@@ -332,7 +336,7 @@ mod tests {
         );
         assert_eq!(p("-326.5"), Expr::Num(-326.5));
         assert_eq!(p("1e-3"), Expr::Num(1e-3));
-        assert!(matches!(p("t(a, b)"), Expr::Table(n, a, _) if n == "t" && a.len() == 2));
+        assert!(matches!(&p("t(a, b)"), Expr::Table(n, a, _) if n == "t" && a.len() == 2));
     }
 
     #[test]

@@ -2,11 +2,13 @@
 //! read back as themselves, deep and long input that must load in a small stack and in time
 //! that grows no faster than the input.
 
+use super::ir::Problems;
 use super::native::{self, Definition};
 use super::{codegen, export};
 use crate::model::AnyAircraft;
 use dasmat_core::wind::WindInput;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Runs `f` in a thread with the default test stack (2 MiB), as the CLI's worker threads
@@ -160,6 +162,11 @@ Cn = "0.055*beta - 0.07*p_hat - 0.03*r_hat - 0.01*aileron - 0.05*rudder"
     )
 }
 
+fn parse_text(text: &str) -> Result<Definition, Problems> {
+    let label: Arc<str> = Arc::from("hostile.toml");
+    native::parse(Path::new("hostile.toml"), &label, text)
+}
+
 /// A fresh folder for files of one test.
 pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("dasmat-hostile-{name}-{}", std::process::id()));
@@ -211,6 +218,86 @@ fn deep_checks(d: &Definition, dir: &Path) {
     round_trip(d, dir, "exported.toml");
     let module = codegen::rust_module(d).unwrap_or_else(|e| panic!("{e}"));
     assert!(module.contains("pub fn aircraft()"));
+}
+
+#[test]
+fn a_chain_of_5000_variables_loads_in_a_small_stack() {
+    in_small_stack(|| {
+        let dir = scratch("chain");
+        let mut vars = String::from("v0 = \"0.001*alpha\"\n");
+        for i in 1..5000 {
+            vars.push_str(&format!("v{i} = \"v{} * 0.999 + 0.0001\"\n", i - 1));
+        }
+        let text = glider(&vars, "-(0.0095 + 0.016*CL*CL) + v4999");
+        assert!(text.len() > 100_000);
+        let d = parse_text(&text).unwrap_or_else(|p| panic!("{p}"));
+        deep_checks(&d, &dir);
+        let _ = std::fs::remove_dir_all(&dir);
+    });
+}
+
+#[test]
+fn a_sum_of_30000_terms_loads_in_a_small_stack() {
+    in_small_stack(|| {
+        let dir = scratch("sum");
+        let names = ["alpha", "beta", "q_hat", "p_hat", "elevator"];
+        // Products of registers and constants (one operation), and plain terms.
+        let products: Vec<String> = (0..30_000).map(|i| format!("{}e-6*{}", i % 97, names[i % 5])).collect();
+        let plain: Vec<String> = (0..30_000).map(|i| names[i % 5].to_string()).collect();
+        // `long` (30,000 operations) is compiled, checked and written but no output needs it
+        // (machine code for 30,000 operations takes seconds in a test build); `mid` is computed.
+        let vars = format!(
+            "big = \"{}\"\nlong = \"1e-6*({})\"\nmid = \"1e-6*({})\"\n",
+            products.join(" + "),
+            plain.join(" - "),
+            plain[..3000].join(" - ")
+        );
+        let text = glider(&vars, "-(0.0095 + 0.016*CL*CL) + big + mid");
+        let d = parse_text(&text).unwrap_or_else(|p| panic!("{p}"));
+        deep_checks(&d, &dir);
+        let _ = std::fs::remove_dir_all(&dir);
+    });
+}
+
+#[test]
+fn right_nested_operators_beyond_the_limit_are_refused_with_their_place() {
+    in_small_stack(|| {
+        for cx in [
+            format!("alpha{}", "^alpha".repeat(30_000)),
+            format!("{}alpha", "!".repeat(30_000)),
+            format!("{}alpha", "-".repeat(30_000)),
+            format!("{}alpha{}", "(".repeat(30_000), ")".repeat(30_000)),
+            format!("{}alpha{}", "abs(".repeat(30_000), ")".repeat(30_000)),
+        ] {
+            let p = parse_text(&glider("", &cx)).expect_err("refused");
+            let text = p.to_string();
+            assert!(
+                text.contains("hostile.toml:") && text.contains("CX") && text.contains("nested"),
+                "{text}"
+            );
+        }
+    });
+}
+
+#[test]
+fn a_daveml_chain_of_8000_calculations_loads_in_a_small_stack() {
+    in_small_stack(|| {
+        let dir = scratch("daveml-chain");
+        let mut calcs = vec![("v0".to_string(), "<ci>x</ci>".to_string())];
+        for i in 1..8000 {
+            calcs.push((
+                format!("v{i}"),
+                format!("<apply><plus/><ci>v{}</ci><cn>0.001</cn></apply>", i - 1),
+            ));
+        }
+        std::fs::write(dir.join("chain.dml"), daveml(&calcs)).expect("written");
+        let text = glider("", "-(0.0095 + 0.016*CL*CL) + 0.01*chain.v7999")
+            + "\n[imports.chain]\nfile = \"chain.dml\"\nbind = { x = \"alpha\" }\n";
+        std::fs::write(dir.join("chain.toml"), text).expect("written");
+        let d = native::load(&dir.join("chain.toml")).unwrap_or_else(|p| panic!("{p}"));
+        deep_checks(&d, &dir);
+        let _ = std::fs::remove_dir_all(&dir);
+    });
 }
 
 #[test]

@@ -235,7 +235,10 @@ pub enum Binary {
 }
 
 /// An expression.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// Long sums and chains make deep trees (`a + b + c + …` is as deep as it has terms): every
+/// walk of one, dropping, cloning, comparing and printing included, uses a stack on the heap
+/// instead of recursion, so that no input can exhaust the thread's stack.
 pub enum Expr {
     /// A number.
     Num(f64),
@@ -252,6 +255,37 @@ pub enum Expr {
     Table(String, Vec<Expr>, Loc),
 }
 
+/// The children of an expression, in order: the operand of [`Expr::Un`], both of
+/// [`Expr::Bin`], value and condition of each piece then `otherwise` of [`Expr::Piecewise`],
+/// the arguments of [`Expr::Table`].
+pub struct Children<'e> {
+    of: &'e Expr,
+    next: usize,
+}
+
+impl<'e> Iterator for Children<'e> {
+    type Item = &'e Expr;
+    fn next(&mut self) -> Option<&'e Expr> {
+        let i = self.next;
+        self.next += 1;
+        match self.of {
+            Expr::Num(_) | Expr::Var(..) => None,
+            Expr::Un(_, a) => (i == 0).then_some(&**a),
+            Expr::Bin(_, a, b) => match i {
+                0 => Some(a),
+                1 => Some(b),
+                _ => None,
+            },
+            Expr::Piecewise(p, o) => match p.get(i / 2) {
+                Some((v, _)) if i % 2 == 0 => Some(v),
+                Some((_, c)) => Some(c),
+                None => (i == 2 * p.len()).then_some(&**o),
+            },
+            Expr::Table(_, args, _) => args.get(i),
+        }
+    }
+}
+
 impl Expr {
     /// `a op b`.
     pub fn bin(op: Binary, a: Expr, b: Expr) -> Expr {
@@ -261,30 +295,208 @@ impl Expr {
     pub fn un(op: Unary, a: Expr) -> Expr {
         Expr::Un(op, Box::new(a))
     }
-    /// The names of the variables and tables it reads, with where.
-    pub fn references<'a>(&'a self, out: &mut Vec<(&'a str, &'a Loc, bool)>) {
+    /// Its children, in order (see [`Children`]).
+    pub fn children(&self) -> Children<'_> {
+        Children { of: self, next: 0 }
+    }
+    /// How many children it has.
+    fn child_count(&self) -> usize {
         match self {
-            Expr::Num(_) => {}
-            Expr::Var(n, l) => out.push((n, l, false)),
-            Expr::Un(_, a) => a.references(out),
-            Expr::Bin(_, a, b) => {
-                a.references(out);
-                b.references(out);
+            Expr::Num(_) | Expr::Var(..) => 0,
+            Expr::Un(..) => 1,
+            Expr::Bin(..) => 2,
+            Expr::Piecewise(p, _) => 2 * p.len() + 1,
+            Expr::Table(_, args, _) => args.len(),
+        }
+    }
+    /// Folds the tree from its leaves up, without recursion: `f(node, the results of its
+    /// children in order)`.
+    pub fn fold<R>(&self, mut f: impl FnMut(&Expr, std::vec::Drain<'_, R>) -> R) -> R {
+        // The root's children's subtrees, each folded with a stack; their results are then
+        // exactly what is left for the root.
+        let mut todo: Vec<(&Expr, bool)> = self.children().map(|c| (c, false)).collect();
+        todo.reverse();
+        let mut done: Vec<R> = Vec::new();
+        while let Some((e, children_done)) = todo.pop() {
+            if children_done || e.child_count() == 0 {
+                let from = done.len().saturating_sub(e.child_count());
+                let r = f(e, done.drain(from..));
+                done.push(r);
+            } else {
+                todo.push((e, true));
+                let at = todo.len();
+                todo.extend(e.children().map(|c| (c, false)));
+                todo[at..].reverse();
             }
-            Expr::Piecewise(p, o) => {
-                for (v, c) in p {
-                    v.references(out);
-                    c.references(out);
+        }
+        f(self, done.drain(..))
+    }
+    /// The same tree with every variable and table name `n` replaced by `rename(n)`.
+    pub fn renamed(&self, rename: &dyn Fn(&str) -> String) -> Expr {
+        self.fold(|e, kids| e.rebuilt(kids, rename))
+    }
+    /// `self`'s node over the children `kids` (in the order of [`Expr::children`]), its
+    /// names passed through `rename`.
+    fn rebuilt(&self, mut kids: std::vec::Drain<'_, Expr>, rename: &dyn Fn(&str) -> String) -> Expr {
+        let mut next = || kids.next().unwrap_or(Expr::Num(0.0));
+        match self {
+            Expr::Num(v) => Expr::Num(*v),
+            Expr::Var(n, l) => Expr::Var(rename(n), l.clone()),
+            Expr::Un(op, _) => Expr::un(*op, next()),
+            Expr::Bin(op, _, _) => {
+                let a = next();
+                Expr::bin(*op, a, next())
+            }
+            Expr::Piecewise(p, _) => {
+                let pieces = (0..p.len())
+                    .map(|_| {
+                        let v = next();
+                        (v, next())
+                    })
+                    .collect();
+                Expr::Piecewise(pieces, Box::new(next()))
+            }
+            Expr::Table(n, args, l) => Expr::Table(rename(n), (0..args.len()).map(|_| next()).collect(), l.clone()),
+        }
+    }
+    /// The names of the variables and tables it reads, with where, in the order they are
+    /// written.
+    pub fn references<'a>(&'a self, out: &mut Vec<(&'a str, &'a Loc, bool)>) {
+        let mut todo = vec![self];
+        while let Some(e) = todo.pop() {
+            match e {
+                Expr::Var(n, l) => out.push((n, l, false)),
+                Expr::Table(n, _, l) => out.push((n, l, true)),
+                _ => {}
+            }
+            let at = todo.len();
+            todo.extend(e.children());
+            todo[at..].reverse();
+        }
+    }
+}
+
+impl Clone for Expr {
+    fn clone(&self) -> Expr {
+        self.fold(|e, kids| e.rebuilt(kids, &|n| n.to_string()))
+    }
+}
+
+impl Drop for Expr {
+    fn drop(&mut self) {
+        // The children that have children of their own are moved to a list and dropped from
+        // there one at a time (each leaving its own children on the list), so that dropping
+        // a deep tree never recurses more than one level.
+        fn take(e: &mut Expr, out: &mut Vec<Expr>) {
+            let mut keep = |c: &mut Expr| {
+                if c.child_count() > 0 {
+                    out.push(std::mem::replace(c, Expr::Num(0.0)));
                 }
-                o.references(out);
+            };
+            match e {
+                Expr::Num(_) | Expr::Var(..) => {}
+                Expr::Un(_, a) => keep(a),
+                Expr::Bin(_, a, b) => {
+                    keep(a);
+                    keep(b);
+                }
+                Expr::Piecewise(p, o) => {
+                    for (v, c) in p.iter_mut() {
+                        keep(v);
+                        keep(c);
+                    }
+                    keep(o);
+                }
+                Expr::Table(_, args, _) => args.iter_mut().for_each(keep),
             }
-            Expr::Table(n, args, l) => {
-                out.push((n, l, true));
-                for a in args {
-                    a.references(out);
+        }
+        if self.child_count() == 0 {
+            return;
+        }
+        let mut list = Vec::new();
+        take(self, &mut list);
+        while let Some(mut e) = list.pop() {
+            take(&mut e, &mut list);
+        }
+    }
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        let mut todo = vec![(self, other)];
+        while let Some((a, b)) = todo.pop() {
+            let same_node = match (a, b) {
+                (Expr::Num(x), Expr::Num(y)) => x == y,
+                (Expr::Var(n, l), Expr::Var(m, k)) => n == m && l == k,
+                (Expr::Un(f, _), Expr::Un(g, _)) => f == g,
+                (Expr::Bin(f, ..), Expr::Bin(g, ..)) => f == g,
+                (Expr::Piecewise(p, _), Expr::Piecewise(q, _)) => p.len() == q.len(),
+                (Expr::Table(n, x, l), Expr::Table(m, y, k)) => n == m && l == k && x.len() == y.len(),
+                _ => false,
+            };
+            if !same_node {
+                return false;
+            }
+            todo.extend(a.children().zip(b.children()));
+        }
+        true
+    }
+}
+
+impl fmt::Debug for Expr {
+    /// As `#[derive(Debug)]` writes it (on one line, whatever the flags), without recursion.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        enum Part<'e> {
+            Expr(&'e Expr),
+            Text(&'static str),
+            Loc(&'e Loc),
+        }
+        let mut todo = vec![Part::Expr(self)];
+        while let Some(p) = todo.pop() {
+            let e = match p {
+                Part::Text(t) => {
+                    f.write_str(t)?;
+                    continue;
+                }
+                Part::Loc(l) => {
+                    write!(f, "], {l:?})")?;
+                    continue;
+                }
+                Part::Expr(e) => e,
+            };
+            match e {
+                Expr::Num(v) => write!(f, "Num({v:?})")?,
+                Expr::Var(n, l) => write!(f, "Var({n:?}, {l:?})")?,
+                Expr::Un(op, a) => {
+                    write!(f, "Un({op:?}, ")?;
+                    todo.extend([Part::Text(")"), Part::Expr(a)]);
+                }
+                Expr::Bin(op, a, b) => {
+                    write!(f, "Bin({op:?}, ")?;
+                    todo.extend([Part::Text(")"), Part::Expr(b), Part::Text(", "), Part::Expr(a)]);
+                }
+                Expr::Piecewise(pieces, o) => {
+                    f.write_str("Piecewise([")?;
+                    todo.extend([Part::Text(")"), Part::Expr(o), Part::Text("], ")]);
+                    for (i, (v, c)) in pieces.iter().enumerate().rev() {
+                        todo.extend([Part::Text(")"), Part::Expr(c), Part::Text(", "), Part::Expr(v)]);
+                        todo.push(Part::Text(if i == 0 { "(" } else { ", (" }));
+                    }
+                }
+                Expr::Table(n, args, l) => {
+                    write!(f, "Table({n:?}, [")?;
+                    // The location after the arguments.
+                    todo.push(Part::Loc(l));
+                    for (i, a) in args.iter().enumerate().rev() {
+                        todo.push(Part::Expr(a));
+                        if i > 0 {
+                            todo.push(Part::Text(", "));
+                        }
+                    }
                 }
             }
         }
+        Ok(())
     }
 }
 
@@ -340,5 +552,45 @@ mod tests {
             let l = Loc::at_offset(&file, &text, offset);
             assert_eq!(index.pos(&text, offset), (l.line, l.col), "at byte {offset}");
         }
+    }
+
+    #[test]
+    fn expressions_compare_clone_and_print_as_derived() {
+        let file: Arc<str> = Arc::from("t");
+        let x = Expr::Var("x".into(), Loc::new(&file, 1, 2));
+        let e = Expr::Piecewise(
+            vec![(
+                Expr::un(Unary::Neg, x.clone()),
+                Expr::bin(Binary::Lt, x.clone(), Expr::Num(1.0)),
+            )],
+            Box::new(Expr::Table("t".into(), vec![x.clone(), Expr::Num(2.5)], Loc::default())),
+        );
+        assert_eq!(
+            format!("{e:?}"),
+            "Piecewise([(Un(Neg, Var(\"x\", Loc { file: \"t\", line: 1, col: 2 })), Bin(Lt, Var(\"x\", \
+             Loc { file: \"t\", line: 1, col: 2 }), Num(1.0)))], Table(\"t\", [Var(\"x\", Loc { file: \
+             \"t\", line: 1, col: 2 }), Num(2.5)], Loc { file: \"\", line: 0, col: 0 }))"
+        );
+        assert_eq!(e.clone(), e);
+        assert_ne!(e.renamed(&|n| format!("{n}2")), e);
+        let mut refs = vec![];
+        e.references(&mut refs);
+        let names: Vec<&str> = refs.iter().map(|r| r.0).collect();
+        assert_eq!(names, ["x", "x", "t", "x"]);
+        // A sum as deep as it is long is cloned, compared, printed and dropped in a small stack.
+        std::thread::Builder::new()
+            .stack_size(64 << 10)
+            .spawn(|| {
+                let mut sum = Expr::Num(0.0);
+                for i in 0..200_000 {
+                    sum = Expr::bin(Binary::Add, sum, Expr::Num(i as f64));
+                }
+                let copy = sum.clone();
+                assert!(copy == sum);
+                assert!(format!("{copy:?}").len() > 200_000);
+            })
+            .expect("a thread")
+            .join()
+            .expect("no overflow");
     }
 }

@@ -1571,7 +1571,7 @@ fn import(
     };
     let prefix = |id: &str| format!("{name}::{id}");
     // The file's own calculations, namespaced.
-    let rename = |e: &Expr| -> Expr { rename_expr(e, &prefix) };
+    let rename = |e: &Expr| -> Expr { e.renamed(&prefix) };
     for var in &model.calcs.variables {
         calcs.variables.push(Variable {
             name: prefix(&var.name),
@@ -1758,25 +1758,5 @@ pub(crate) fn si_unit(u: &str) -> &'static str {
         Some([0, 0, 0, 0, 1]) => "K",
         Some([2, 1, -3, 0, 0]) => "W",
         _ => "nd",
-    }
-}
-
-fn rename_expr(e: &Expr, prefix: &dyn Fn(&str) -> String) -> Expr {
-    match e {
-        Expr::Num(v) => Expr::Num(*v),
-        Expr::Var(n, l) => Expr::Var(prefix(n), l.clone()),
-        Expr::Un(op, a) => Expr::un(*op, rename_expr(a, prefix)),
-        Expr::Bin(op, a, b) => Expr::bin(*op, rename_expr(a, prefix), rename_expr(b, prefix)),
-        Expr::Piecewise(p, o) => Expr::Piecewise(
-            p.iter()
-                .map(|(v, c)| (rename_expr(v, prefix), rename_expr(c, prefix)))
-                .collect(),
-            Box::new(rename_expr(o, prefix)),
-        ),
-        Expr::Table(n, args, l) => Expr::Table(
-            prefix(n),
-            args.iter().map(|a| rename_expr(a, prefix)).collect(),
-            l.clone(),
-        ),
     }
 }
