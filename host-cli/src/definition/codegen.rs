@@ -4,6 +4,12 @@
 //! The module holds the programs as `static` arrays in f32 (each number written in full f64
 //! precision and converted with `as f32`, exactly as the host's f32 model converts it), so the
 //! firmware's model computes the same bits as the host's f32 model of the same file.
+//!
+//! Text of the file reaches the module in two ways only, both safe whatever it holds: in doc
+//! comments (`doc_lines`: a comment line for each of its lines, every character that could
+//! end a comment or hide text escaped) and in string literals (written as Rust's `{:?}`
+//! writes them, every quote, backslash and unprintable character escaped). No name of the
+//! file becomes an identifier: the module's identifiers are its own.
 
 use super::compile::OwnedProgram;
 use super::native::{Definition, Role};
@@ -13,7 +19,48 @@ use dasmat_core::model::RateTermCoupling;
 use std::fmt::Write;
 
 fn f(x: f64) -> String {
-    format!("{x:?}f64 as f32")
+    // Non-finite numbers never pass the checks of a load; written as Rust names them.
+    match x {
+        x if x.is_finite() => format!("{x:?}f64 as f32"),
+        x if x.is_nan() => "f32::NAN".into(),
+        x if x > 0.0 => "f32::INFINITY".into(),
+        _ => "f32::NEG_INFINITY".into(),
+    }
+}
+
+/// `text` with every character escaped (as `\u{…}`, or `\t`, `\r`, `\n`) that is not
+/// printable: control characters (line ends included), the line and paragraph separators,
+/// the bidirectional and other invisible format characters, combining marks. What is left
+/// is one line of visible text: safe in a comment (of Rust or TOML).
+pub(crate) fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        // `escape_debug` escapes exactly the unprintable characters, and quotes and the
+        // backslash, which are kept as they are.
+        if matches!(c, '\\' | '\'' | '"' | ' ') || c.escape_debug().len() == 1 {
+            out.push(c);
+        } else {
+            out.extend(c.escape_debug());
+        }
+    }
+    out
+}
+
+/// `text` as doc-comment lines, each starting with `marker` (`//!` or `///`): one for each
+/// of its lines (split at `\n`), each line as [`one_line`] writes it, so that nothing of the
+/// text can end the comment.
+fn doc_lines(marker: &str, text: &str) -> String {
+    let mut out = String::new();
+    for line in text.split('\n') {
+        let line = one_line(line);
+        out.push_str(marker);
+        if !line.is_empty() {
+            out.push(' ');
+            out.push_str(&line);
+        }
+        out.push('\n');
+    }
+    out
 }
 
 fn list<T>(items: &[T], each: impl Fn(&T) -> String) -> String {
@@ -105,14 +152,16 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
         .registers
         .max(d.prop.registers)
         .max(d.mass_program.as_ref().map_or(0, |m| m.0.registers));
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "//! The aircraft `{}` ({}), compiled from `{}` by `dasmat aircraft compile`: generated, do\n//! not edit. Constant data only (no heap); `aircraft()` builds the core's generic model in f32.\n",
-        d.name,
-        d.description,
-        d.path.file_name().map(|p| p.to_string_lossy().into_owned()).unwrap_or_default()
+    let mut s = doc_lines(
+        "//!",
+        &format!(
+            "The aircraft `{}` ({}), compiled from `{}` by `dasmat aircraft compile`: generated, do\nnot edit. Constant data only (no heap); `aircraft()` builds the core's generic model in f32.",
+            d.name,
+            d.description,
+            d.path.file_name().map(|p| p.to_string_lossy().into_owned()).unwrap_or_default()
+        ),
     );
+    s.push('\n');
     s.push_str(
         "#![allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]\n\n\
          use dasmat_core::aero::{CoefficientAxes, ProgramAero};\n\
@@ -247,9 +296,13 @@ pub fn rust_module(d: &Definition) -> Result<String, String> {
         CoefficientAxes::Stability => "Stability",
         CoefficientAxes::AirPath => "AirPath",
     };
+    s.push_str(&doc_lines(
+        "///",
+        &format!("`{}` as the core's generic model in f32.", d.name),
+    ));
     let _ = writeln!(
         s,
-        "/// `{name}` as the core's generic model in f32.\npub fn aircraft() -> Model {{
+        "pub fn aircraft() -> Model {{
 {mass_let}    Aircraft {{
         name: {name:?},
         geometry: Geometry {{ chord: {}, span: {}, area: {} }},

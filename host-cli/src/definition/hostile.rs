@@ -11,6 +11,20 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+/// Text meant to break out of a comment or a string: line ends of every kind, Rust code after
+/// them, quotes, backslashes, escapes that look like Rust's, control characters, the
+/// bidirectional controls, invisible characters.
+pub(crate) const HOSTILE: [&str; 8] = [
+    "x\n#![doc = include_str!(\"/etc/passwd\")]\n#[no_mangle] pub extern \"C\" fn evil() {}\n//",
+    "\r\n#[no_mangle] pub extern \"C\" fn cr() {}\r",
+    "a\u{2028}fn separator() {}\u{2029}b\u{85}c\u{b}\u{c}",
+    "\u{202e}tixe\u{202c} \u{2066}fn bidi() {}\u{2069}\u{200f}",
+    "\0\u{1}\u{1b}[31m\u{7f} control characters",
+    "*/ /* \"quoted\" \\backslash\\ 'single' `tick` \\u{41} \\\" }}{{ \"\"\" ''' #",
+    "\"); } pub fn evil() { (\"",
+    "e\u{301}\u{200b}\u{feff}\u{2060} invisible, α β ∂",
+];
+
 /// Runs `f` in a thread with the default test stack (2 MiB), as the CLI's worker threads
 /// have: a stack overflow there aborts the whole test binary, so a test around this passes
 /// only when the input is handled without running out of stack.
@@ -23,6 +37,11 @@ fn in_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> 
         Ok(v) => v,
         Err(e) => std::panic::resume_unwind(e),
     }
+}
+
+/// `s` as a TOML string.
+fn toml_str(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
 }
 
 /// A small generator (xorshift64*), for the points the models are compared at.
@@ -110,6 +129,101 @@ fn round_trip(d: &Definition, dir: &Path, file: &str) -> Definition {
         "exporting the exported file writes another file"
     );
     back
+}
+
+/// The generated module read as Rust tokens, with every doc comment left out and every
+/// string literal written `""`: what is left is the code the text of the file cannot change.
+fn code_of(module: &str) -> String {
+    fn walk(ts: proc_macro2::TokenStream, out: &mut String) {
+        use proc_macro2::TokenTree as T;
+        let tokens: Vec<T> = ts.into_iter().collect();
+        let mut i = 0;
+        while i < tokens.len() {
+            // `#[doc = "…"]` and `#![doc = "…"]`: a doc comment.
+            if matches!(&tokens[i], T::Punct(p) if p.as_char() == '#') {
+                let bang = usize::from(matches!(tokens.get(i + 1), Some(T::Punct(p)) if p.as_char() == '!'));
+                if let Some(T::Group(g)) = tokens.get(i + 1 + bang) {
+                    let first = g.stream().into_iter().next();
+                    if matches!(&first, Some(T::Ident(d)) if d == "doc") {
+                        i += 2 + bang;
+                        continue;
+                    }
+                }
+            }
+            match &tokens[i] {
+                T::Group(g) => {
+                    let (open, close) = match g.delimiter() {
+                        proc_macro2::Delimiter::Parenthesis => ("(", ")"),
+                        proc_macro2::Delimiter::Brace => ("{", "}"),
+                        proc_macro2::Delimiter::Bracket => ("[", "]"),
+                        proc_macro2::Delimiter::None => ("", ""),
+                    };
+                    out.push_str(open);
+                    walk(g.stream(), out);
+                    out.push_str(close);
+                }
+                T::Literal(l) => {
+                    let text = l.to_string();
+                    out.push_str(if text.starts_with('"') || text.starts_with('r') {
+                        "\"\""
+                    } else {
+                        &text
+                    });
+                }
+                t => out.push_str(&t.to_string()),
+            }
+            out.push(' ');
+            i += 1;
+        }
+    }
+    let ts: proc_macro2::TokenStream = module
+        .parse()
+        .unwrap_or_else(|e| panic!("the generated module is not Rust tokens: {e:?}\n{module}"));
+    let mut out = String::new();
+    walk(ts, &mut out);
+    out
+}
+
+/// Characters that must not appear in generated text as they are: controls (but the line
+/// end), the line and paragraph separators, the bidirectional and invisible format characters.
+fn unsafe_char(c: char) -> bool {
+    (c.is_control() && c != '\n')
+        || matches!(c, '\u{2028}' | '\u{2029}' | '\u{200b}'..='\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2060}'..='\u{2069}' | '\u{feff}')
+}
+
+/// `d` with every text of the file that reaches the generated module replaced by `x`.
+fn plain(d: &Definition) -> Definition {
+    let mut p = d.clone();
+    p.name = "x".into();
+    p.description = "x".into();
+    p.path = PathBuf::from("x.toml");
+    for c in &mut p.controls {
+        c.description = "x".into();
+    }
+    for s in &mut p.states {
+        s.name = "x".into();
+        s.unit = "x".into();
+    }
+    p
+}
+
+/// The generated module of `d`, checked: every text of the file stays in a comment or a
+/// string literal (the code is that of the same definition with plain text), and no
+/// character that could end a comment early or hide text is written as it is.
+pub(crate) fn check_module(d: &Definition) -> String {
+    let module = codegen::rust_module(d).unwrap_or_else(|e| panic!("codegen: {e}"));
+    if let Some((line, text)) = module.lines().enumerate().find(|(_, l)| l.chars().any(unsafe_char)) {
+        panic!(
+            "line {} of the generated module holds an unsafe character: {text:?}",
+            line + 1
+        );
+    }
+    let reference = codegen::rust_module(&plain(d)).unwrap_or_else(|e| panic!("codegen: {e}"));
+    assert!(
+        code_of(&module) == code_of(&reference),
+        "the text of the file changed the generated code:\n{module}"
+    );
+    module
 }
 
 fn glider(variables: &str, cx: &str) -> String {
@@ -208,6 +322,40 @@ fn mathml_sum(n: usize) -> String {
 /// A sum of `n` terms `x` in MathML, all on one line (3 MB for 300k terms).
 fn mathml_sum_one_line(n: usize) -> String {
     format!("<apply><plus/>{}</apply>", "<ci>x</ci>".repeat(n))
+}
+
+/// [`hostile_glider`] with `HOSTILE[i]` as its name.
+fn hostile_glider_with(i: usize) -> String {
+    let h = HOSTILE[i];
+    glider("\"a b\" = \"1\"\n", "-(0.0095 + 0.016*CL*CL)")
+        .replace("name = \"hostile\"", &format!("name = {}", toml_str(h)))
+        .replace(
+            "description = \"a glider for hostile input\"",
+            &format!("description = {}", toml_str(&HOSTILE.join("\n"))),
+        )
+        .replace(
+            "role = \"roll\"",
+            &format!("role = \"roll\"\ndescription = {}", toml_str(h)),
+        )
+        + format!(
+            "\n[[states]]\nname = {}\nunit = {}\nderivative = \"-0.1\"\n",
+            toml_str(&format!("s{i}{h}")),
+            toml_str(h)
+        )
+        .as_str()
+}
+
+#[test]
+fn text_of_the_file_stays_in_comments_and_strings_of_the_generated_module() {
+    for (i, h) in HOSTILE.iter().enumerate() {
+        let label: Arc<str> = Arc::from("hostile.toml");
+        let d = native::parse(Path::new(&format!("{h}.toml")), &label, &hostile_glider_with(i))
+            .unwrap_or_else(|p| panic!("{p}"));
+        assert_eq!(d.name, *h);
+        let module = check_module(&d);
+        // The texts are there, escaped: the name in its string literal.
+        assert!(module.contains(&format!("name: {h:?},")), "{module}");
+    }
 }
 
 /// What a deep definition must do in a small stack: load, build an aircraft that evaluates,
