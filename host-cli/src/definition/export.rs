@@ -10,16 +10,156 @@ use super::native::Definition;
 use dasmat_core::aero::CoefficientAxes;
 use dasmat_core::calc::Extrapolate;
 use dasmat_core::model::RateTermCoupling;
+use std::collections::{HashMap, HashSet};
 use std::fmt::Write;
 
-/// A name as the native format writes it.
-fn name(n: &str) -> String {
-    n.replace("::", "__")
+/// The functions of the expression language: a table of one of these names could not be
+/// called (`sin(x)` is the sine).
+const FUNCTIONS: [&str; 17] = [
+    "abs", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "exp", "ln", "log10", "floor", "ceil", "atan2", "min",
+    "max", "if",
+];
+
+/// True when `n` reads back as one name in an expression: a letter or `_`, then letters,
+/// digits, `_` and `.` (ASCII), as the expression parser reads names.
+fn readable(n: &str) -> bool {
+    let mut chars = n.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
 }
 
-/// A TOML key (quoted: names may hold `.`).
-fn key(n: &str) -> String {
-    format!("{:?}", name(n))
+/// The names the written file gives the definition's variables, tables, constants and bound
+/// names: each one the native format reads back as itself and no other.
+///
+/// A name that is readable stays as it is; an imported one (`aero::cx`) becomes `aero__cx`
+/// when that is free. Any other (a DAVE-ML varID such as `c-k`, `1x`, `a b` or `α`, a table
+/// named like a function) is spelled with its other characters as `_` (a `_` first when it
+/// does not start with a letter, one after a function's name), with `_2`, `_3`, … added
+/// until it is no other name's.
+struct Names {
+    /// (name, is a table) → the name written.
+    written: HashMap<(String, bool), String>,
+}
+
+/// What the written file defines of a definition's names: the constants, the bound names and
+/// the variables that the compiler sees (an input hides a constant, a bound name or a
+/// variable of its name, a constant a bound name or a variable, a bound name a variable,
+/// as [`super::compile::Compiler`] looks names up), and the tables.
+struct Written<'d> {
+    constants: Vec<&'d (String, f64)>,
+    aliases: Vec<&'d (String, Expr)>,
+    variables: Vec<&'d super::ir::Variable>,
+    tables: Vec<&'d super::ir::Table>,
+}
+
+impl<'d> Written<'d> {
+    fn new(d: &'d Definition, inputs: &HashSet<String>) -> Self {
+        let src = &d.source;
+        let constants: Vec<&(String, f64)> = src.constants.iter().filter(|c| !inputs.contains(&c.0)).collect();
+        let hidden: HashSet<&str> = constants.iter().map(|c| c.0.as_str()).collect();
+        let aliases: Vec<&(String, Expr)> = src
+            .aliases
+            .iter()
+            .filter(|a| !inputs.contains(&a.0) && !hidden.contains(a.0.as_str()))
+            .collect();
+        let hidden: HashSet<&str> = hidden.into_iter().chain(aliases.iter().map(|a| a.0.as_str())).collect();
+        let variables = src
+            .calcs
+            .variables
+            .iter()
+            .filter(|v| !inputs.contains(&v.name) && !hidden.contains(v.name.as_str()))
+            .collect();
+        Self {
+            constants,
+            aliases,
+            variables,
+            tables: src.calcs.tables.iter().collect(),
+        }
+    }
+}
+
+/// The names the file reads as inputs: the flight condition, the controls and the states.
+fn inputs(d: &Definition) -> HashSet<String> {
+    dasmat_core::calc::MODEL_INPUTS
+        .iter()
+        .map(|(_, n, _)| n.to_string())
+        .chain(d.controls.iter().map(|c| c.name.clone()))
+        .chain(d.states.iter().map(|s| s.name.clone()))
+        .collect()
+}
+
+impl Names {
+    fn new(inputs: &HashSet<String>, w: &Written<'_>) -> Names {
+        // Names the file reads as inputs are never given to another.
+        let mut taken = inputs.clone();
+        // (name, is a table), in a fixed order.
+        let mut all: Vec<(&str, bool)> = w
+            .variables
+            .iter()
+            .map(|v| (v.name.as_str(), false))
+            .chain(w.tables.iter().map(|t| (t.name.as_str(), true)))
+            .chain(w.constants.iter().map(|c| (c.0.as_str(), false)))
+            .chain(w.aliases.iter().map(|a| (a.0.as_str(), false)))
+            .collect();
+        all.sort();
+        all.dedup();
+        let as_is = |n: &str, table: bool| readable(n) && !(table && FUNCTIONS.contains(&n));
+        let mut written = HashMap::new();
+        // The file's own readable names first, then the imported ones with `__`, then the
+        // rest, spelled out.
+        for pass in 0..3 {
+            for &(n, table) in &all {
+                let k = (n.to_string(), table);
+                if written.contains_key(&k) {
+                    continue;
+                }
+                let plain = n.replace("::", "__");
+                let w = match pass {
+                    0 if plain == n && as_is(n, table) && !taken.contains(n) => plain,
+                    1 if as_is(&plain, table) && !taken.contains(&plain) => plain,
+                    2 => {
+                        let mut w: String = plain
+                            .chars()
+                            .map(|c| {
+                                if c.is_ascii_alphanumeric() || c == '_' || c == '.' {
+                                    c
+                                } else {
+                                    '_'
+                                }
+                            })
+                            .collect();
+                        if !w.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+                            w.insert(0, '_');
+                        }
+                        if FUNCTIONS.contains(&w.as_str()) {
+                            w.push('_');
+                        }
+                        let mut i = 2;
+                        let mut unique = w.clone();
+                        while taken.contains(&unique) {
+                            unique = format!("{w}_{i}");
+                            i += 1;
+                        }
+                        unique
+                    }
+                    _ => continue,
+                };
+                taken.insert(w.clone());
+                written.insert(k, w);
+            }
+        }
+        Names { written }
+    }
+    /// Names as they are.
+    fn identity() -> Names {
+        Names {
+            written: HashMap::new(),
+        }
+    }
+    /// The name the variable (or table, `table`) `n` is written as: inputs as they are.
+    fn of<'n>(&'n self, n: &'n str, table: bool) -> &'n str {
+        self.written.get(&(n.to_string(), table)).map_or(n, String::as_str)
+    }
 }
 
 /// A number that reads back to the same bits.
@@ -27,9 +167,15 @@ fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
-/// A TOML string holding `s`.
+/// A TOML string holding `s`, as the `toml` crate writes it (every character TOML needs
+/// escaped, escaped).
 fn quoted(s: &str) -> String {
-    format!("{s:?}")
+    toml::Value::String(s.to_string()).to_string()
+}
+
+/// A TOML key: a name as written, quoted (names may hold `.`; written names are one line).
+fn key(names: &Names, n: &str, table: bool) -> String {
+    quoted(names.of(n, table))
 }
 
 fn prec(e: &Expr) -> u8 {
@@ -50,16 +196,17 @@ fn prec(e: &Expr) -> u8 {
 }
 
 /// The expression as text the expression parser reads back to the same tree (up to a
-/// negated literal, which reads back as the negative literal: the same value).
+/// negated literal, which reads back as the negative literal: the same value), its names as
+/// they are (imported ones, `aero::cx`, as `aero__cx`).
 pub fn expr(e: &Expr) -> String {
     let mut out = String::new();
-    write_expr(&mut out, e);
-    out
+    write_expr(&mut out, e, &Names::identity());
+    out.replace("::", "__")
 }
 
-/// Writes `e` to `out`. Without recursion (a sum of many
+/// Writes `e` to `out`, its names as `names` writes them. Without recursion (a sum of many
 /// terms is as deep as it is long), into one string (no text copied more than once).
-fn write_expr(out: &mut String, e: &Expr) {
+fn write_expr(out: &mut String, e: &Expr, names: &Names) {
     enum Part<'e> {
         Expr(&'e Expr, bool),
         Text(&'static str),
@@ -79,7 +226,7 @@ fn write_expr(out: &mut String, e: &Expr) {
         }
         match e {
             Expr::Num(v) => out.push_str(&num(*v)),
-            Expr::Var(n, _) => out.push_str(&name(n)),
+            Expr::Var(n, _) => out.push_str(names.of(n, false)),
             Expr::Un(op @ (Unary::Neg | Unary::Not), a) => {
                 out.push(if *op == Unary::Neg { '-' } else { '!' });
                 todo.push(Part::Expr(a, prec(a) < 7));
@@ -164,7 +311,7 @@ fn write_expr(out: &mut String, e: &Expr) {
                 }
             }
             Expr::Table(n, args, _) => {
-                out.push_str(&name(n));
+                out.push_str(names.of(n, true));
                 out.push('(');
                 todo.push(Part::Text(")"));
                 for (i, a) in args.iter().enumerate().rev() {
@@ -188,28 +335,21 @@ const COEFFS: [&str; 6] = ["CX", "CY", "CZ", "Cl", "Cm", "Cn"];
 /// The native file for definition `d`.
 pub fn native_toml(d: &Definition) -> Result<String, String> {
     let src = &d.source;
-    // Names written: flattened imports must not collide with the file's own names.
-    let mut seen = std::collections::HashSet::new();
-    let all = src
-        .calcs
-        .variables
-        .iter()
-        .map(|v| v.name.as_str())
-        .chain(src.calcs.tables.iter().map(|t| t.name.as_str()))
-        .chain(src.constants.iter().map(|c| c.0.as_str()))
-        .chain(src.aliases.iter().map(|a| a.0.as_str()));
-    for n in all {
-        if !seen.insert(name(n)) {
-            return Err(format!("`{n}` and another name both become `{}` in one file", name(n)));
-        }
-    }
+    let inputs = inputs(d);
+    let written = Written::new(d, &inputs);
+    let names = Names::new(&inputs, &written);
+    let expr = |e: &Expr| -> String {
+        let mut out = String::new();
+        write_expr(&mut out, e, &names);
+        out
+    };
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(
         w,
         "# {} — written by `dasmat aircraft export` from {} (imports flattened).",
-        d.name,
-        d.path.display()
+        super::codegen::one_line(&d.name),
+        super::codegen::one_line(&d.path.display().to_string())
     );
     let _ = writeln!(w, "format = \"dasmat-aircraft 1\"");
     let _ = writeln!(w, "name = {}", quoted(&d.name));
@@ -280,28 +420,32 @@ pub fn native_toml(d: &Definition) -> Result<String, String> {
             num(ctl.default)
         );
     }
-    if !src.constants.is_empty() {
+    if !written.constants.is_empty() {
         let _ = writeln!(w, "\n[constants]");
-        for (k, v) in &src.constants {
-            let _ = writeln!(w, "{} = {}", key(k), num(*v));
+        for (k, v) in &written.constants {
+            let _ = writeln!(w, "{} = {}", key(&names, k, false), num(*v));
         }
     }
     // Variables (the file's and the bound names) and tables in name order: a written file
     // written again is the same file.
-    let mut vars: Vec<(String, String)> = src
-        .calcs
+    let mut vars: Vec<(String, String)> = written
         .variables
         .iter()
-        .map(|v| (name(&v.name), expr(&v.expr)))
-        .chain(src.aliases.iter().map(|(k, e)| (name(k), expr(e))))
+        .map(|v| (names.of(&v.name, false).to_string(), expr(&v.expr)))
+        .chain(
+            written
+                .aliases
+                .iter()
+                .map(|(k, e)| (names.of(k, false).to_string(), expr(e))),
+        )
         .collect();
     vars.sort();
     let _ = writeln!(w, "\n[variables]");
     for (k, e) in &vars {
         let _ = writeln!(w, "{} = {}", quoted(k), quoted(e));
     }
-    let mut tables: Vec<&super::ir::Table> = src.calcs.tables.iter().collect();
-    tables.sort_by_key(|t| name(&t.name));
+    let mut tables = written.tables.clone();
+    tables.sort_by_key(|t| names.of(&t.name, true));
     for t in tables {
         let bps: Vec<String> = t.breakpoints.iter().map(|b| arr(b)).collect();
         let ext: Vec<&str> = t
@@ -317,7 +461,7 @@ pub fn native_toml(d: &Definition) -> Result<String, String> {
         let _ = writeln!(
             w,
             "\n[tables.{}]\nbreakpoints = [{}]\nextrapolate = [{}]\nvalues = {}",
-            key(&t.name),
+            key(&names, &t.name, true),
             bps.join(", "),
             ext.join(", "),
             arr(&t.values)

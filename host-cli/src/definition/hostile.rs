@@ -358,6 +358,88 @@ fn text_of_the_file_stays_in_comments_and_strings_of_the_generated_module() {
     }
 }
 
+/// A DAVE-ML file whose varIDs and table names are no names of the native format, or are
+/// its function names, or become the same name when their other characters are `_`.
+pub(crate) const HOSTILE_DAVEML: &str = r#"<?xml version="1.0"?>
+<DAVEfunc xmlns="http://daveml.org/2010/DAVEML">
+<fileHeader name="hostile names"/>
+<variableDef name="x" varID="x" units="nd"><isInput/></variableDef>
+<variableDef name="c" varID="c" units="nd"><calculation><math><apply><times/><ci>x</ci><cn>2</cn></apply></math></calculation></variableDef>
+<variableDef name="c-k" varID="c-k" units="nd"><calculation><math><apply><plus/><ci>x</ci><cn>3</cn></apply></math></calculation></variableDef>
+<variableDef name="a.b" varID="a.b" units="nd"><calculation><math><apply><times/><ci>c-k</ci><cn>0.5</cn></apply></math></calculation></variableDef>
+<variableDef name="1x" varID="1x" units="nd"><calculation><math><apply><minus/><ci>a.b</ci><ci>c</ci></apply></math></calculation></variableDef>
+<variableDef name="a b" varID="a b" units="nd"><calculation><math><apply><plus/><ci>1x</ci><cn>1</cn></apply></math></calculation></variableDef>
+<variableDef name="α" varID="α" units="nd"><calculation><math><apply><times/><ci>a b</ci><apply><sin/><ci>x</ci></apply></apply></math></calculation></variableDef>
+<variableDef name="sin" varID="sin" units="nd"><calculation><math><apply><plus/><ci>α</ci><cn>1</cn></apply></math></calculation></variableDef>
+<variableDef name="if" varID="if" units="nd"><calculation><math><apply><times/><ci>sin</ci><cn>2</cn></apply></math></calculation></variableDef>
+<variableDef name="min" varID="min" units="nd"><calculation><math><apply><minus/><ci>if</ci><cn>1</cn></apply></math></calculation></variableDef>
+<variableDef name="c_k" varID="c_k" units="nd"><calculation><math><apply><plus/><ci>min</ci><ci>c-k</ci></apply></math></calculation></variableDef>
+<variableDef name="c+k" varID="c+k" units="nd"><calculation><math><apply><plus/><ci>c_k</ci><ci>c-k</ci></apply></math></calculation></variableDef>
+<variableDef name="t-out" varID="t-out" units="nd"/>
+<variableDef name="out" varID="out" units="nd"><calculation><math><apply><plus/><ci>c+k</ci><ci>t-out</ci><ci>sin</ci></apply></math></calculation></variableDef>
+<breakpointDef bpID="X"><bpVals>-1 0 1</bpVals></breakpointDef>
+<function name="sin"><independentVarRef varID="x" extrapolate="both"/><dependentVarRef varID="t-out"/>
+<functionDefn name="sin"><griddedTableDef><breakpointRefs><bpRef bpID="X"/></breakpointRefs>
+<dataTable>1, 2, 4</dataTable></griddedTableDef></functionDefn></function>
+</DAVEfunc>
+"#;
+
+/// The glider importing [`HOSTILE_DAVEML`] (as `hostile.dml`, twice), with native names the
+/// expression language cannot read (`a b`, `1x`, a table `t-1`), names of its functions
+/// (`sin`, a table `min`), a name that an imported one becomes (`aero__c`), hostile text in
+/// its description, a control's description and a state's unit: a seed of the fuzz targets.
+pub(crate) fn hostile_importer() -> String {
+    glider(
+        "k = \"0.25\"\nsin = \"0.001*alpha\"\n\"a b\" = \"2\"\n\"1x\" = \"3\"\naero__c = \"0.5\"\n",
+        "-(0.0095 + 0.016*CL*CL) + 0.001*aero.out + 0.0001*k + sin + 0.001*min(1, 2) + 0.01*aero.sin",
+    )
+    .replace(
+        "description = \"a glider for hostile input\"",
+        &format!("description = {}", toml_str(&HOSTILE.join("\n"))),
+    )
+    .replace(
+        "role = \"yaw\"",
+        &format!("role = \"yaw\"\ndescription = {}", toml_str(HOSTILE[5])),
+    ) + "\n[imports.aero]\nfile = \"hostile.dml\"\nbind = { x = \"alpha\" }\n\
+           \n[imports.\"im-p\"]\nfile = \"hostile.dml\"\nbind = { x = \"beta\" }\n\
+           \n[tables.min]\nbreakpoints = [[0.0, 1.0]]\nvalues = [0.0, 1.0]\n\
+           \n[tables.\"t-1\"]\nbreakpoints = [[0.0, 1.0]]\nvalues = [0.0, 1.0]\n\
+           \n[[states]]\nname = \"s x\"\nunit = \"\\u0001\\n\"\nderivative = \"-0.1\"\n"
+}
+
+#[test]
+fn hostile_names_and_text_are_exported_to_a_file_that_computes_the_same_bits() {
+    let dir = scratch("export");
+    std::fs::write(dir.join("hostile.dml"), HOSTILE_DAVEML).expect("written");
+    let path = dir.join("hostile.toml");
+    std::fs::write(&path, hostile_importer()).expect("written");
+    let d = native::load(&path).unwrap_or_else(|p| panic!("{p}"));
+    let back = round_trip(&d, &dir, "exported.toml");
+    assert_eq!(back.description, HOSTILE.join("\n"));
+    assert_eq!(back.controls[2].description, HOSTILE[5]);
+    assert_eq!(back.states[0].unit, "\u{1}\n");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_imported_varid_with_a_minus_is_not_read_back_as_a_subtraction() {
+    // `c-k` once became `aero__c-k`, read back as `aero__c - k`: a file that loaded and
+    // computed another CX.
+    let dir = scratch("minus");
+    let dml = daveml(&[
+        ("c".into(), "<apply><times/><ci>x</ci><cn>2</cn></apply>".into()),
+        ("c-k".into(), "<apply><plus/><ci>x</ci><cn>3</cn></apply>".into()),
+        ("out".into(), "<apply><times/><ci>c-k</ci><ci>c</ci></apply>".into()),
+    ]);
+    std::fs::write(dir.join("minus.dml"), dml).expect("written");
+    let text = glider("k = \"0.25\"\n", "-(0.0095 + 0.016*CL*CL) + 0.001*aero.out + k")
+        + "\n[imports.aero]\nfile = \"minus.dml\"\nbind = { x = \"alpha\" }\n";
+    std::fs::write(dir.join("minus.toml"), text).expect("written");
+    let d = native::load(&dir.join("minus.toml")).unwrap_or_else(|p| panic!("{p}"));
+    round_trip(&d, &dir, "exported.toml");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// What a deep definition must do in a small stack: load, build an aircraft that evaluates,
 /// export to a file that computes the same bits, and generate its firmware module.
 fn deep_checks(d: &Definition, dir: &Path) {
