@@ -186,6 +186,85 @@ fn fuzz_aircraft_definition_reader() {
     assert!(n > 10);
 }
 
+/// The code generator's and the exporter's corpus: the native files of `aircraft/` and two
+/// hostile gliders (texts that try to end a comment or a string; names the native format
+/// cannot read, of DAVE-ML and its own), read as if in a folder `name` beside the F-16's
+/// DAVE-ML files and the hostile one (so that their imports resolve): the corpus and the
+/// path to read mutants as.
+fn generator_corpus(name: &str) -> (Vec<Vec<u8>>, PathBuf) {
+    use crate::definition::hostile;
+    let dir = hostile::scratch(name);
+    let _ = std::fs::create_dir_all(dir.join("f16"));
+    for f in std::fs::read_dir(root().join("aircraft/f16"))
+        .into_iter()
+        .flatten()
+        .flatten()
+    {
+        let _ = std::fs::copy(f.path(), dir.join("f16").join(f.file_name()));
+    }
+    let _ = std::fs::write(dir.join("hostile.dml"), hostile::HOSTILE_DAVEML);
+    let mut corpus = files(&root().join("aircraft"), "toml");
+    corpus.push(hostile::hostile_glider().into_bytes());
+    corpus.push(hostile::hostile_importer().into_bytes());
+    (corpus, dir.join("fuzzed.toml"))
+}
+
+#[test]
+fn fuzz_code_generator() {
+    // Whatever loads is generated as a module whose code no text of the file changes (each
+    // text in a comment or a string literal) and holds no character that ends a comment or
+    // hides text.
+    let (corpus, path) = generator_corpus("fuzz-codegen");
+    let label: std::sync::Arc<str> = std::sync::Arc::from("fuzzed.toml");
+    let loaded = std::cell::Cell::new(0usize);
+    let n = fuzz("codegen", corpus, 1 << 16, |b| {
+        let text = String::from_utf8_lossy(b);
+        if let Ok(d) = crate::definition::native::parse(&path, &label, &text) {
+            loaded.set(loaded.get() + 1);
+            crate::definition::hostile::check_module(&d);
+        }
+    });
+    println!("fuzz codegen: {} of them loaded and were generated", loaded.get());
+    let _ = std::fs::remove_dir_all(path.parent().unwrap_or(&path));
+    assert!(n > 10 && loaded.get() > 0);
+}
+
+#[test]
+fn fuzz_export_round_trip() {
+    // Whatever loads is written to a file that loads, computes the same bits and is written
+    // again as itself.
+    let (corpus, path) = generator_corpus("fuzz-export");
+    let label: std::sync::Arc<str> = std::sync::Arc::from("fuzzed.toml");
+    let exported: std::sync::Arc<str> = std::sync::Arc::from("exported.toml");
+    let loaded = std::cell::Cell::new(0usize);
+    let n = fuzz("export", corpus, 1 << 16, |b| {
+        let text = String::from_utf8_lossy(b);
+        if let Ok(d) = crate::definition::native::parse(&path, &label, &text) {
+            loaded.set(loaded.get() + 1);
+            let out = crate::definition::export::native_toml(&d).unwrap_or_else(|e| panic!("export: {e}"));
+            let back = crate::definition::native::parse(Path::new("exported.toml"), &exported, &out)
+                .unwrap_or_else(|p| panic!("the exported file does not load:\n{p}\n{out}"));
+            let (a, b) = (
+                crate::definition::hostile::fingerprint(&d, 2, 3),
+                crate::definition::hostile::fingerprint(&back, 2, 3),
+            );
+            assert!(a == b, "the exported file computes other bits:\n{out}");
+            let again = crate::definition::export::native_toml(&back).unwrap_or_else(|e| panic!("export: {e}"));
+            let body = |t: &str| t.lines().skip(1).collect::<Vec<_>>().join("\n");
+            assert!(
+                body(&out) == body(&again),
+                "the exported file is written as another:\n{out}"
+            );
+        }
+    });
+    println!(
+        "fuzz export: {} of them loaded and were written and read back",
+        loaded.get()
+    );
+    let _ = std::fs::remove_dir_all(path.parent().unwrap_or(&path));
+    assert!(n > 10 && loaded.get() > 0);
+}
+
 #[test]
 fn fuzz_daveml_reader() {
     let dir = root().join("tests/data/nesc/models");

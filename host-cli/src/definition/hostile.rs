@@ -324,6 +324,12 @@ fn mathml_sum_one_line(n: usize) -> String {
     format!("<apply><plus/>{}</apply>", "<ci>x</ci>".repeat(n))
 }
 
+/// The glider with hostile text wherever the file has text (name, description, a control's
+/// description, a state's name and unit), written as TOML: a seed of the fuzz targets.
+pub(crate) fn hostile_glider() -> String {
+    hostile_glider_with(0)
+}
+
 /// [`hostile_glider`] with `HOSTILE[i]` as its name.
 fn hostile_glider_with(i: usize) -> String {
     let h = HOSTILE[i];
