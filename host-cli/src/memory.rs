@@ -71,6 +71,12 @@ pub fn set_budget(bytes: usize) -> Result<(), String> {
     Ok(())
 }
 
+/// Bytes left of the budget (None: no budget); what one call may still allocate at once.
+pub fn left() -> Option<usize> {
+    let budget = BUDGET.load(Ordering::Relaxed);
+    (budget > 0).then(|| budget.saturating_sub(in_use()))
+}
+
 /// The message when the heap exceeds the budget, else `None`.
 pub fn over_budget() -> Option<String> {
     let budget = BUDGET.load(Ordering::Relaxed);

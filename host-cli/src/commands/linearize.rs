@@ -107,7 +107,7 @@ fn unsteady<A: Model<N, M>, const N: usize, const M: usize>(ac: &A, xdot: &[f64;
     let (i, r) = steady
         .map(|i| (i, xdot[i].abs()))
         .fold((0, 0.0), |b, c| if c.1 > b.1 || c.1.is_nan() { c } else { b });
-    (!(r <= STEADY)).then(|| {
+    (r.is_nan() || r > STEADY).then(|| {
         format!(
             "warning: this point is not a steady flight: d{}/dt = {:.3e} {}/s (more than {STEADY:e}); the linear model holds about a point the aircraft leaves. Trim first (dasmat trim … --out op.json, then --from op.json)",
             ac.state_name(i),

@@ -50,14 +50,26 @@ pub fn temp_beside(path: &Path, suffix: &str) -> std::io::Result<tempfile::Named
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)
         .map_err(|e| std::io::Error::new(e.kind(), format!("cannot create the folder {}: {e}", dir.display())))?;
-    let name = path
+    let mut name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(&format!(".tmp{suffix}"))
-        .tempfile_in(dir)
+    // Room for the dots, the random letters and the suffix within a name's 255 bytes.
+    if name.len() > 200 {
+        let mut end = 200;
+        while !name.is_char_boundary(end) {
+            end -= 1;
+        }
+        name.truncate(end);
+    }
+    let (prefix, suffix) = (format!(".{name}."), format!(".tmp{suffix}"));
+    let mut b = tempfile::Builder::new();
+    b.prefix(&prefix).suffix(&suffix);
+    // Created as `File::create` creates a file (0666 less the umask), not tempfile's private 0600:
+    // the result keeps the permissions a user's files get.
+    #[cfg(unix)]
+    b.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    b.tempfile_in(dir)
 }
 
 /// Puts a complete temporary file ([`temp_beside`]) at `path`: flushed to disk and renamed over
@@ -88,29 +100,57 @@ pub fn write_by_path(path: &Path, write: impl FnOnce(&Path) -> Result<(), String
     place(tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// The target `path` opened for writing in place when it is a FIFO or a character device;
-/// None when it is a regular file, a link or absent (written by rename); an error for anything
-/// else.
+/// The target `path` opened for writing in place when it is a FIFO or a character device, or a
+/// link to one (`/dev/stdout`); None when it is a regular file, a link to anything else, or
+/// absent (written by rename, which replaces a link and never writes through it); an error for
+/// a folder, a block device or a socket. What was opened is checked again on the open file: a
+/// name swapped for a link to a regular file between the look and the open is never written
+/// into.
 fn open_special(path: &Path) -> std::io::Result<Option<std::fs::File>> {
-    let Ok(m) = std::fs::symlink_metadata(path) else {
+    let Ok(named) = std::fs::symlink_metadata(path) else {
         return Ok(None);
     };
-    let t = m.file_type();
-    if t.is_file() || t.is_symlink() {
+    let link = named.file_type().is_symlink();
+    let m = if link {
+        match std::fs::metadata(path) {
+            Ok(m) => m,
+            Err(_) => return Ok(None), // a dangling link: replaced
+        }
+    } else {
+        named
+    };
+    if m.is_file() || (link && m.is_dir()) {
         return Ok(None);
     }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if t.is_fifo() || t.is_char_device() {
-            return std::fs::OpenOptions::new().write(true).open(path).map(Some);
+    if is_stream(&m) {
+        let f = std::fs::OpenOptions::new().write(true).open(path)?;
+        if is_stream(&f.metadata()?) {
+            return Ok(Some(f));
         }
+        return Err(std::io::Error::other(format!(
+            "{} changed from a FIFO or device to something else while it was opened; nothing was written",
+            path.display()
+        )));
     }
     Err(std::io::Error::other(format!(
         "{} is {}: name a regular file (or a FIFO or character device, written into as it is)",
         path.display(),
         kind_of(&m)
     )))
+}
+
+/// A FIFO or a character device: written into as it is.
+fn is_stream(m: &std::fs::Metadata) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        m.file_type().is_fifo() || m.file_type().is_char_device()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = m;
+        false
+    }
 }
 
 /// What kind of file `m` describes, for messages: `a folder`, `a FIFO`, …

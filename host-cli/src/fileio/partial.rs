@@ -3,17 +3,18 @@
 //! up to its last whole record).
 //!
 //! Its name is fixed (a user, `dasmat view` and `dasmat replay --partial` look for it), so it
-//! cannot be made unguessable like an atomic write's temporary file; instead:
+//! cannot be made unguessable like an atomic write's temporary file. Instead an existing file of
+//! that name is never written into:
 //!
-//! - it is opened without following a symbolic link (`O_NOFOLLOW`) and created exclusively
-//!   (`O_EXCL`): a link planted under that name is refused, never written through;
-//! - an existing one (a killed run's) is taken over only when it is a regular file with a
-//!   single name (a hard link to a file elsewhere is refused) and no other run holds it;
-//! - the run that writes it holds an exclusive advisory lock (`flock`) on it until it has been
-//!   renamed into place: a second run streaming to the same name is refused at its start with
-//!   a message that says so, instead of both writing into one file;
-//! - after the lock is taken the name is checked to still be the file locked (a run that just
-//!   finished renames its file away while another opens it).
+//! - the run's file is new: created exclusively under a random name beside it (`O_EXCL`), and
+//!   locked (`flock`, exclusive) before it gets the name by a rename;
+//! - what had the name is looked at without following a link (`O_NOFOLLOW`) or waiting on a
+//!   FIFO (`O_NONBLOCK`): a link, a FIFO, a folder or a file with other hard links is refused,
+//!   and a file another run holds the lock of is refused ("another run is streaming into …");
+//!   a killed run's file (unlocked) loses its name to the new one;
+//! - the lock is held until the file has been renamed to its result's name, and before that
+//!   rename the partial name is checked to still be this run's file: a file removed or replaced
+//!   by another program meanwhile is reported, never renamed into place as this run's.
 //!
 //! Why `flock` through `libc` and not a crate: std's `File::try_lock` needs Rust 1.89, above the
 //! workspace's `rust-version`, and `fs4` 1.0's methods have std's names, which std's own
@@ -57,55 +58,49 @@ impl PartialFile {
             }
         }
         let cannot = |e: std::io::Error| format!("cannot create {}: {e}", partial.display());
-        // A few tries: each one loses only to another run that finished or started in between.
-        for _ in 0..8 {
-            let file = match open(&partial, true) {
-                Ok(f) => f,
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match open(&partial, false) {
-                    Ok(f) => f,
-                    // Gone in between (a run renamed it into place): try again.
-                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
-                    Err(e) => return Err(refusal(&partial, e)),
-                },
-                Err(e) => return Err(cannot(e)),
-            };
-            let meta = file.metadata().map_err(cannot)?;
-            if !meta.is_file() {
-                return Err(format!(
-                    "cannot create {}: it exists and is {}; remove it, or write to another name",
-                    partial.display(),
-                    super::kind_of(&meta)
-                ));
-            }
-            if links(&meta) > 1 {
-                return Err(format!(
-                    "cannot create {}: it exists with {} hard links (it may be a file elsewhere); remove it, or write to another name",
-                    partial.display(),
-                    links(&meta)
-                ));
-            }
-            if !try_lock(&file).map_err(cannot)? {
-                return Err(format!(
-                    "cannot write {}: another run is streaming into {} now; wait for it to end, or write to another name",
-                    path.display(),
-                    partial.display()
-                ));
-            }
-            if !same_file(&partial, &meta) {
-                continue; // renamed away (finished) between our open and our lock
-            }
-            file.set_len(0).map_err(cannot)?;
-            return Ok(Self {
-                file,
-                partial,
-                path: path.to_path_buf(),
-                placed: false,
-            });
+        // Our own file first, new (random name, O_EXCL) and locked before it has the name.
+        let tmp = super::temp_beside(&partial, "").map_err(cannot)?;
+        if !try_lock(tmp.as_file()).map_err(cannot)? {
+            return Err(format!("cannot lock a new file beside {}", partial.display()));
         }
-        Err(format!(
-            "cannot create {}: other runs keep creating and renaming it; write to another name",
-            partial.display()
-        ))
+        // What has the name now: nothing, or a killed run's file to replace. It is never
+        // written into: a link, a FIFO, a file with other names or one a live run holds is
+        // refused, and a stale one only loses its name to ours (a rename).
+        match open(&partial) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(refusal(&partial, e)),
+            Ok(old) => {
+                let meta = old.metadata().map_err(cannot)?;
+                if !meta.is_file() {
+                    return Err(format!(
+                        "cannot create {}: it exists and is {}; remove it, or write to another name",
+                        partial.display(),
+                        super::kind_of(&meta)
+                    ));
+                }
+                if links(&meta) > 1 {
+                    return Err(format!(
+                        "cannot create {}: it exists with {} hard links (it may be a file elsewhere); remove it, or write to another name",
+                        partial.display(),
+                        links(&meta)
+                    ));
+                }
+                if !try_lock(&old).map_err(cannot)? {
+                    return Err(format!(
+                        "cannot write {}: another run is streaming into {} now; wait for it to end, or write to another name",
+                        path.display(),
+                        partial.display()
+                    ));
+                }
+            }
+        }
+        let file = tmp.persist(&partial).map_err(|e| cannot(e.error))?;
+        Ok(Self {
+            file,
+            partial,
+            path: path.to_path_buf(),
+            placed: false,
+        })
     }
 
     /// `NAME.partial`.
@@ -125,6 +120,17 @@ impl PartialFile {
             .sync_all()
             .map_err(|e| format!("cannot write {}: {e}", self.partial.display()))?;
         if !self.placed {
+            let meta = self
+                .file
+                .metadata()
+                .map_err(|e| format!("cannot write {}: {e}", self.partial.display()))?;
+            if !same_file(&self.partial, &meta) {
+                return Err(format!(
+                    "{} was removed or replaced by another program while this run wrote it: this run's samples are not in place (nothing was renamed to {})",
+                    self.partial.display(),
+                    self.path.display()
+                ));
+            }
             std::fs::rename(&self.partial, &self.path).map_err(|e| {
                 format!(
                     "cannot rename {} to {}: {e}",
@@ -158,25 +164,21 @@ fn refusal(partial: &Path, e: std::io::Error) -> String {
     }
 }
 
+/// Opens what has the partial name, to look at it and lock it: not through a link
+/// (`O_NOFOLLOW`), and without waiting for a reader if it is a FIFO (`O_NONBLOCK`), read-only
+/// (it is never written into).
 #[cfg(unix)]
-fn open(path: &Path, create: bool) -> std::io::Result<File> {
+fn open(path: &Path) -> std::io::Result<File> {
     use std::os::unix::fs::OpenOptionsExt;
-    let mut o = std::fs::OpenOptions::new();
-    o.write(true).custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC);
-    if create {
-        o.create_new(true);
-    }
-    o.open(path)
+    std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_CLOEXEC)
+        .open(path)
 }
 
 #[cfg(not(unix))]
-fn open(path: &Path, create: bool) -> std::io::Result<File> {
-    let mut o = std::fs::OpenOptions::new();
-    o.write(true);
-    if create {
-        o.create_new(true);
-    }
-    o.open(path)
+fn open(path: &Path) -> std::io::Result<File> {
+    std::fs::OpenOptions::new().read(true).open(path)
 }
 
 #[cfg(unix)]
@@ -302,6 +304,32 @@ mod tests {
         assert!(err.contains("a FIFO"), "{err}");
         let err = PartialFile::create(&d).err().unwrap();
         assert!(err.contains("a folder"), "{err}");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    /// A FIFO under the partial name is refused at once, not waited on (red-team review); a
+    /// partial file removed while its run writes is reported at the end, and nothing of that
+    /// run is renamed into place.
+    #[test]
+    fn a_fifo_is_refused_and_a_removed_partial_file_is_reported() {
+        let d = scratch("fifo_partial");
+        let path = d.join("rec.csv");
+        let c = std::ffi::CString::new(d.join("rec.csv.partial").to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        let err = PartialFile::create(&path).err().unwrap();
+        assert!(err.contains("is a FIFO"), "{err}");
+        std::fs::remove_file(d.join("rec.csv.partial")).unwrap();
+        let mut a = PartialFile::create(&path).unwrap();
+        a.write_all(b"a's rows\n").unwrap();
+        std::fs::remove_file(d.join("rec.csv.partial")).unwrap();
+        let mut b = PartialFile::create(&path).unwrap();
+        b.write_all(b"b's rows\n").unwrap();
+        let err = a.place().err().unwrap();
+        assert!(err.contains("was removed or replaced"), "{err}");
+        assert!(!path.exists());
+        b.place().unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "b's rows\n");
         let _ = std::fs::remove_dir_all(&d);
     }
 }

@@ -100,6 +100,16 @@ fn save(ctx: &Context, file: &str, value: &Dynamic, level: Level) -> R<()> {
 
 /// A MAT value as a script value: a scalar as a number, a vector as an array, a matrix as an
 /// array of rows, a one-row char as a string, strings as an array of strings.
+/// About what a value takes as script values ([`to_dynamic`]): 16 bytes a `Dynamic`, an array's
+/// header and allocation for each row, a string's for each line.
+fn script_bytes(v: &MatValue) -> usize {
+    match v {
+        MatValue::Numeric { rows, cols, .. } => (rows * cols) * 16 + (rows + 1) * 48,
+        MatValue::Text(t) => t.iter().map(|s| s.len() + 64).sum(),
+        MatValue::Cell { items, .. } => items.iter().map(|i| script_bytes(i) + 16).sum(),
+    }
+}
+
 fn to_dynamic(v: &MatValue) -> Dynamic {
     match v {
         MatValue::Numeric { rows, cols, data } if *rows == 1 && *cols == 1 => Dynamic::from(data[0]),
@@ -138,6 +148,16 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
     e.register_fn("load_mat", move |file: &str| -> R<Map> {
         let path = lift(c.input_path(file))?;
         let vars = lift(mat::read(&path))?;
+        // Checked before the values are made: one call could otherwise take far more than
+        // the budget, which is checked between operations.
+        let need: usize = vars.iter().map(|v| script_bytes(&v.value) + v.name.len() + 64).sum();
+        if let Some(left) = crate::memory::left().filter(|l| need > *l) {
+            return fail(&format!(
+                "load_mat: the variables of {file} would take about {} MB as script values, more than the {} MB left of the script's memory budget (--max-memory-mb)",
+                need >> 20,
+                left >> 20
+            ));
+        }
         Ok(vars
             .iter()
             .map(|v| (v.name.as_str().into(), to_dynamic(&v.value)))

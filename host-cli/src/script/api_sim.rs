@@ -60,6 +60,17 @@ impl ClosureController for ScriptController<'_, '_> {
 }
 
 fn run_sim(ctx: &Context, call: &NativeCallContext, sim: &SimH, t_end: f64) -> R<ResultsH> {
+    // The streamed file's folders checked again now that it is opened (a link may have been
+    // put on the way since `record_to`).
+    if let Some(p) = &sim.spec.stream_to {
+        if let Ok(rel) = p.strip_prefix(&ctx.out_dir) {
+            lift(crate::fileio::paths::no_links(
+                &ctx.out_dir,
+                rel,
+                &rel.display().to_string(),
+            ))?;
+        }
+    }
     let mut sim = sim.clone();
     sim.spec.t_end = t_end;
     let steps = (t_end / sim.spec.dt).max(1.0) as u64;

@@ -36,11 +36,72 @@ fn within(what: &str, len: INT, most: usize) -> R<usize> {
         .ok_or_else(|| too_large(what, len, most))
 }
 
+/// The bytes `v` stands for once written out or copied: 16 for the value, a string's and a
+/// BLOB's length, an array's and a map's elements (keys too), all counted through shared
+/// parts (a string shared by many elements counts for each). Walked by reference, stopped once
+/// past `most`; nesting deeper than 256 levels counts as past it.
+pub fn logical_bytes(v: &Dynamic, most: usize) -> usize {
+    fn walk(d: &Dynamic, depth: usize, total: &mut usize, most: usize) {
+        *total = total.saturating_add(16);
+        if *total > most {
+            return;
+        }
+        if depth > 256 {
+            *total = most.saturating_add(1);
+            return;
+        }
+        if let Ok(s) = d.as_immutable_string_ref() {
+            *total = total.saturating_add(s.len());
+        } else if let Ok(b) = d.as_blob_ref() {
+            *total = total.saturating_add(b.len());
+        } else if let Ok(a) = d.as_array_ref() {
+            for x in a.iter() {
+                walk(x, depth + 1, total, most);
+                if *total > most {
+                    return;
+                }
+            }
+        } else if let Ok(m) = d.as_map_ref() {
+            for (k, x) in m.iter() {
+                *total = total.saturating_add(k.len());
+                walk(x, depth + 1, total, most);
+                if *total > most {
+                    return;
+                }
+            }
+        }
+    }
+    let mut total = 0;
+    walk(v, 0, &mut total, most);
+    total
+}
+
+/// The most bytes one `pad` may make (its copies of the item counted whole): the script's memory
+/// budget left when there is one, else 2 GiB.
+fn pad_budget() -> usize {
+    crate::memory::left().unwrap_or(2 << 30)
+}
+
 /// Registers the checked versions of the calls that allocate by a length.
 pub fn register(e: &mut Engine) {
     e.register_fn("pad", |a: &mut Array, len: INT, item: Dynamic| -> R<()> {
         let n = within("Size of array", len, limits::ARRAY)?;
         if n > a.len() {
+            // Each copy of the item is a copy of all it holds (an array, a map) or, for a
+            // string, shared but written out whole by `to_string`, `print` and the files.
+            let most = pad_budget();
+            let each = logical_bytes(&item, most);
+            if (n - a.len()).saturating_mul(each) > most {
+                return Err(EvalAltResult::ErrorDataTooLarge(
+                    format!(
+                        "Size of array: {} copies of an item of about {each} bytes would take more than the {} MB a script may still use",
+                        n - a.len(),
+                        most >> 20
+                    ),
+                    Position::NONE,
+                )
+                .into());
+            }
             a.resize(n, item);
         }
         Ok(())
@@ -108,6 +169,19 @@ mod tests {
         for (src, what) in [
             ("let a = []; a.pad(20000000, 0);", "Size of array of 20000000"),
             ("let a = []; a.pad(9223372036854775807, 0);", "Size of array"),
+            // The item's copies count (red-team review: 10⁷ copies of a 10⁷-byte BLOB).
+            (
+                "let a = []; a.pad(10000000, blob(10000000));",
+                "copies of an item of about 10000016 bytes",
+            ),
+            (
+                "let s = \"x\"; for i in 0..24 { s += s; } let a = []; a.pad(10000000, s);",
+                "copies of an item",
+            ),
+            (
+                "let n = []; n.pad(1000, 0); let a = []; a.pad(10000000, n);",
+                "copies of an item",
+            ),
             ("let b = blob(1000000000000);", "Size of BLOB"),
             ("let b = blob(10000000000, 1);", "Size of BLOB"),
             ("let b = blob(); b.pad(100000000000, 1);", "Size of BLOB"),

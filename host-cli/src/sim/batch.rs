@@ -6,7 +6,7 @@
 //! j mod N = K − 1, and merging the shards' tables gives the unsharded table.
 
 use super::record::Recording;
-use super::{simulate, Column, SimSpec};
+use super::{simulate, SimSpec};
 use crate::model::Model;
 use dasmat_core::random::Rng;
 use dasmat_core::wind::{AnyWind, ConstantWind};

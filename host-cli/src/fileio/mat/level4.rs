@@ -120,7 +120,12 @@ pub(crate) fn decode(bytes: &[u8], budget: &mut Budget) -> Result<Vec<MatVar>, S
             .and_then(|n| n.checked_mul(kind.size()))
             .ok_or_else(|| format!("`{name}`: {rows}×{cols} is too large"))?;
         let values = r.take(n, &format!("the values of `{name}`"))?;
-        budget.charge((rows * cols) as u64 * 8, &format!("`{name}` ({rows}×{cols})"))?;
+        budget.charge(
+            (rows * cols) as u64 * 8
+                + rows as u64 * super::level5::row_bytes(if t == 1 { 4 } else { 6 }, cols)
+                + namlen as u64,
+            &format!("`{name}` ({rows}×{cols})"),
+        )?;
         let data = decode_numbers(values, kind, big);
         pos = r.pos;
         let value = if t == 1 {
@@ -136,6 +141,7 @@ pub(crate) fn decode(bytes: &[u8], budget: &mut Budget) -> Result<Vec<MatVar>, S
         } else {
             MatValue::Numeric { rows, cols, data }
         };
+        budget.charge(std::mem::size_of::<MatVar>() as u64, &format!("`{name}`"))?;
         vars.push(MatVar { name, value });
     }
     Ok(vars)

@@ -25,6 +25,18 @@ const MI_UTF8: u32 = 16;
 const MI_UTF16: u32 = 17;
 const MI_UTF32: u32 = 18;
 
+/// What the decoder charges a row of a matrix of `cols` columns beyond its values: a string
+/// (its header and allocation) for a character matrix, a list for a numeric matrix read by rows
+/// (`MatValue::rows`; not for a column, read as a vector), nothing for a cell array.
+pub(crate) fn row_bytes(class: u8, cols: usize) -> u64 {
+    match class {
+        CLASS_CHAR => 64,
+        CLASS_CELL => 0,
+        _ if cols == 1 => 0,
+        _ => 24,
+    }
+}
+
 const CLASS_CELL: u8 = 1;
 const CLASS_CHAR: u8 = 4;
 const CLASS_DOUBLE: u8 = 6;
@@ -216,12 +228,25 @@ fn parse_matrix(
     }
     let (rows, cols) = (dims[0] as usize, dims[1] as usize);
     let (_, name) = sub(&mut r, "the name")?;
+    if name.len() > 4096 {
+        return Err(format!(
+            "{shown}: a variable name of {} bytes (MATLAB's have at most 63)",
+            name.len()
+        ));
+    }
     let name = String::from_utf8_lossy(name).into_owned();
     let shown = if name.is_empty() {
         shown.to_string()
     } else {
         format!("`{name}`")
     };
+    // A row costs its own (`MatValue::rows` makes one list a row, a character matrix one
+    // string a row) even with no columns: a 2³¹ × 0 matrix holds no value and would still make
+    // 2³¹ lists.
+    budget.charge(
+        name.len() as u64 + rows as u64 * row_bytes(class, cols),
+        &format!("{shown} ({rows}×{cols}, with its name)"),
+    )?;
     let count = rows
         .checked_mul(cols)
         .filter(|n| *n <= bytes.len())
@@ -373,6 +398,7 @@ pub(crate) fn decode(bytes: &[u8], budget: &mut Budget) -> Result<Vec<MatVar>, S
             }
             _ => continue, // other top-level elements (none in practice) carry no variable
         };
+        budget.charge(std::mem::size_of::<MatVar>() as u64, &shown)?;
         let (name, value) = parse_matrix(matrix, big, 0, &shown, budget)?;
         vars.push(MatVar { name, value });
     }
@@ -462,5 +488,31 @@ mod tests {
         element(&mut file, MI_MATRIX, &c);
         let err = decode_within(&file, MAX_DECODED_BYTES).unwrap_err();
         assert!(err.contains("`c`: 500000×1 cells do not fit in the file"), "{err}");
+    }
+
+    /// Rows and columns are charged even when the other dimension is 0 (red-team review: a
+    /// 22-byte level-4 file and a small level-5 one of 2³¹−1 × 0 made every reader abort).
+    #[test]
+    fn a_matrix_of_no_values_and_many_rows_is_refused() {
+        let mut l4 = vec![];
+        for v in [1i32, 0x7fff_ffff, 0, 0, 2] {
+            l4.extend_from_slice(&v.to_le_bytes());
+        }
+        l4.extend_from_slice(b"x\0");
+        let err = decode_within(&l4, MAX_DECODED_BYTES).unwrap_err();
+        assert!(err.contains("`x` (2147483647×0) would take"), "{err}");
+        for class in [CLASS_CHAR, CLASS_DOUBLE] {
+            let mut c = vec![];
+            element(&mut c, MI_UINT32, &[class, 0, 0, 0, 0, 0, 0, 0]);
+            let mut dims = 0x7fff_ffffi32.to_le_bytes().to_vec();
+            dims.extend_from_slice(&0i32.to_le_bytes());
+            element(&mut c, MI_INT32, &dims);
+            element(&mut c, MI_INT8, b"A");
+            element(&mut c, if class == CLASS_CHAR { MI_UTF8 } else { MI_DOUBLE }, &[]);
+            let mut file = encode(&[], false).unwrap();
+            element(&mut file, MI_MATRIX, &c);
+            let err = decode_within(&file, MAX_DECODED_BYTES).unwrap_err();
+            assert!(err.contains("`A` (2147483647×0, with its name) would take"), "{err}");
+        }
     }
 }
