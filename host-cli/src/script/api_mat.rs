@@ -152,7 +152,7 @@ pub fn register(e: &mut Engine, ctx: Arc<Context>) {
         // the budget, which is checked between operations.
         let need: usize = vars.iter().map(|v| script_bytes(&v.value) + v.name.len() + 64).sum();
         if let Some(left) = crate::memory::left().filter(|l| need > *l) {
-            return fail(&format!(
+            return fail(format!(
                 "load_mat: the variables of {file} would take about {} MB as script values, more than the {} MB left of the script's memory budget (--max-memory-mb)",
                 need >> 20,
                 left >> 20
