@@ -46,12 +46,11 @@ let timeout = o.timeout;
 let ac = aircraft("beaver");
 let trim = ac.trim(#{ tas: 45.0, altitude: 1828.8, controls: #{ n: 1800.0 } });
 
-// A serial device is told by what it is (a character device, or a link to one as socat makes),
-// not by its name.
-let transport = if is_serial_device(peer) {
+// A serial device is told by what it is (a character device, or a link to one as socat makes,
+// wherever it lies and whatever its name); a path that is none is opened as one, so that the
+// error names the device that could not be opened.
+let transport = if is_serial_device(peer) || peer.starts_with("/") || peer.starts_with("COM") {
     #{ transport: "serial", device: peer, baud: 921600 }
-} else if peer.starts_with("/") || peer.starts_with("COM") {
-    throw `${peer} is not a serial device (a character device or a link to one): is the board plugged in, or QEMU started with -serial pty?`;
 } else if peer.starts_with("tcp:") {
     #{ transport: "tcp", peer: peer.sub_string(4) }
 } else {

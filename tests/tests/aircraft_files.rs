@@ -657,3 +657,19 @@ fn a_script_reads_definition_files_only_from_its_folders() {
         assert!(!ok && out.contains("relative"), "{path}: {out}");
     }
 }
+
+/// A file's texts reach the terminal escaped: a name or description holding an escape sequence
+/// (ESC [ 2 J clears the screen) is shown as `\u{1b}[2J`, never sent raw.
+#[test]
+fn a_files_texts_cannot_send_terminal_escapes() {
+    let dir = scratch_dir("aircraft_escapes");
+    let text = std::fs::read_to_string(repo_root().join("aircraft/glider.toml")).unwrap();
+    let text = text
+        .replacen("name = \"glider\"", "name = \"gl\\u001b[2Jider\"", 1)
+        .replacen("description = \"standard", "description = \"\\u001b]0;title\\u0007standard", 1);
+    std::fs::write(dir.join("esc.toml"), text).unwrap();
+    let (ok, out, err) = run_dasmat(&dir, &["aircraft", "check", "./esc.toml"]);
+    assert!(ok, "{err}");
+    assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{out:?}");
+    assert!(out.contains("gl\\u{1b}[2Jider") && out.contains("\\u{1b}]0;title\\u{7}standard"), "{out}");
+}

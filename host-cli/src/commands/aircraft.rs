@@ -133,7 +133,10 @@ pub fn run_shots(check: &ShotCheck) -> Result<Vec<ShotResult>, String> {
 
 fn summary(d: &Definition, load_ms: f64) {
     let [c, b, s] = d.geometry;
-    println!("{} — {}", d.name, d.description);
+    // The file's texts with unprintable characters escaped: a name cannot send terminal
+    // escape sequences.
+    let shown = crate::definition::codegen::one_line;
+    println!("{} — {}", shown(&d.name), shown(&d.description));
     println!("  file: {}", d.path.display());
     println!("  geometry: c̄ {c} m, b {b} m, S {s} m²");
     let (m, cg, i) = d.mass;
@@ -164,13 +167,13 @@ fn summary(d: &Definition, load_ms: f64) {
     for c in &d.controls {
         println!(
             "    {:<10} {:<6} {:<12} [{}, {}] default {}  {}",
-            c.name,
-            c.unit,
+            shown(&c.name),
+            shown(&c.unit),
             c.role.name(),
             c.min,
             c.max,
             c.default,
-            c.description
+            shown(&c.description)
         );
     }
     let (v, a, bm, h) = d.envelope;
@@ -259,7 +262,7 @@ pub fn run(a: &Args) -> Result<(), String> {
             println!("  {:<14} the same with a manifold-pressure lag", "beaver-lagged");
             for (n, p) in files {
                 match crate::definition::native::load(&p) {
-                    Ok(d) => println!("  {n:<14} {}", d.description),
+                    Ok(d) => println!("  {n:<14} {}", crate::definition::codegen::one_line(&d.description)),
                     Err(e) => println!("  {n:<14} (does not load: {} problem(s))", e.0.len()),
                 }
             }
