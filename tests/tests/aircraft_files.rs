@@ -666,10 +666,17 @@ fn a_files_texts_cannot_send_terminal_escapes() {
     let text = std::fs::read_to_string(repo_root().join("aircraft/glider.toml")).unwrap();
     let text = text
         .replacen("name = \"glider\"", "name = \"gl\\u001b[2Jider\"", 1)
-        .replacen("description = \"standard", "description = \"\\u001b]0;title\\u0007standard", 1);
+        .replacen(
+            "description = \"standard",
+            "description = \"\\u001b]0;title\\u0007standard",
+            1,
+        );
     std::fs::write(dir.join("esc.toml"), text).unwrap();
     let (ok, out, err) = run_dasmat(&dir, &["aircraft", "check", "./esc.toml"]);
     assert!(ok, "{err}");
     assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{out:?}");
-    assert!(out.contains("gl\\u{1b}[2Jider") && out.contains("\\u{1b}]0;title\\u{7}standard"), "{out}");
+    assert!(
+        out.contains("gl\\u{1b}[2Jider") && out.contains("\\u{1b}]0;title\\u{7}standard"),
+        "{out}"
+    );
 }
