@@ -2,6 +2,8 @@
 //! read back as themselves, deep and long input that must load in a small stack and in time
 //! that grows no faster than the input.
 
+#![cfg(test)]
+
 use super::ir::Problems;
 use super::native::{self, Definition};
 use super::{codegen, export};
