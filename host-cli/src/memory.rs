@@ -77,6 +77,20 @@ pub fn left() -> Option<usize> {
     (budget > 0).then(|| budget.saturating_sub(in_use()))
 }
 
+/// The message when `extra` bytes more would take the heap over the budget, else `None`: for a
+/// call that is about to allocate that much at once.
+pub fn over_budget_by(extra: usize) -> Option<String> {
+    let budget = BUDGET.load(Ordering::Relaxed);
+    let used = in_use().saturating_add(extra);
+    (budget > 0 && used > budget).then(|| {
+        format!(
+            "the script's values would take {} MB, over its memory budget of {} MB (a sandbox limit over all its values together); raise it with --max-memory-mb if the work is real",
+            used >> 20,
+            budget >> 20
+        )
+    })
+}
+
 /// The message when the heap exceeds the budget, else `None`.
 pub fn over_budget() -> Option<String> {
     let budget = BUDGET.load(Ordering::Relaxed);

@@ -90,12 +90,16 @@ pub fn register(e: &mut Engine) {
             // Each copy of the item is a copy of all it holds (an array, a map) or, for a
             // string, shared but written out whole by `to_string`, `print` and the files.
             let most = pad_budget();
-            let each = logical_bytes(&item, most);
-            if (n - a.len()).saturating_mul(each) > most {
+            let need = (n - a.len()).saturating_mul(logical_bytes(&item, most));
+            if let Some(m) = crate::memory::over_budget_by(need) {
+                return Err(EvalAltResult::ErrorRuntime(m.into(), Position::NONE).into());
+            }
+            if need > most {
                 return Err(EvalAltResult::ErrorDataTooLarge(
                     format!(
-                        "Size of array: {} copies of an item of about {each} bytes would take more than the {} MB a script may still use",
+                        "Size of array: {} copies of an item of about {} bytes would take more than the {} MB one call may make",
                         n - a.len(),
+                        logical_bytes(&item, most),
                         most >> 20
                     ),
                     Position::NONE,
