@@ -72,7 +72,13 @@ while True:
     if now - last_hb > 1.0:
         heartbeat()
         last_hb = now
-    m = conn.recv_match(type=list(count), blocking=True, timeout=0.2)
+    try:
+        m = conn.recv_match(type=list(count), blocking=True, timeout=0.2)
+    except ConnectionResetError:
+        # The simulator ended its run and closed the TCP connection while a message of ours
+        # was still unread on its side: the kernel says so with a reset instead of an EOF.
+        # Either way the session is over.
+        break
     if m is None:
         if last_heard is not None and time.time() - last_heard > a.idle_timeout:
             break
