@@ -410,6 +410,33 @@ let r = sim.run(parse_float(ARGS[0]));
 print(`last H ${r.last("H")}`);
 "#;
 
+/// Starts `script` (LONG) for 10⁵ s simulated, streaming, and waits until its partial file
+/// holds `bytes`; returns the process, the partial file and when it started.
+fn start_long_stream(dir: &Path, script: &Path, bytes: u64) -> (std::process::Child, PathBuf, Instant) {
+    let child = Command::new(dasmat_bin())
+        .current_dir(dir)
+        .args([
+            "run",
+            script.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+            "--",
+            "100000",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = dir.join("long.csv.partial");
+    let t0 = Instant::now();
+    while std::fs::metadata(&partial).map(|m| m.len()).unwrap_or(0) < bytes {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no streamed rows after 60 s");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    (child, partial, t0)
+}
+
 fn rss_kib(pid: u32) -> u64 {
     std::fs::read_to_string(format!("/proc/{pid}/status"))
         .ok()
@@ -444,27 +471,7 @@ fn a_killed_run_leaves_the_previous_results_whole_and_its_own_readable_and_marke
     assert!(!ok && err.contains("streamed its samples to"), "{err}");
 
     // A long run (10⁵ s simulated), killed with SIGKILL while it streams.
-    let mut child = Command::new(dasmat_bin())
-        .current_dir(&dir)
-        .args([
-            "run",
-            s.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-            "--",
-            "100000",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let partial = dir.join("long.csv.partial");
-    let t0 = Instant::now();
-    while std::fs::metadata(&partial).map(|m| m.len()).unwrap_or(0) < 200_000 {
-        assert!(t0.elapsed() < Duration::from_secs(60), "no streamed rows after 60 s");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    let (mut child, partial, t0) = start_long_stream(&dir, &s, 200_000);
     // Memory does not grow with simulated time: the same after twice as many rows.
     let rss1 = rss_kib(child.id());
     let len1 = std::fs::metadata(&partial).unwrap().len();
@@ -525,27 +532,7 @@ fn a_killed_run_leaves_the_previous_results_whole_and_its_own_readable_and_marke
 fn two_runs_never_stream_into_one_file_and_a_planted_link_is_refused() {
     let dir = scratch_dir("file_safety_concurrent");
     let s = script(&dir, "long.rhai", LONG);
-    let mut first = Command::new(dasmat_bin())
-        .current_dir(&dir)
-        .args([
-            "run",
-            s.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.to_str().unwrap(),
-            "--",
-            "100000",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let partial = dir.join("long.csv.partial");
-    let t0 = Instant::now();
-    while std::fs::metadata(&partial).map(|m| m.len()).unwrap_or(0) < 100_000 {
-        assert!(t0.elapsed() < Duration::from_secs(60), "no streamed rows after 60 s");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    let (mut first, partial, _) = start_long_stream(&dir, &s, 100_000);
     let (ok, _, err) = run_script(&dir, &s, &["20"]);
     let _ = first.kill();
     let _ = first.wait();
